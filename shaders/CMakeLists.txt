@@ -1,0 +1,20 @@
+# Shared headers: compiled by glslc into the kernels and by g++ into core and host.
+add_library(icvk_shared INTERFACE)
+target_include_directories(icvk_shared INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(icvk_shared INTERFACE glm::glm)
+
+# Kernels of the renderer (one entry point per file under passes/). Later issues add them here.
+set(ICVK_PASS_SHADERS "")
+
+# Kernels used only by tests: embedded into the test binaries, never into icvk.
+set(ICVK_TEST_SHADERS
+  tests/rng_probe.comp
+  tests/sampling_probe.comp
+  tests/frame_probe.comp
+  tests/layout_probe.comp
+  tests/resource_probe.comp
+  tests/spin.comp)
+
+icvk_embed_shaders(icvk_test_shaders NAMESPACE icvk::test_shaders ROOT ${CMAKE_CURRENT_SOURCE_DIR}
+                   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR} SOURCES ${ICVK_TEST_SHADERS})
+target_include_directories(icvk_test_shaders PUBLIC ${PROJECT_SOURCE_DIR}/host)
