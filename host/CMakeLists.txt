@@ -1,0 +1,18 @@
+# Host: the thin Vulkan layer and everything that drives the GPU. Formulas live in
+# shaders/shared, not here.
+add_library(icvk_host STATIC
+  vk/check.cpp
+  vk/context.cpp
+  vk/device_info.cpp
+  vk/buffer.cpp
+  vk/image.cpp
+  vk/pipeline.cpp
+  vk/commands.cpp
+  vk/timing.cpp)
+target_include_directories(icvk_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(icvk_host PUBLIC icvk_core Vulkan::Vulkan)
+icvk_warnings(icvk_host)
+
+add_executable(icvk cli/main.cpp cli/devices_command.cpp)
+target_link_libraries(icvk PRIVATE icvk_host CLI11::CLI11)
+icvk_warnings(icvk)

@@ -1,0 +1,36 @@
+// icvk: the command-line tool. Each subcommand lives in its own file; this one parses options
+// and turns exceptions into a message and a non-zero exit code.
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "commands.h"
+#include "util/version.h"
+
+int main(int argc, char** argv) {
+  using namespace icvk;
+  CLI::App app{"icvk: irradiance caching and its derivative-based extensions, on Vulkan compute"};
+  app.set_version_flag("--version", "icvk " + std::string(version()));
+  cli::GlobalOptions options;
+  app.add_option("--device", options.device, "Vulkan device: index or name substring (see `icvk devices`); env ICVK_DEVICE");
+  app.add_flag("--validation", options.validation, "Enable the Khronos validation layer; env ICVK_VALIDATION=1");
+  CLI::App* devices = app.add_subcommand("devices", "List Vulkan devices and the limits icvk depends on");
+  app.require_subcommand(0, 1);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (*devices) return cli::run_devices(options);
+    std::cout << app.help();
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "icvk: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,140 @@
+#include "vk/buffer.h"
+
+#include <stdexcept>
+
+#include "vk/check.h"
+#include "vk/commands.h"
+#include "vk/context.h"
+
+namespace icvk::vk {
+namespace {
+
+void name_object(Context& ctx, VkObjectType type, uint64_t handle, const std::string& name) {
+  if (!ctx.set_object_name || name.empty()) return;
+  VkDebugUtilsObjectNameInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
+  info.objectType = type;
+  info.objectHandle = handle;
+  info.pObjectName = name.c_str();
+  ctx.set_object_name(ctx.device(), &info);
+}
+
+}  // namespace
+
+Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use, std::string name)
+    : device_(ctx.device()), name_(std::move(name)), size_(size) {
+  if (size == 0) throw std::invalid_argument("buffer '" + name_ + "': size 0");
+  VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  ci.size = size;
+  ci.usage = usage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  VkBuffer b = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateBuffer(device_, &ci, nullptr, &b));
+  buffer_ = UniqueBuffer(device_, b);
+
+  VkMemoryRequirements req;
+  vkGetBufferMemoryRequirements(device_, b, &req);
+  const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+  uint32_t type = 0;
+  switch (use) {
+    case MemoryUse::DeviceLocal:
+      type = ctx.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, host, name_.c_str());
+      break;
+    case MemoryUse::Upload:
+      type = ctx.find_memory_type(req.memoryTypeBits, host, 0, name_.c_str());
+      break;
+    case MemoryUse::Readback:
+      type = ctx.find_memory_type(req.memoryTypeBits, host, VK_MEMORY_PROPERTY_HOST_CACHED_BIT, name_.c_str());
+      break;
+  }
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex = type;
+  VkDeviceMemory m = VK_NULL_HANDLE;
+  VkResult r = vkAllocateMemory(device_, &ai, nullptr, &m);
+  if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
+    throw VulkanError(r, "out of GPU memory allocating buffer '" + name_ + "' (" + std::to_string(size >> 20) +
+                             " MiB); try a smaller resolution, scene or record budget");
+  VK_CHECK(r);
+  memory_ = UniqueMemory(device_, m);
+  VK_CHECK(vkBindBufferMemory(device_, b, m, 0));
+
+  VkMemoryPropertyFlags flags = ctx.memory_properties().memoryTypes[type].propertyFlags;
+  if ((flags & host) == host) VK_CHECK(vkMapMemory(device_, m, 0, VK_WHOLE_SIZE, 0, &mapped_));
+  name_object(ctx, VK_OBJECT_TYPE_BUFFER, reinterpret_cast<uint64_t>(b), name_);
+}
+
+Buffer::~Buffer() {
+  if (mapped_ && memory_) vkUnmapMemory(device_, memory_.get());
+}
+
+void Buffer::check_range(VkDeviceSize bytes, VkDeviceSize offset, const char* op) const {
+  if (offset > size_ || bytes > size_ - offset)
+    throw std::out_of_range(std::string(op) + " of " + std::to_string(bytes) + " bytes at offset " + std::to_string(offset) +
+                            " exceeds buffer '" + name_ + "' (" + std::to_string(size_) + " bytes)");
+}
+
+void Buffer::upload(Context& ctx, const void* data, VkDeviceSize bytes, VkDeviceSize offset) {
+  check_range(bytes, offset, "upload");
+  if (bytes == 0) return;
+  if (mapped_) {
+    std::memcpy(static_cast<char*>(mapped_) + offset, data, bytes);
+    return;
+  }
+  Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload, name_ + " (staging)");
+  staging.upload(ctx, data, bytes);
+  CommandBatch batch(ctx, "upload " + name_);
+  batch.copy_buffer(staging, *this, bytes, 0, offset);
+  batch.submit_and_wait();
+}
+
+void Buffer::download(Context& ctx, void* data, VkDeviceSize bytes, VkDeviceSize offset) const {
+  check_range(bytes, offset, "download");
+  if (bytes == 0) return;
+  if (mapped_) {
+    std::memcpy(data, static_cast<const char*>(mapped_) + offset, bytes);
+    return;
+  }
+  Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback, name_ + " (readback)");
+  CommandBatch batch(ctx, "download " + name_);
+  batch.copy_buffer(*this, staging, bytes, offset, 0);
+  batch.submit_and_wait();
+  staging.download(ctx, data, bytes);
+}
+
+uint32_t texel_size(VkFormat format) {
+  switch (format) {
+    case VK_FORMAT_R32G32B32A32_UINT:
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+    case VK_FORMAT_R32G32B32A32_SINT: return 16;
+    case VK_FORMAT_R32G32_UINT:
+    case VK_FORMAT_R32G32_SFLOAT: return 8;
+    case VK_FORMAT_R32_UINT:
+    case VK_FORMAT_R32_SFLOAT:
+    case VK_FORMAT_R8G8B8A8_UNORM: return 4;
+    default: throw std::invalid_argument("texel_size: unsupported texel buffer format " + std::to_string(format));
+  }
+}
+
+TexelBuffer::TexelBuffer(Context& ctx, VkFormat format, VkDeviceSize element_count, std::string name)
+    : format_(format), elements_(element_count) {
+  if (element_count == 0) throw std::invalid_argument("texel buffer '" + name + "': 0 elements");
+  if (element_count > ctx.info().max_texel_buffer_elements)
+    throw std::runtime_error("texel buffer '" + name + "' needs " + std::to_string(element_count) + " elements; " +
+                             ctx.info().name + " allows " + std::to_string(ctx.info().max_texel_buffer_elements));
+  VkFormatProperties fp;
+  vkGetPhysicalDeviceFormatProperties(ctx.physical_device(), format, &fp);
+  if (!(fp.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT))
+    throw std::runtime_error("texel buffer '" + name + "': format not usable as a uniform texel buffer on " + ctx.info().name);
+  buffer_ = Buffer(ctx, element_count * texel_size(format), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, MemoryUse::DeviceLocal,
+                   std::move(name));
+  VkBufferViewCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  ci.buffer = buffer_.handle();
+  ci.format = format;
+  ci.offset = 0;
+  ci.range = VK_WHOLE_SIZE;
+  VkBufferView v = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateBufferView(ctx.device(), &ci, nullptr, &v));
+  view_ = UniqueBufferView(ctx.device(), v);
+}
+
+}  // namespace icvk::vk

@@ -1,0 +1,301 @@
+#include "vk/commands.h"
+
+#include <cstdlib>
+#include <iostream>
+#include <stdexcept>
+
+#include "vk/buffer.h"
+#include "vk/check.h"
+#include "vk/context.h"
+#include "vk/image.h"
+#include "vk/pipeline.h"
+#include "vk/timing.h"
+
+namespace icvk::vk {
+namespace {
+constexpr uint32_t k_max_passes_per_batch = 128;
+
+const char* descriptor_type_name(VkDescriptorType t) {
+  switch (t) {
+    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: return "storage buffer";
+    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER: return "uniform buffer";
+    case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: return "uniform texel buffer";
+    case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: return "storage image";
+    default: return "descriptor";
+  }
+}
+}  // namespace
+
+Binding Binding::storage(const Buffer& b, VkDeviceSize offset, VkDeviceSize range) {
+  Binding x;
+  x.type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  x.buffer = {b.handle(), offset, range};
+  x.name = b.name();
+  return x;
+}
+
+Binding Binding::uniform(const Buffer& b, VkDeviceSize offset, VkDeviceSize range) {
+  Binding x = storage(b, offset, range);
+  x.type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+  return x;
+}
+
+Binding Binding::texel(const TexelBuffer& t) {
+  Binding x;
+  x.type = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+  x.texel_view = t.view();
+  x.name = t.buffer().name();
+  return x;
+}
+
+Binding Binding::storage_image(const StorageImage& i) {
+  Binding x;
+  x.type = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+  x.image = {VK_NULL_HANDLE, i.view(), VK_IMAGE_LAYOUT_GENERAL};
+  x.name = i.name();
+  return x;
+}
+
+std::chrono::milliseconds default_gpu_timeout() {
+  if (const char* s = std::getenv("ICVK_GPU_TIMEOUT_S")) {
+    char* end = nullptr;
+    double seconds = std::strtod(s, &end);
+    if (end != s && seconds > 0) return std::chrono::milliseconds(static_cast<long long>(seconds * 1000.0));
+  }
+  return std::chrono::seconds(300);
+}
+
+CommandBatch::CommandBatch(Context& ctx, std::string name, TimingTable* timings)
+    : ctx_(ctx), name_(std::move(name)), timings_(timings) {
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = ctx.command_pool();
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &ai, &cmd_));
+
+  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VkFence fence = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateFence(ctx.device(), &fi, nullptr, &fence));
+  fence_ = UniqueFence(ctx.device(), fence);
+
+  timestamps_ = ctx.info().timestamp_valid_bits > 0;
+  if (timestamps_) {
+    query_capacity_ = 2 * k_max_passes_per_batch;
+    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qi.queryCount = query_capacity_;
+    VkQueryPool pool = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateQueryPool(ctx.device(), &qi, nullptr, &pool));
+    queries_ = UniqueQueryPool(ctx.device(), pool);
+  }
+
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
+  if (timestamps_) vkCmdResetQueryPool(cmd_, queries_.get(), 0, query_capacity_);
+}
+
+CommandBatch::~CommandBatch() {
+  if (submitted_ && !finished_) {
+    // A batch abandoned after a timeout may still run: give it a short grace period, then leave
+    // its objects alive (leaked) rather than destroy what the GPU may be using.
+    constexpr uint64_t k_grace_ns = 5'000'000'000ull;
+    if (vkWaitForFences(ctx_.device(), 1, &fence_.get_ref(), VK_TRUE, k_grace_ns) != VK_SUCCESS) {
+      ctx_.mark_hung();
+      fence_.release();
+      queries_.release();
+      for (Pass& p : passes_) p.done.release();
+      return;
+    }
+  }
+  vkFreeCommandBuffers(ctx_.device(), ctx_.command_pool(), 1, &cmd_);
+}
+
+void CommandBatch::begin_pass(std::string_view name) {
+  if (open_pass_ >= 0) throw std::logic_error("pass '" + std::string(name) + "' begun inside pass '" + passes_[open_pass_].name + "'");
+  if (passes_.size() >= k_max_passes_per_batch)
+    throw std::logic_error("batch '" + name_ + "' has more than " + std::to_string(k_max_passes_per_batch) + " passes");
+  Pass p{std::string(name), static_cast<uint32_t>(2 * passes_.size()), {}};
+  if (ctx_.cmd_begin_label) {
+    VkDebugUtilsLabelEXT label{VK_STRUCTURE_TYPE_DEBUG_UTILS_LABEL_EXT};
+    label.pLabelName = p.name.c_str();
+    ctx_.cmd_begin_label(cmd_, &label);
+  }
+  if (timestamps_) vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_.get(), p.query);
+  passes_.push_back(std::move(p));
+  open_pass_ = static_cast<int>(passes_.size()) - 1;
+}
+
+void CommandBatch::end_pass() {
+  if (open_pass_ < 0) throw std::logic_error("end_pass without begin_pass in batch '" + name_ + "'");
+  Pass& p = passes_[static_cast<size_t>(open_pass_)];
+  if (timestamps_) vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_.get(), p.query + 1);
+  VkEventCreateInfo ei{VK_STRUCTURE_TYPE_EVENT_CREATE_INFO};
+  VkEvent event = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateEvent(ctx_.device(), &ei, nullptr, &event));
+  p.done = UniqueEvent(ctx_.device(), event);
+  vkCmdSetEvent(cmd_, event, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT);
+  if (ctx_.cmd_end_label) ctx_.cmd_end_label(cmd_);
+  open_pass_ = -1;
+}
+
+uint32_t CommandBatch::groups_for(const ComputePipeline& pipeline, uint64_t invocations) {
+  uint64_t g = (invocations + pipeline.local_size_x() - 1) / pipeline.local_size_x();
+  if (g > 65535) throw std::invalid_argument("dispatch of " + std::to_string(invocations) + " invocations of '" + pipeline.name() +
+                                              "' needs " + std::to_string(g) + " workgroups in x (limit 65535)");
+  return static_cast<uint32_t>(g);
+}
+
+void CommandBatch::dispatch(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings, const void* push,
+                            uint32_t push_size, uint32_t gx, uint32_t gy, uint32_t gz) {
+  const auto& declared = pipeline.bindings();
+  if (bindings.size() != declared.size())
+    throw std::invalid_argument("dispatch of '" + pipeline.name() + "': " + std::to_string(bindings.size()) +
+                                " bindings given, pipeline declares " + std::to_string(declared.size()));
+  if (push_size != pipeline.push_constant_size())
+    throw std::invalid_argument("dispatch of '" + pipeline.name() + "': push constants of " + std::to_string(push_size) +
+                                " bytes, pipeline declares " + std::to_string(pipeline.push_constant_size()));
+  std::vector<VkWriteDescriptorSet> writes;
+  writes.reserve(bindings.size());
+  uint32_t i = 0;
+  for (const Binding& b : bindings) {
+    if (b.type != declared[i])
+      throw std::invalid_argument("dispatch of '" + pipeline.name() + "': binding " + std::to_string(i) + " ('" +
+                                  std::string(b.name) + "') is a " + descriptor_type_name(b.type) + ", pipeline expects a " +
+                                  descriptor_type_name(declared[i]));
+    if (b.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER && b.buffer.range != VK_WHOLE_SIZE &&
+        b.buffer.range > ctx_.info().max_storage_buffer_range)
+      throw std::invalid_argument("dispatch of '" + pipeline.name() + "': binding '" + std::string(b.name) +
+                                  "' exceeds maxStorageBufferRange");
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstBinding = i;
+    w.descriptorCount = 1;
+    w.descriptorType = b.type;
+    w.pBufferInfo = &b.buffer;
+    w.pTexelBufferView = &b.texel_view;
+    w.pImageInfo = &b.image;
+    writes.push_back(w);
+    ++i;
+  }
+  vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
+  if (!writes.empty())
+    ctx_.cmd_push_descriptor_set(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout(), 0,
+                                 static_cast<uint32_t>(writes.size()), writes.data());
+  if (push_size) vkCmdPushConstants(cmd_, pipeline.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_size, push);
+  vkCmdDispatch(cmd_, gx, gy, gz);
+}
+
+void CommandBatch::barrier() {
+  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+  mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
+                     VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
+  VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
+  vkCmdPipelineBarrier(cmd_, stages, stages | VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+void CommandBatch::copy_buffer(const Buffer& src, const Buffer& dst, VkDeviceSize bytes, VkDeviceSize src_offset,
+                               VkDeviceSize dst_offset) {
+  VkBufferCopy region{src_offset, dst_offset, bytes};
+  vkCmdCopyBuffer(cmd_, src.handle(), dst.handle(), 1, &region);
+}
+
+void CommandBatch::fill_buffer(const Buffer& dst, uint32_t value) {
+  vkCmdFillBuffer(cmd_, dst.handle(), 0, VK_WHOLE_SIZE, value);
+}
+
+namespace {
+void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkImageLayout to, VkAccessFlags src_access,
+                   VkAccessFlags dst_access, VkPipelineStageFlags src_stages, VkPipelineStageFlags dst_stages) {
+  VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+  b.srcAccessMask = src_access;
+  b.dstAccessMask = dst_access;
+  b.oldLayout = from;
+  b.newLayout = to;
+  b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image;
+  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  vkCmdPipelineBarrier(cmd, src_stages, dst_stages, 0, 0, nullptr, 0, nullptr, 1, &b);
+}
+constexpr VkAccessFlags k_any_access =
+    VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+constexpr VkPipelineStageFlags k_compute_and_transfer = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
+}  // namespace
+
+void CommandBatch::image_to_general(const StorageImage& image) {
+  image_barrier(cmd_, image.handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, 0, k_any_access,
+                VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, k_compute_and_transfer);
+}
+
+// Storage images live in GENERAL; the copy goes through TRANSFER_SRC_OPTIMAL and back.
+void CommandBatch::copy_image_to_buffer(const StorageImage& image, const Buffer& dst) {
+  image_barrier(cmd_, image.handle(), VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT,
+                k_compute_and_transfer, VK_PIPELINE_STAGE_TRANSFER_BIT);
+  VkBufferImageCopy region{};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  region.imageExtent = {image.width(), image.height(), 1};
+  vkCmdCopyImageToBuffer(cmd_, image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst.handle(), 1, &region);
+  image_barrier(cmd_, image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL, VK_ACCESS_TRANSFER_READ_BIT,
+                k_any_access, VK_PIPELINE_STAGE_TRANSFER_BIT, k_compute_and_transfer);
+}
+
+void CommandBatch::submit_and_wait(std::chrono::milliseconds timeout) {
+  if (submitted_) throw std::logic_error("batch '" + name_ + "' submitted twice");
+  if (open_pass_ >= 0) end_pass();
+  // Make the results visible to the host once the fence signals.
+  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+  mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+  vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0,
+                       1, &mb, 0, nullptr, 0, nullptr);
+  VK_CHECK(vkEndCommandBuffer(cmd_));
+
+  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  si.commandBufferCount = 1;
+  si.pCommandBuffers = &cmd_;
+  VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, fence_.get()));
+  submitted_ = true;
+
+  uint64_t ns = static_cast<uint64_t>(timeout.count()) * 1000000ull;
+  VkResult r = vkWaitForFences(ctx_.device(), 1, &fence_.get_ref(), VK_TRUE, ns);
+  if (r == VK_TIMEOUT) {
+    throw GpuTimeoutError("GPU work in batch '" + name_ + "' did not finish within " + std::to_string(timeout.count() / 1000.0) +
+                          " s (" + stuck_pass_description() +
+                          "). The kernel may be stuck in a loop, or the work is too large for this device; "
+                          "ICVK_GPU_TIMEOUT_S raises the limit.");
+  }
+  if (r == VK_ERROR_DEVICE_LOST) ctx_.mark_hung();
+  VK_CHECK(r);
+  finished_ = true;
+  collect_timings();
+}
+
+// Which pass the GPU was in when the wait gave up. Events, not timestamp queries: lavapipe's
+// vkGetQueryPoolResults waits for the device to go idle, which never happens on a hung kernel,
+// while vkGetEventStatus only reads a flag on every driver.
+std::string CommandBatch::stuck_pass_description() {
+  if (passes_.empty()) return "no named passes";
+  for (const Pass& p : passes_) {
+    if (vkGetEventStatus(ctx_.device(), p.done.get()) != VK_EVENT_SET) return "stuck in pass '" + p.name + "'";
+  }
+  return "all passes finished; stuck after the last one";
+}
+
+void CommandBatch::collect_timings() {
+  if (!timings_ || !timestamps_ || passes_.empty()) return;
+  std::vector<uint64_t> ticks(2 * passes_.size());
+  VK_CHECK(vkGetQueryPoolResults(ctx_.device(), queries_.get(), 0, static_cast<uint32_t>(ticks.size()),
+                                 ticks.size() * sizeof(uint64_t), ticks.data(), sizeof(uint64_t),
+                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  uint32_t bits = ctx_.info().timestamp_valid_bits;
+  uint64_t mask = bits >= 64 ? ~0ull : ((1ull << bits) - 1);
+  for (const Pass& p : passes_) {
+    uint64_t t0 = ticks[p.query] & mask, t1 = ticks[p.query + 1] & mask;
+    uint64_t dt = (t1 - t0) & mask;  // wraps correctly within the valid bits
+    timings_->add(p.name, static_cast<double>(dt) * ctx_.info().timestamp_period_ns * 1e-6);
+  }
+}
+
+}  // namespace icvk::vk

@@ -1,0 +1,103 @@
+#pragma once
+// CommandBatch: records GPU work into one command buffer, submits it once, and waits on a fence
+// with a timeout. Work is grouped into named passes; each pass carries a debug label and a pair
+// of GPU timestamps, and the measured times go into a TimingTable. Synchronisation is explicit:
+// the caller inserts barrier() between passes that depend on each other.
+#include <vulkan/vulkan.h>
+
+#include <chrono>
+#include <cstdint>
+#include <initializer_list>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vk/handle.h"
+
+namespace icvk::vk {
+
+class Buffer;
+class Context;
+class ComputePipeline;
+class StorageImage;
+class TexelBuffer;
+class TimingTable;
+
+// One descriptor for a dispatch, in binding order.
+struct Binding {
+  VkDescriptorType type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  VkDescriptorBufferInfo buffer{};
+  VkBufferView texel_view = VK_NULL_HANDLE;
+  VkDescriptorImageInfo image{};
+  std::string_view name;
+
+  static Binding storage(const Buffer& b, VkDeviceSize offset = 0, VkDeviceSize range = VK_WHOLE_SIZE);
+  static Binding uniform(const Buffer& b, VkDeviceSize offset = 0, VkDeviceSize range = VK_WHOLE_SIZE);
+  static Binding texel(const TexelBuffer& t);
+  static Binding storage_image(const StorageImage& i);
+};
+
+// Default fence timeout: $ICVK_GPU_TIMEOUT_S seconds, else 300 s (lavapipe runs long passes).
+std::chrono::milliseconds default_gpu_timeout();
+
+class CommandBatch {
+ public:
+  CommandBatch(Context& ctx, std::string name, TimingTable* timings = nullptr);
+  ~CommandBatch();
+  CommandBatch(const CommandBatch&) = delete;
+  CommandBatch& operator=(const CommandBatch&) = delete;
+
+  VkCommandBuffer cmd() const { return cmd_; }
+
+  // Everything recorded between begin_pass and end_pass is one timed, labelled pass.
+  void begin_pass(std::string_view name);
+  void end_pass();
+
+  // Binds the pipeline, pushes descriptors and constants, dispatches groups. The bindings
+  // must match the pipeline's declared types, and the push block its declared size.
+  void dispatch(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings, const void* push,
+                uint32_t push_size, uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1);
+  template <class Push>
+  void dispatch(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings, const Push& push,
+                uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1) {
+    dispatch(pipeline, bindings, &push, sizeof(Push), groups_x, groups_y, groups_z);
+  }
+  // Enough workgroups of the pipeline's size to cover `invocations` threads in x.
+  static uint32_t groups_for(const ComputePipeline& pipeline, uint64_t invocations);
+
+  // Compute and transfer writes before this are visible to compute and transfer after it.
+  void barrier();
+  void copy_buffer(const Buffer& src, const Buffer& dst, VkDeviceSize bytes, VkDeviceSize src_offset = 0,
+                   VkDeviceSize dst_offset = 0);
+  void fill_buffer(const Buffer& dst, uint32_t value);
+  void image_to_general(const StorageImage& image);
+  void copy_image_to_buffer(const StorageImage& image, const Buffer& dst);
+
+  // Submits and waits. Throws GpuTimeoutError naming the pass that had not finished, or
+  // VulkanError (with a clear message for VK_ERROR_DEVICE_LOST).
+  void submit_and_wait(std::chrono::milliseconds timeout = default_gpu_timeout());
+
+ private:
+  struct Pass {
+    std::string name;
+    uint32_t query = 0;  // start timestamp; end is query + 1
+    UniqueEvent done;    // set by the GPU when the pass ends: tells a timeout where work stopped
+  };
+  void collect_timings();
+  std::string stuck_pass_description();
+
+  Context& ctx_;
+  std::string name_;
+  TimingTable* timings_;
+  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+  UniqueFence fence_;
+  UniqueQueryPool queries_;
+  uint32_t query_capacity_ = 0;
+  bool timestamps_ = false;
+  bool submitted_ = false;
+  bool finished_ = false;
+  std::vector<Pass> passes_;
+  int open_pass_ = -1;
+};
+
+}  // namespace icvk::vk

@@ -1,0 +1,58 @@
+#pragma once
+// Move-only owner of one device-level Vulkan handle. Members of a class destroy in reverse
+// declaration order, so declaring handles in creation order gives the right teardown.
+#include <vulkan/vulkan.h>
+
+#include <utility>
+
+namespace icvk::vk {
+
+template <class T, void (*Destroy)(VkDevice, T, const VkAllocationCallbacks*)>
+class DeviceHandle {
+ public:
+  DeviceHandle() = default;
+  DeviceHandle(VkDevice device, T handle) : device_(device), handle_(handle) {}
+  DeviceHandle(const DeviceHandle&) = delete;
+  DeviceHandle& operator=(const DeviceHandle&) = delete;
+  DeviceHandle(DeviceHandle&& o) noexcept : device_(o.device_), handle_(std::exchange(o.handle_, VK_NULL_HANDLE)) {}
+  DeviceHandle& operator=(DeviceHandle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      device_ = o.device_;
+      handle_ = std::exchange(o.handle_, VK_NULL_HANDLE);
+    }
+    return *this;
+  }
+  ~DeviceHandle() { reset(); }
+
+  void reset() {
+    if (handle_ != VK_NULL_HANDLE) Destroy(device_, handle_, nullptr);
+    handle_ = VK_NULL_HANDLE;
+  }
+  // Gives up ownership without destroying (used when a hung GPU may still use the object).
+  T release() { return std::exchange(handle_, VK_NULL_HANDLE); }
+  T get() const { return handle_; }
+  const T& get_ref() const { return handle_; }  // for APIs taking a pointer to handles
+  explicit operator bool() const { return handle_ != VK_NULL_HANDLE; }
+
+ private:
+  VkDevice device_ = VK_NULL_HANDLE;
+  T handle_ = VK_NULL_HANDLE;
+};
+
+using UniqueBuffer = DeviceHandle<VkBuffer, vkDestroyBuffer>;
+using UniqueMemory = DeviceHandle<VkDeviceMemory, vkFreeMemory>;
+using UniqueBufferView = DeviceHandle<VkBufferView, vkDestroyBufferView>;
+using UniqueImage = DeviceHandle<VkImage, vkDestroyImage>;
+using UniqueImageView = DeviceHandle<VkImageView, vkDestroyImageView>;
+using UniqueShaderModule = DeviceHandle<VkShaderModule, vkDestroyShaderModule>;
+using UniqueDescriptorSetLayout = DeviceHandle<VkDescriptorSetLayout, vkDestroyDescriptorSetLayout>;
+using UniquePipelineLayout = DeviceHandle<VkPipelineLayout, vkDestroyPipelineLayout>;
+using UniquePipeline = DeviceHandle<VkPipeline, vkDestroyPipeline>;
+using UniquePipelineCache = DeviceHandle<VkPipelineCache, vkDestroyPipelineCache>;
+using UniqueCommandPool = DeviceHandle<VkCommandPool, vkDestroyCommandPool>;
+using UniqueFence = DeviceHandle<VkFence, vkDestroyFence>;
+using UniqueQueryPool = DeviceHandle<VkQueryPool, vkDestroyQueryPool>;
+using UniqueEvent = DeviceHandle<VkEvent, vkDestroyEvent>;
+
+}  // namespace icvk::vk

@@ -1,0 +1,86 @@
+#pragma once
+// Compute pipelines from embedded SPIR-V plus specialization constants. Each distinct
+// (shader, bindings, push size, constants) is created once per process and kept; the driver's
+// VkPipelineCache is loaded from and saved to the user's cache directory.
+//
+// Note for lavapipe: Mesa compiles with LLVM at the first dispatch, not here, so the first
+// dispatch of each pipeline is the slow one; Mesa's own disk cache (MESA_SHADER_CACHE_DIR)
+// makes later processes fast.
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "shared/layout.h"
+#include "vk/embedded_shader.h"
+#include "vk/handle.h"
+
+namespace icvk::vk {
+
+class Context;
+
+struct SpecConstant {
+  uint32_t id = 0;
+  uint32_t value = 0;  // 32-bit pattern: uint, int, VkBool32, or float bits
+};
+
+struct PipelineDesc {
+  const EmbeddedShader* shader = nullptr;
+  std::vector<VkDescriptorType> bindings;  // binding i has type bindings[i], set 0
+  uint32_t push_constant_size = 0;
+  uint32_t local_size_x = ICVK_DEFAULT_LOCAL_SIZE_X;  // specialization constant ICVK_SPEC_LOCAL_SIZE_X
+  std::vector<SpecConstant> constants;  // ids other than the framework's
+
+  std::string key() const;
+};
+
+class ComputePipeline {
+ public:
+  ComputePipeline(Context& ctx, VkPipelineCache cache, const PipelineDesc& desc);
+
+  const std::string& name() const { return name_; }
+  VkPipeline handle() const { return pipeline_.get(); }
+  VkPipelineLayout layout() const { return layout_.get(); }
+  uint32_t local_size_x() const { return local_size_x_; }
+  const std::vector<VkDescriptorType>& bindings() const { return bindings_; }
+  uint32_t push_constant_size() const { return push_size_; }
+
+ private:
+  std::string name_;
+  uint32_t local_size_x_;
+  std::vector<VkDescriptorType> bindings_;
+  uint32_t push_size_;
+  UniqueDescriptorSetLayout set_layout_;
+  UniquePipelineLayout layout_;
+  UniquePipeline pipeline_;
+};
+
+class PipelineLibrary {
+ public:
+  explicit PipelineLibrary(Context& ctx);
+  ~PipelineLibrary();  // saves the pipeline cache
+  PipelineLibrary(const PipelineLibrary&) = delete;
+  PipelineLibrary& operator=(const PipelineLibrary&) = delete;
+
+  const ComputePipeline& get(const PipelineDesc& desc);
+  size_t created() const { return pipelines_.size(); }
+  size_t reused() const { return reused_; }
+  bool loaded_from_disk() const { return loaded_bytes_ > 0; }
+  const std::filesystem::path& cache_file() const { return cache_file_; }
+  // Writes the driver's cache data atomically (temp file + rename); false, with a warning, on failure.
+  bool save() const;
+
+ private:
+  Context& ctx_;
+  std::filesystem::path cache_file_;
+  size_t loaded_bytes_ = 0;
+  size_t reused_ = 0;
+  UniquePipelineCache cache_;
+  std::map<std::string, std::unique_ptr<ComputePipeline>> pipelines_;
+};
+
+}  // namespace icvk::vk
