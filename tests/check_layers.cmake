@@ -1,0 +1,16 @@
+# Fails if shared or core code reaches up a layer: shaders/shared and src/ may not include
+# Vulkan, GLFW or anything from host/.
+file(GLOB_RECURSE files ${ROOT}/src/*.h ${ROOT}/src/*.cpp ${ROOT}/shaders/shared/*.h)
+set(bad "")
+foreach(f IN LISTS files)
+  file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](vulkan/|GLFW/|vk/|host/)")
+  if(lines)
+    list(APPEND bad "${f}: ${lines}")
+  endif()
+endforeach()
+if(bad)
+  string(REPLACE ";" "\n" bad "${bad}")
+  message(FATAL_ERROR "layering violation (core/shared include host-level headers):\n${bad}")
+endif()
+list(LENGTH files n)
+message(STATUS "checked ${n} core and shared files")
