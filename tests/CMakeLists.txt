@@ -49,9 +49,27 @@ set_tests_properties(cli.version PROPERTIES LABELS core PASS_REGULAR_EXPRESSION 
 add_test(NAME cli.devices_lists_a_device COMMAND icvk devices)
 set_tests_properties(cli.devices_lists_a_device PROPERTIES LABELS gpu ENVIRONMENT "${ICVK_TEST_ENV}"
                      PASS_REGULAR_EXPRESSION "subgroup size")
-add_test(NAME cli.unknown_device_lists_devices COMMAND icvk --device no-such-gpu devices)
-set_tests_properties(cli.unknown_device_lists_devices PROPERTIES LABELS gpu ENVIRONMENT "${ICVK_TEST_ENV}"
-                     WILL_FAIL FALSE PASS_REGULAR_EXPRESSION "no Vulkan device matches 'no-such-gpu'.*available")
+add_test(NAME cli.help COMMAND icvk --help)
+set_tests_properties(cli.help PROPERTIES LABELS core PASS_REGULAR_EXPRESSION "devices.*List Vulkan devices")
+add_test(NAME cli.device_by_index COMMAND icvk --device 0 devices)
+set_tests_properties(cli.device_by_index PROPERTIES LABELS gpu ENVIRONMENT "${ICVK_TEST_ENV}" PASS_REGULAR_EXPRESSION "\\* 0: ")
+add_test(NAME cli.device_from_environment COMMAND icvk devices)
+set_tests_properties(cli.device_from_environment PROPERTIES LABELS gpu
+                     ENVIRONMENT "${ICVK_TEST_ENV};ICVK_DEVICE=no-such-gpu" PASS_REGULAR_EXPRESSION "no Vulkan device matches 'no-such-gpu'")
+
+# Error paths must exit non-zero with a message: each runs through tests/expect_failure.cmake.
+function(icvk_cli_failure_test name regex)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:icvk> "-DARGS=${ARGN}" "-DREGEX=${regex}"
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS gpu ENVIRONMENT "${ICVK_TEST_ENV}")
+endfunction()
+icvk_cli_failure_test(cli.unknown_device_lists_devices "no Vulkan device matches 'no-such-gpu'.*available devices:.*0: " --device no-such-gpu devices)
+icvk_cli_failure_test(cli.unknown_subcommand_fails "not expected" bogus)
+add_test(NAME cli.no_driver_says_how_to_install_lavapipe
+         COMMAND ${CMAKE_COMMAND} -E env VK_DRIVER_FILES=/nonexistent/icd.json
+                 ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:icvk> -DARGS=devices "-DREGEX=no Vulkan driver found.*mesa-vulkan-drivers"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+set_tests_properties(cli.no_driver_says_how_to_install_lavapipe PROPERTIES LABELS core)
 
 # The layering rule: core and shared code never include Vulkan or host headers.
 add_test(NAME layers.core_has_no_vulkan

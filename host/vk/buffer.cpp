@@ -59,7 +59,8 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, Memory
   VK_CHECK(vkBindBufferMemory(device_, b, m, 0));
 
   VkMemoryPropertyFlags flags = ctx.memory_properties().memoryTypes[type].propertyFlags;
-  if ((flags & host) == host) VK_CHECK(vkMapMemory(device_, m, 0, VK_WHOLE_SIZE, 0, &mapped_));
+  bool staged = use == MemoryUse::DeviceLocal && ctx.force_staging();
+  if ((flags & host) == host && !staged) VK_CHECK(vkMapMemory(device_, m, 0, VK_WHOLE_SIZE, 0, &mapped_));
   name_object(ctx, VK_OBJECT_TYPE_BUFFER, reinterpret_cast<uint64_t>(b), name_);
 }
 

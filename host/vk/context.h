@@ -54,6 +54,11 @@ class Context {
                             const char* what) const;
   const VkPhysicalDeviceMemoryProperties& memory_properties() const { return memory_; }
 
+  // Device-local buffers go through staging copies even where they could be mapped: lets
+  // lavapipe (one memory type) exercise the path discrete GPUs take.
+  void set_force_staging(bool on) { force_staging_ = on; }
+  bool force_staging() const { return force_staging_; }
+
   // After a GPU timeout the device may still be running: teardown then skips waiting for it.
   void mark_hung() { hung_ = true; }
   bool hung() const { return hung_; }
@@ -73,6 +78,7 @@ class Context {
 
   bool validation_ = false;
   bool print_validation_ = true;
+  bool force_staging_ = false;
   std::atomic<bool> hung_{false};
   mutable std::mutex messages_mutex_;
   ValidationCounts counts_;

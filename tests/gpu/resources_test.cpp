@@ -5,6 +5,7 @@
 #include <numeric>
 #include <vector>
 
+#include "shared/rng.h"
 #include "support/gpu_env.h"
 #include "support/unit_dispatch.h"
 #include "vk/buffer.h"
@@ -25,6 +26,25 @@ TEST_F(Resources, UploadDownloadRoundTripsForEveryMemoryUse) {
     b.upload<uint32_t>(ctx(), data, 64);
     EXPECT_EQ(b.download<uint32_t>(ctx(), data.size(), 64), data);
   }
+}
+
+// The staging path discrete GPUs take (lavapipe's only memory type is mappable, so force it).
+TEST_F(Resources, StagedUploadsAndDownloadsRoundTrip) {
+  ctx().set_force_staging(true);
+  std::vector<uint32_t> data(5000);
+  std::iota(data.begin(), data.end(), 3u);
+  vk::Buffer b(ctx(), data.size() * 4 + 128, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "staged");
+  ctx().set_force_staging(false);
+  ASSERT_FALSE(b.mapped());
+  b.upload<uint32_t>(ctx(), data, 128);
+  EXPECT_EQ(b.download<uint32_t>(ctx(), data.size(), 128), data);
+  // And a kernel reads what the staging copy wrote: the RNG probe hashes the staged keys.
+  std::vector<uvec4> keys(64);
+  for (uint32_t i = 0; i < keys.size(); ++i) keys[i] = uvec4(i, 1u, 2u, 3u);
+  ctx().set_force_staging(true);
+  std::vector<uvec4> out = unit_dispatch<uvec4, uvec4>("tests/rng_probe", keys, 128);
+  ctx().set_force_staging(false);
+  for (uint32_t i = 0; i < keys.size(); ++i) EXPECT_EQ(out[2 * i], rng_hash(i, 1u, 2u, 3u));
 }
 
 TEST_F(Resources, OutOfRangeCopiesAndEmptyBuffersAreClearErrors) {

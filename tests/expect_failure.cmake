@@ -1,0 +1,10 @@
+# Runs EXE with ARGS (a ;-list) and passes only if it exits non-zero and its output matches REGEX.
+execute_process(COMMAND ${EXE} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(REPLACE "\n" " " all "${out} ${err}")
+if(rc EQUAL 0)
+  message(FATAL_ERROR "expected a non-zero exit from ${EXE} ${ARGS}; output:\n${out}${err}")
+endif()
+if(NOT all MATCHES "${REGEX}")
+  message(FATAL_ERROR "output of ${EXE} ${ARGS} does not match '${REGEX}':\n${out}${err}")
+endif()
+message(STATUS "exit ${rc}, message matches")
