@@ -11,20 +11,25 @@ endif()
 
 option(ICVK_WERROR "Treat warnings in project code as errors" OFF)
 option(ICVK_BUILD_TESTS "Build the tests" ON)
+# OFF builds and tests only the shared math and the core, with no Vulkan, glslc or GPU driver.
+option(ICVK_BUILD_HOST "Build the Vulkan host layer, the kernels and the icvk executable" ON)
 
-find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
-find_program(GLSLC glslc REQUIRED)
-find_program(SPIRV_VAL spirv-val REQUIRED)
+if(ICVK_BUILD_HOST)
+  find_package(Vulkan REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_program(GLSLC glslc REQUIRED)
+  find_program(SPIRV_VAL spirv-val REQUIRED)
+endif()
 
 include(cmake/Warnings.cmake)
-include(cmake/EmbedShaders.cmake)
 
 add_subdirectory(shaders)
 add_subdirectory(src)
-add_subdirectory(host)
+if(ICVK_BUILD_HOST)
+  add_subdirectory(host)
+endif()
 
 if(ICVK_BUILD_TESTS)
   enable_testing()

@@ -12,6 +12,7 @@ add_library(icvk_host STATIC
 target_include_directories(icvk_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_host PUBLIC icvk_core Vulkan::Vulkan)
 icvk_warnings(icvk_host)
+icvk_float_checks(icvk_host)
 
 add_executable(icvk cli/main.cpp cli/devices_command.cpp)
 target_link_libraries(icvk PRIVATE icvk_host CLI11::CLI11)

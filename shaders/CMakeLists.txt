@@ -3,6 +3,11 @@ add_library(icvk_shared INTERFACE)
 target_include_directories(icvk_shared INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_shared INTERFACE glm::glm)
 
+if(NOT ICVK_BUILD_HOST)
+  return()
+endif()
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake)
+
 # Kernels of the renderer (one entry point per file under passes/). Later issues add them here.
 set(ICVK_PASS_SHADERS "")
 
@@ -17,4 +22,4 @@ set(ICVK_TEST_SHADERS
 
 icvk_embed_shaders(icvk_test_shaders NAMESPACE icvk::test_shaders ROOT ${CMAKE_CURRENT_SOURCE_DIR}
                    INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR} SOURCES ${ICVK_TEST_SHADERS})
-target_include_directories(icvk_test_shaders PUBLIC ${PROJECT_SOURCE_DIR}/host)
+target_include_directories(icvk_test_shaders PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -2,9 +2,12 @@
 # (tests/check_layers.cmake enforces it), so it builds and tests on any machine.
 add_library(icvk_core STATIC
   util/gpu_layout.cpp
+  util/env.cpp
   util/paths.cpp
+  util/shared_headers.cpp
   util/version.cpp)
 target_include_directories(icvk_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_core PUBLIC icvk_shared Threads::Threads)
 target_compile_definitions(icvk_core PRIVATE ICVK_VERSION_STRING="${PROJECT_VERSION}")
 icvk_warnings(icvk_core)
+icvk_float_checks(icvk_core)

@@ -6,7 +6,8 @@ include(GoogleTest)
 set(ICVK_TEST_ENV
   "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache"
   "ICVK_CACHE_DIR=${CMAKE_BINARY_DIR}/icvk-cache"
-  "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}")
+  "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}"
+  "ICVK_GPU_TIMEOUT_S=120")
 
 # Core tests: CPU only, no Vulkan.
 add_executable(icvk_core_tests
@@ -24,6 +25,15 @@ icvk_warnings(icvk_core_tests)
 gtest_discover_tests(icvk_core_tests DISCOVERY_MODE PRE_TEST
                      PROPERTIES LABELS core ENVIRONMENT "${ICVK_TEST_ENV}")
 
+# The layering rule: core and shared code never include Vulkan or host headers.
+add_test(NAME layers.core_has_no_vulkan
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+set_tests_properties(layers.core_has_no_vulkan PROPERTIES LABELS core)
+
+if(NOT ICVK_BUILD_HOST)
+  return()
+endif()
+
 # GPU tests: one Vulkan device per test process, validation (with synchronization validation) on,
 # any validation message fails the test.
 add_executable(icvk_gpu_tests
@@ -36,6 +46,7 @@ add_executable(icvk_gpu_tests
   gpu/frame_dispatch_test.cpp
   gpu/resources_test.cpp
   gpu/submit_test.cpp
+  gpu/sync_validation_test.cpp
   gpu/pipeline_cache_test.cpp)
 target_include_directories(icvk_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_gpu_tests PRIVATE icvk_host icvk_test_shaders GTest::gtest)
@@ -53,9 +64,6 @@ add_test(NAME cli.help COMMAND icvk --help)
 set_tests_properties(cli.help PROPERTIES LABELS core PASS_REGULAR_EXPRESSION "devices.*List Vulkan devices")
 add_test(NAME cli.device_by_index COMMAND icvk --device 0 devices)
 set_tests_properties(cli.device_by_index PROPERTIES LABELS gpu ENVIRONMENT "${ICVK_TEST_ENV}" PASS_REGULAR_EXPRESSION "\\* 0: ")
-add_test(NAME cli.device_from_environment COMMAND icvk devices)
-set_tests_properties(cli.device_from_environment PROPERTIES LABELS gpu
-                     ENVIRONMENT "${ICVK_TEST_ENV};ICVK_DEVICE=no-such-gpu" PASS_REGULAR_EXPRESSION "no Vulkan device matches 'no-such-gpu'")
 
 # Error paths must exit non-zero with a message: each runs through tests/expect_failure.cmake.
 function(icvk_cli_failure_test name regex)
@@ -65,13 +73,18 @@ function(icvk_cli_failure_test name regex)
 endfunction()
 icvk_cli_failure_test(cli.unknown_device_lists_devices "no Vulkan device matches 'no-such-gpu'.*available devices:.*0: " --device no-such-gpu devices)
 icvk_cli_failure_test(cli.unknown_subcommand_fails "not expected" bogus)
+add_test(NAME cli.device_from_environment
+         COMMAND ${CMAKE_COMMAND} -E env ICVK_DEVICE=no-such-gpu
+                 ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:icvk> -DARGS=devices "-DREGEX=no Vulkan device matches 'no-such-gpu'"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+set_tests_properties(cli.device_from_environment PROPERTIES LABELS gpu ENVIRONMENT "${ICVK_TEST_ENV}")
 add_test(NAME cli.no_driver_says_how_to_install_lavapipe
          COMMAND ${CMAKE_COMMAND} -E env VK_DRIVER_FILES=/nonexistent/icd.json
                  ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:icvk> -DARGS=devices "-DREGEX=no Vulkan driver found.*mesa-vulkan-drivers"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 set_tests_properties(cli.no_driver_says_how_to_install_lavapipe PROPERTIES LABELS core)
 
-# The layering rule: core and shared code never include Vulkan or host headers.
-add_test(NAME layers.core_has_no_vulkan
-         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
-set_tests_properties(layers.core_has_no_vulkan PROPERTIES LABELS core)
+# Benchmarks: print figures, assert nothing, not run by ctest.
+add_executable(icvk_dispatch_bench bench/dispatch_bench.cpp)
+target_link_libraries(icvk_dispatch_bench PRIVATE icvk_host icvk_test_shaders)
+icvk_warnings(icvk_dispatch_bench)

@@ -1,6 +1,6 @@
-# Fails if shared or core code reaches up a layer: shaders/shared and src/ may not include
+# Fails if shared or core code (or the core tests) reach up a layer: they may not include
 # Vulkan, GLFW or anything from host/.
-file(GLOB_RECURSE files ${ROOT}/src/*.h ${ROOT}/src/*.cpp ${ROOT}/shaders/shared/*.h)
+file(GLOB_RECURSE files ${ROOT}/src/*.h ${ROOT}/src/*.cpp ${ROOT}/shaders/shared/*.h ${ROOT}/tests/core/*.cpp)
 set(bad "")
 foreach(f IN LISTS files)
   file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](vulkan/|GLFW/|vk/|host/)")

@@ -7,18 +7,24 @@
 #include "vk/context.h"
 
 namespace icvk::vk {
-namespace {
-
-void name_object(Context& ctx, VkObjectType type, uint64_t handle, const std::string& name) {
-  if (!ctx.set_object_name || name.empty()) return;
-  VkDebugUtilsObjectNameInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
-  info.objectType = type;
-  info.objectHandle = handle;
-  info.pObjectName = name.c_str();
-  ctx.set_object_name(ctx.device(), &info);
+Allocation allocate_memory(Context& ctx, const VkMemoryRequirements& req, VkMemoryPropertyFlags required,
+                           VkMemoryPropertyFlags preferred, const std::string& what) {
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex = ctx.find_memory_type(req.memoryTypeBits, required, preferred, what.c_str());
+  VkDeviceMemory m = VK_NULL_HANDLE;
+  VkResult r = vkAllocateMemory(ctx.device(), &ai, nullptr, &m);
+  if ((r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY) && preferred != 0) {
+    // The preferred heap (a small host-visible BAR window, say) is full: any type will do.
+    ai.memoryTypeIndex = ctx.find_memory_type(req.memoryTypeBits, required, 0, what.c_str());
+    r = vkAllocateMemory(ctx.device(), &ai, nullptr, &m);
+  }
+  if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
+    throw VulkanError(r, "out of GPU memory allocating " + what + " (" + std::to_string((req.size + (1 << 20) - 1) >> 20) +
+                             " MiB); try a smaller resolution, scene or record budget");
+  VK_CHECK(r);
+  return {UniqueMemory(ctx.device(), m), ctx.memory_properties().memoryTypes[ai.memoryTypeIndex].propertyFlags};
 }
-
-}  // namespace
 
 Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use, std::string name)
     : device_(ctx.device()), name_(std::move(name)), size_(size) {
@@ -34,34 +40,40 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, Memory
   VkMemoryRequirements req;
   vkGetBufferMemoryRequirements(device_, b, &req);
   const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
-  uint32_t type = 0;
+  VkMemoryPropertyFlags required = host, preferred = 0;
   switch (use) {
     case MemoryUse::DeviceLocal:
-      type = ctx.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, host, name_.c_str());
+      // Map device-local memory only where all of it is mappable (unified memory): on a discrete GPU
+      // the mappable part is a small BAR window, and reading it back from the host is slow.
+      required = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+      preferred = ctx.unified_memory() ? host : 0;
       break;
     case MemoryUse::Upload:
-      type = ctx.find_memory_type(req.memoryTypeBits, host, 0, name_.c_str());
       break;
     case MemoryUse::Readback:
-      type = ctx.find_memory_type(req.memoryTypeBits, host, VK_MEMORY_PROPERTY_HOST_CACHED_BIT, name_.c_str());
+      preferred = VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
       break;
   }
-  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = type;
-  VkDeviceMemory m = VK_NULL_HANDLE;
-  VkResult r = vkAllocateMemory(device_, &ai, nullptr, &m);
-  if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
-    throw VulkanError(r, "out of GPU memory allocating buffer '" + name_ + "' (" + std::to_string(size >> 20) +
-                             " MiB); try a smaller resolution, scene or record budget");
-  VK_CHECK(r);
-  memory_ = UniqueMemory(device_, m);
-  VK_CHECK(vkBindBufferMemory(device_, b, m, 0));
+  Allocation a = allocate_memory(ctx, req, required, preferred, "buffer '" + name_ + "'");
+  memory_ = std::move(a.memory);
+  VK_CHECK(vkBindBufferMemory(device_, b, memory_.get(), 0));
 
-  VkMemoryPropertyFlags flags = ctx.memory_properties().memoryTypes[type].propertyFlags;
-  bool staged = use == MemoryUse::DeviceLocal && ctx.force_staging();
-  if ((flags & host) == host && !staged) VK_CHECK(vkMapMemory(device_, m, 0, VK_WHOLE_SIZE, 0, &mapped_));
-  name_object(ctx, VK_OBJECT_TYPE_BUFFER, reinterpret_cast<uint64_t>(b), name_);
+  bool staged = use == MemoryUse::DeviceLocal && (ctx.force_staging() || !ctx.unified_memory());
+  if ((a.flags & host) == host && !staged) VK_CHECK(vkMapMemory(device_, memory_.get(), 0, VK_WHOLE_SIZE, 0, &mapped_));
+  ctx.name_object(VK_OBJECT_TYPE_BUFFER, reinterpret_cast<uint64_t>(b), name_);
+}
+
+Buffer& Buffer::operator=(Buffer&& o) noexcept {
+  if (this != &o) {
+    if (mapped_ && memory_) vkUnmapMemory(device_, memory_.get());
+    device_ = o.device_;
+    name_ = std::move(o.name_);
+    size_ = std::exchange(o.size_, 0);
+    buffer_ = std::move(o.buffer_);
+    memory_ = std::move(o.memory_);
+    mapped_ = std::exchange(o.mapped_, nullptr);
+  }
+  return *this;
 }
 
 Buffer::~Buffer() {

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vk/handle.h"
@@ -22,12 +23,22 @@ enum class MemoryUse {
   Readback,     // GPU writes, host reads (host-visible, coherent, cached when possible)
 };
 
+// Device memory for a resource with these requirements: a type with `required` flags,
+// preferring `preferred` ones, falling back to `required` alone when the preferred heap is full.
+// Out of memory is an error naming `what` and its size.
+struct Allocation {
+  UniqueMemory memory;
+  VkMemoryPropertyFlags flags = 0;
+};
+Allocation allocate_memory(Context& ctx, const VkMemoryRequirements& req, VkMemoryPropertyFlags required,
+                           VkMemoryPropertyFlags preferred, const std::string& what);
+
 class Buffer {
  public:
   Buffer() = default;
   Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use, std::string name);
-  Buffer(Buffer&&) noexcept = default;
-  Buffer& operator=(Buffer&&) noexcept = default;
+  Buffer(Buffer&& o) noexcept { *this = std::move(o); }
+  Buffer& operator=(Buffer&& o) noexcept;
   ~Buffer();
 
   VkBuffer handle() const { return buffer_.get(); }
@@ -56,8 +67,8 @@ class Buffer {
   VkDevice device_ = VK_NULL_HANDLE;
   std::string name_;
   VkDeviceSize size_ = 0;
+  UniqueMemory memory_;  // declared first: destroyed after the buffer bound to it
   UniqueBuffer buffer_;
-  UniqueMemory memory_;
   void* mapped_ = nullptr;
 };
 

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "util/env.h"
 #include "vk/buffer.h"
 #include "vk/check.h"
 #include "vk/context.h"
@@ -30,6 +31,7 @@ Binding Binding::storage(const Buffer& b, VkDeviceSize offset, VkDeviceSize rang
   Binding x;
   x.type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   x.buffer = {b.handle(), offset, range};
+  x.buffer_range = range == VK_WHOLE_SIZE ? (offset < b.size() ? b.size() - offset : 0) : range;
   x.name = b.name();
   return x;
 }
@@ -57,16 +59,12 @@ Binding Binding::storage_image(const StorageImage& i) {
 }
 
 std::chrono::milliseconds default_gpu_timeout() {
-  if (const char* s = std::getenv("ICVK_GPU_TIMEOUT_S")) {
-    char* end = nullptr;
-    double seconds = std::strtod(s, &end);
-    if (end != s && seconds > 0) return std::chrono::milliseconds(static_cast<long long>(seconds * 1000.0));
-  }
-  return std::chrono::seconds(300);
+  return std::chrono::milliseconds(static_cast<long long>(env_positive_number("ICVK_GPU_TIMEOUT_S", 300.0) * 1000.0));
 }
 
 CommandBatch::CommandBatch(Context& ctx, std::string name, TimingTable* timings)
     : ctx_(ctx), name_(std::move(name)), timings_(timings) {
+  if (ctx.hung()) throw std::runtime_error("batch '" + name_ + "': the GPU is hung; no further work can be submitted");
   VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
   ai.commandPool = ctx.command_pool();
   ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
@@ -93,15 +91,24 @@ CommandBatch::CommandBatch(Context& ctx, std::string name, TimingTable* timings)
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
   if (timestamps_) vkCmdResetQueryPool(cmd_, queries_.get(), 0, query_capacity_);
+  // Earlier submissions' writes (a staging copy, the previous batch) are visible to this one: a
+  // fence orders work for the host only, not device writes before device reads.
+  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  mb.srcAccessMask = VK_ACCESS_MEMORY_WRITE_BIT;
+  mb.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT;
+  vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 1, &mb, 0, nullptr, 0,
+                       nullptr);
 }
 
 CommandBatch::~CommandBatch() {
   if (submitted_ && !finished_) {
-    // A batch abandoned after a timeout may still run: give it a short grace period, then leave
-    // its objects alive (leaked) rather than destroy what the GPU may be using.
+    // A batch abandoned after a timeout may still run: give it a grace period; if it is still
+    // running the GPU is hung, nothing it uses may be freed, and the context decides (by default
+    // it ends the process). If the handler returns, leak the batch's objects.
     constexpr uint64_t k_grace_ns = 5'000'000'000ull;
     if (vkWaitForFences(ctx_.device(), 1, &fence_.get_ref(), VK_TRUE, k_grace_ns) != VK_SUCCESS) {
-      ctx_.mark_hung();
+      ctx_.report_hang("GPU work in batch '" + name_ + "' is still running 5 s after its timeout; the device "
+                       "cannot be recovered safely");
       fence_.release();
       queries_.release();
       for (Pass& p : passes_) p.done.release();
@@ -139,14 +146,16 @@ void CommandBatch::end_pass() {
   open_pass_ = -1;
 }
 
-uint32_t CommandBatch::groups_for(const ComputePipeline& pipeline, uint64_t invocations) {
+uint32_t CommandBatch::groups_for(const ComputePipeline& pipeline, uint64_t invocations) const {
   uint64_t g = (invocations + pipeline.local_size_x() - 1) / pipeline.local_size_x();
-  if (g > 65535) throw std::invalid_argument("dispatch of " + std::to_string(invocations) + " invocations of '" + pipeline.name() +
-                                              "' needs " + std::to_string(g) + " workgroups in x (limit 65535)");
+  uint32_t limit = ctx_.info().max_workgroup_count_x;
+  if (g > limit)
+    throw std::invalid_argument("dispatch of " + std::to_string(invocations) + " invocations of '" + pipeline.name() +
+                                "' needs " + std::to_string(g) + " workgroups in x (device limit " + std::to_string(limit) + ")");
   return static_cast<uint32_t>(g);
 }
 
-void CommandBatch::dispatch(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings, const void* push,
+void CommandBatch::dispatch(const ComputePipeline& pipeline, std::span<const Binding> bindings, const void* push,
                             uint32_t push_size, uint32_t gx, uint32_t gy, uint32_t gz) {
   const auto& declared = pipeline.bindings();
   if (bindings.size() != declared.size())
@@ -163,10 +172,10 @@ void CommandBatch::dispatch(const ComputePipeline& pipeline, std::initializer_li
       throw std::invalid_argument("dispatch of '" + pipeline.name() + "': binding " + std::to_string(i) + " ('" +
                                   std::string(b.name) + "') is a " + descriptor_type_name(b.type) + ", pipeline expects a " +
                                   descriptor_type_name(declared[i]));
-    if (b.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER && b.buffer.range != VK_WHOLE_SIZE &&
-        b.buffer.range > ctx_.info().max_storage_buffer_range)
-      throw std::invalid_argument("dispatch of '" + pipeline.name() + "': binding '" + std::string(b.name) +
-                                  "' exceeds maxStorageBufferRange");
+    if (b.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER && b.buffer_range > ctx_.info().max_storage_buffer_range)
+      throw std::invalid_argument("dispatch of '" + pipeline.name() + "': binding '" + std::string(b.name) + "' spans " +
+                                  std::to_string(b.buffer_range) + " bytes; maxStorageBufferRange is " +
+                                  std::to_string(ctx_.info().max_storage_buffer_range));
     VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     w.dstBinding = i;
     w.descriptorCount = 1;
@@ -188,10 +197,10 @@ void CommandBatch::dispatch(const ComputePipeline& pipeline, std::initializer_li
 void CommandBatch::barrier() {
   VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
-  mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
-                     VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
+  mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_UNIFORM_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
+                     VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
   VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
-  vkCmdPipelineBarrier(cmd_, stages, stages | VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+  vkCmdPipelineBarrier(cmd_, stages, stages, 0, 1, &mb, 0, nullptr, 0, nullptr);
 }
 
 void CommandBatch::copy_buffer(const Buffer& src, const Buffer& dst, VkDeviceSize bytes, VkDeviceSize src_offset,
@@ -266,7 +275,6 @@ void CommandBatch::submit_and_wait(std::chrono::milliseconds timeout) {
                           "). The kernel may be stuck in a loop, or the work is too large for this device; "
                           "ICVK_GPU_TIMEOUT_S raises the limit.");
   }
-  if (r == VK_ERROR_DEVICE_LOST) ctx_.mark_hung();
   VK_CHECK(r);
   finished_ = true;
   collect_timings();
@@ -294,7 +302,7 @@ void CommandBatch::collect_timings() {
   for (const Pass& p : passes_) {
     uint64_t t0 = ticks[p.query] & mask, t1 = ticks[p.query + 1] & mask;
     uint64_t dt = (t1 - t0) & mask;  // wraps correctly within the valid bits
-    timings_->add(p.name, static_cast<double>(dt) * ctx_.info().timestamp_period_ns * 1e-6);
+    timings_->add(p.name, static_cast<double>(dt) * static_cast<double>(ctx_.info().timestamp_period_ns) * 1e-6);
   }
 }
 

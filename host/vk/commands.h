@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdint>
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,6 +28,7 @@ class TimingTable;
 struct Binding {
   VkDescriptorType type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   VkDescriptorBufferInfo buffer{};
+  VkDeviceSize buffer_range = 0;  // the bytes `buffer` spans, VK_WHOLE_SIZE resolved
   VkBufferView texel_view = VK_NULL_HANDLE;
   VkDescriptorImageInfo image{};
   std::string_view name;
@@ -54,18 +56,22 @@ class CommandBatch {
   void end_pass();
 
   // Binds the pipeline, pushes descriptors and constants, dispatches groups. The bindings
-  // must match the pipeline's declared types, and the push block its declared size.
-  void dispatch(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings, const void* push,
-                uint32_t push_size, uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1);
+  // must match the pipeline's declared types and the device's limits, and the push block its
+  // declared size; a mismatch throws std::invalid_argument before anything is recorded.
+  void dispatch(const ComputePipeline& pipeline, std::span<const Binding> bindings, const void* push, uint32_t push_size,
+                uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1);
   template <class Push>
   void dispatch(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings, const Push& push,
                 uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1) {
-    dispatch(pipeline, bindings, &push, sizeof(Push), groups_x, groups_y, groups_z);
+    dispatch(pipeline, std::span<const Binding>(bindings.begin(), bindings.size()), &push, sizeof(Push), groups_x, groups_y,
+             groups_z);
   }
-  // Enough workgroups of the pipeline's size to cover `invocations` threads in x.
-  static uint32_t groups_for(const ComputePipeline& pipeline, uint64_t invocations);
+  // Enough workgroups of the pipeline's size to cover `invocations` threads in x (throws past the
+  // device's maxComputeWorkGroupCount).
+  uint32_t groups_for(const ComputePipeline& pipeline, uint64_t invocations) const;
 
-  // Compute and transfer writes before this are visible to compute and transfer after it.
+  // Every shader and transfer write recorded before is visible to every shader (storage, uniform,
+  // texel) and transfer access recorded after. Passes that depend on each other need one between them.
   void barrier();
   void copy_buffer(const Buffer& src, const Buffer& dst, VkDeviceSize bytes, VkDeviceSize src_offset = 0,
                    VkDeviceSize dst_offset = 0);
@@ -74,7 +80,9 @@ class CommandBatch {
   void copy_image_to_buffer(const StorageImage& image, const Buffer& dst);
 
   // Submits and waits. Throws GpuTimeoutError naming the pass that had not finished, or
-  // VulkanError (with a clear message for VK_ERROR_DEVICE_LOST).
+  // VulkanError (with a clear message for VK_ERROR_DEVICE_LOST). After a timeout the work may
+  // still run: resources it uses must outlive the batch (create them before it); the batch's
+  // destructor waits a grace period and, if the GPU is still busy, reports a hang to the context.
   void submit_and_wait(std::chrono::milliseconds timeout = default_gpu_timeout());
 
  private:

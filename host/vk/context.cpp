@@ -6,7 +6,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "util/version.h"
+#include "util/env.h"
 #include "vk/check.h"
 
 namespace icvk::vk {
@@ -14,11 +14,12 @@ namespace {
 
 const char* k_validation_layer = "VK_LAYER_KHRONOS_validation";
 constexpr size_t k_kept_messages = 32;
+std::atomic<uint32_t> g_validation_messages{0};
 
 VKAPI_ATTR VkBool32 VKAPI_CALL debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                               VkDebugUtilsMessageTypeFlagsEXT type,
                                               const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
-  static_cast<Context*>(user)->on_validation_message(severity, type, data->pMessage ? data->pMessage : "");
+  static_cast<Instance*>(user)->on_message(severity, type, data->pMessage ? data->pMessage : "");
   return VK_FALSE;
 }
 
@@ -30,10 +31,6 @@ std::vector<VkExtensionProperties> instance_extensions(const char* layer) {
   return v;
 }
 
-bool contains(const std::vector<VkExtensionProperties>& v, const char* name) {
-  return std::any_of(v.begin(), v.end(), [&](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; });
-}
-
 bool layer_present(const char* name) {
   uint32_t n = 0;
   vkEnumerateInstanceLayerProperties(&n, nullptr);
@@ -42,49 +39,30 @@ bool layer_present(const char* name) {
   return std::any_of(v.begin(), v.end(), [&](const VkLayerProperties& l) { return std::strcmp(l.layerName, name) == 0; });
 }
 
-std::string env_or(const char* name, const std::string& fallback) {
-  const char* v = std::getenv(name);
-  return (v && *v) ? std::string(v) : fallback;
+template <class Fn> Fn instance_proc(VkInstance instance, const char* name) {
+  return reinterpret_cast<Fn>(vkGetInstanceProcAddr(instance, name));
 }
 
 }  // namespace
 
-bool env_flag(const char* name) {
-  const char* v = std::getenv(name);
-  if (!v) return false;
-  std::string s(v);
-  return s == "1" || s == "true" || s == "yes" || s == "on";
-}
+uint32_t validation_messages_in_process() { return g_validation_messages.load(); }
 
-Context::Context(const ContextOptions& options) {
-  create_instance(options);
-  try {
-    devices_ = describe_devices(instance_);
-    info_ = select_device(devices_, options.device.empty() ? env_or("ICVK_DEVICE", "") : options.device);
-    vkGetPhysicalDeviceMemoryProperties(info_.handle, &memory_);
-    create_device();
-  } catch (...) {
-    if (device_) vkDestroyDevice(device_, nullptr);
-    if (messenger_) reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"))(instance_, messenger_, nullptr);
-    vkDestroyInstance(instance_, nullptr);
-    throw;
-  }
-}
-
-void Context::create_instance(const ContextOptions& options) {
-  validation_ = options.validation || options.sync_validation || env_flag("ICVK_VALIDATION");
-  print_validation_ = options.print_validation;
+Instance::Instance(bool validation, bool sync_validation, bool print_validation)
+    : validation_(validation || sync_validation || env_flag("ICVK_VALIDATION")), print_(print_validation) {
   if (validation_ && !layer_present(k_validation_layer))
     throw std::runtime_error(
         "validation was requested but the Khronos validation layer is not installed "
         "(on Debian or Ubuntu: sudo apt-get install vulkan-validationlayers)");
 
   std::vector<const char*> extensions;
-  auto available = instance_extensions(nullptr);
-  bool debug_utils = contains(available, VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+  bool debug_utils = has_extension(instance_extensions(nullptr), VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   if (debug_utils) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
-  bool features_ext = validation_ && contains(instance_extensions(k_validation_layer), VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
-  if (features_ext) extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+  if (sync_validation) {
+    if (!has_extension(instance_extensions(k_validation_layer), VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME))
+      throw std::runtime_error("synchronization validation was requested but this validation layer lacks "
+                               "VK_EXT_validation_features");
+    extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+  }
 
   uint32_t loader_version = VK_API_VERSION_1_0;
   vkEnumerateInstanceVersion(&loader_version);
@@ -118,12 +96,10 @@ void Context::create_instance(const ContextOptions& options) {
     ci.enabledLayerCount = 1;
     ci.ppEnabledLayerNames = &k_validation_layer;
   }
+  // Chained into instance creation too, so messages raised while creating it are counted.
   const void* next = nullptr;
-  if (debug_utils) {
-    messenger_info.pNext = next;
-    next = &messenger_info;
-  }
-  if (options.sync_validation && features_ext) {
+  if (debug_utils) next = &messenger_info;
+  if (sync_validation) {
     features.pNext = next;
     next = &features;
   }
@@ -138,12 +114,74 @@ void Context::create_instance(const ContextOptions& options) {
   VK_CHECK(r);
 
   if (debug_utils) {
-    auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
-    if (create) VK_CHECK(create(instance_, &messenger_info, nullptr, &messenger_));
-    cmd_begin_label = reinterpret_cast<PFN_vkCmdBeginDebugUtilsLabelEXT>(vkGetInstanceProcAddr(instance_, "vkCmdBeginDebugUtilsLabelEXT"));
-    cmd_end_label = reinterpret_cast<PFN_vkCmdEndDebugUtilsLabelEXT>(vkGetInstanceProcAddr(instance_, "vkCmdEndDebugUtilsLabelEXT"));
-    set_object_name = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(vkGetInstanceProcAddr(instance_, "vkSetDebugUtilsObjectNameEXT"));
+    auto create = instance_proc<PFN_vkCreateDebugUtilsMessengerEXT>(instance_, "vkCreateDebugUtilsMessengerEXT");
+    if (create && create(instance_, &messenger_info, nullptr, &messenger_) != VK_SUCCESS) messenger_ = VK_NULL_HANDLE;
+    cmd_begin_label = instance_proc<PFN_vkCmdBeginDebugUtilsLabelEXT>(instance_, "vkCmdBeginDebugUtilsLabelEXT");
+    cmd_end_label = instance_proc<PFN_vkCmdEndDebugUtilsLabelEXT>(instance_, "vkCmdEndDebugUtilsLabelEXT");
+    set_object_name = instance_proc<PFN_vkSetDebugUtilsObjectNameEXT>(instance_, "vkSetDebugUtilsObjectNameEXT");
   }
+}
+
+Instance::~Instance() {
+  if (messenger_) {
+    auto destroy = instance_proc<PFN_vkDestroyDebugUtilsMessengerEXT>(instance_, "vkDestroyDebugUtilsMessengerEXT");
+    if (destroy) destroy(instance_, messenger_, nullptr);
+  }
+  if (instance_) vkDestroyInstance(instance_, nullptr);
+}
+
+void Instance::on_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT type,
+                          const char* message) {
+  bool is_error = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+  bool counts = (type & VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT) != 0;
+  std::string line = std::string(is_error ? "[vulkan error] " : "[vulkan warning] ") + message;
+  if (counts) {
+    g_validation_messages.fetch_add(1);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (is_error) ++counts_.errors;
+    else ++counts_.warnings;
+    messages_.push_back(line);
+    if (messages_.size() > k_kept_messages) messages_.erase(messages_.begin());
+  }
+  if (print_ || is_error) std::cerr << line << "\n";
+}
+
+ValidationCounts Instance::validation_counts() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counts_;
+}
+
+std::vector<std::string> Instance::validation_messages() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return messages_;
+}
+
+std::vector<DeviceInfo> list_devices(bool validation) {
+  Instance instance(validation, false, true);
+  return describe_devices(instance.handle());
+}
+
+Context::Context(const ContextOptions& options)
+    : instance_(std::make_unique<Instance>(options.validation, options.sync_validation, options.print_validation)) {
+  devices_ = describe_devices(instance_->handle());
+  info_ = select_device(devices_, options.device.empty() ? env_string("ICVK_DEVICE") : options.device);
+  vkGetPhysicalDeviceMemoryProperties(info_.handle, &memory_);
+  bool any_device_local = false, all_device_local_mappable = true;
+  for (uint32_t i = 0; i < memory_.memoryTypeCount; ++i) {
+    VkMemoryPropertyFlags f = memory_.memoryTypes[i].propertyFlags;
+    if (!(f & VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)) continue;
+    any_device_local = true;
+    all_device_local_mappable &= (f & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) && (f & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+  }
+  unified_memory_ = any_device_local && all_device_local_mappable;
+  cmd_begin_label = instance_->cmd_begin_label;
+  cmd_end_label = instance_->cmd_end_label;
+  set_object_name = instance_->set_object_name;
+  on_gpu_hang = [](const std::string& message) {
+    std::cerr << "icvk: fatal: " << message << "\n" << std::flush;
+    std::_Exit(3);
+  };
+  create_device();
 }
 
 void Context::create_device() {
@@ -156,8 +194,15 @@ void Context::create_device() {
   std::vector<const char*> extensions = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
 
   // Features icvk uses where present; kernels that need one are only built when it is there.
+  VkPhysicalDeviceShaderAtomicFloatFeaturesEXT atomic_float{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_ATOMIC_FLOAT_FEATURES_EXT};
+  atomic_float.shaderBufferFloat32AtomicAdd = info_.float32_atomic_add ? VK_TRUE : VK_FALSE;
+  atomic_float.shaderBufferFloat32Atomics = info_.float32_atomic_add ? VK_TRUE : VK_FALSE;
   VkPhysicalDeviceVulkan12Features v12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
   v12.shaderBufferInt64Atomics = info_.int64_atomics ? VK_TRUE : VK_FALSE;
+  if (info_.float32_atomic_add) {
+    extensions.push_back(VK_EXT_SHADER_ATOMIC_FLOAT_EXTENSION_NAME);
+    v12.pNext = &atomic_float;
+  }
   VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &v12};
   features.features.shaderInt64 = info_.shader_int64 ? VK_TRUE : VK_FALSE;
 
@@ -170,59 +215,47 @@ void Context::create_device() {
   vkGetDeviceQueue(device_, queue_family(), 0, &queue_);
 
   cmd_push_descriptor_set = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(vkGetDeviceProcAddr(device_, "vkCmdPushDescriptorSetKHR"));
-  if (!cmd_push_descriptor_set) throw std::runtime_error("vkCmdPushDescriptorSetKHR is missing on " + info_.name);
+  if (!cmd_push_descriptor_set) {
+    vkDestroyDevice(device_, nullptr);
+    throw std::runtime_error("vkCmdPushDescriptorSetKHR is missing on " + info_.name);
+  }
   info_.debug_utils_labels = cmd_begin_label && cmd_end_label;
 
   VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT | VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
   pool.queueFamilyIndex = queue_family();
   VkCommandPool p = VK_NULL_HANDLE;
-  VK_CHECK(vkCreateCommandPool(device_, &pool, nullptr, &p));
+  VkResult r = vkCreateCommandPool(device_, &pool, nullptr, &p);
+  if (r != VK_SUCCESS) vkDestroyDevice(device_, nullptr);
+  VK_CHECK(r);
   command_pool_ = UniqueCommandPool(device_, p);
 }
 
 Context::~Context() {
   if (hung_) {
-    // The GPU may still be executing: destroying what it uses is undefined, so leave the device to
-    // the operating system, which reclaims it when the process exits.
+    // Only reached when on_gpu_hang returned: the GPU may still run, so leave the device (and the
+    // memory it uses) to the operating system instead of destroying it under the GPU.
     command_pool_.release();
+    instance_.release();
     return;
   }
   if (device_) vkDeviceWaitIdle(device_);
   command_pool_.reset();
   if (device_) vkDestroyDevice(device_, nullptr);
-  if (messenger_) {
-    auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
-    if (destroy) destroy(instance_, messenger_, nullptr);
-  }
-  if (instance_) vkDestroyInstance(instance_, nullptr);
 }
 
-void Context::on_validation_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT type,
-                                    const char* message) {
-  bool is_error = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-  bool counts = (type & VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT) != 0;
-  std::string line = std::string(is_error ? "[vulkan error] " : "[vulkan warning] ") + message;
-  {
-    std::lock_guard<std::mutex> lock(messages_mutex_);
-    if (counts) {
-      if (is_error) ++counts_.errors;
-      else ++counts_.warnings;
-      messages_.push_back(line);
-      if (messages_.size() > k_kept_messages) messages_.erase(messages_.begin());
-    }
-  }
-  if (print_validation_ || is_error) std::cerr << line << "\n";
+void Context::report_hang(const std::string& message) {
+  hung_ = true;
+  if (on_gpu_hang) on_gpu_hang(message);
 }
 
-ValidationCounts Context::validation_counts() const {
-  std::lock_guard<std::mutex> lock(messages_mutex_);
-  return counts_;
-}
-
-std::vector<std::string> Context::validation_messages() const {
-  std::lock_guard<std::mutex> lock(messages_mutex_);
-  return messages_;
+void Context::name_object(VkObjectType type, uint64_t handle, const std::string& name) const {
+  if (!set_object_name || name.empty()) return;
+  VkDebugUtilsObjectNameInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
+  info.objectType = type;
+  info.objectHandle = handle;
+  info.pObjectName = name.c_str();
+  set_object_name(device_, &info);
 }
 
 uint32_t Context::find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred,

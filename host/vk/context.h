@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -17,16 +19,51 @@ namespace icvk::vk {
 struct ContextOptions {
   std::string device;            // index or name substring; empty: $ICVK_DEVICE, else automatic
   bool validation = false;       // Khronos validation layer; also on when $ICVK_VALIDATION=1
-  bool sync_validation = false;  // synchronization validation (implies validation)
-  bool print_validation = true;  // echo validation messages to stderr
+  bool sync_validation = false;  // synchronization validation (implies validation); an error if unavailable
+  bool print_validation = true;  // echo validation messages to stderr (errors are always echoed)
 };
 
-// Validation-layer messages seen so far (errors and warnings of the validation type).
+// Validation-layer messages (errors and warnings of the validation type).
 struct ValidationCounts {
   uint32_t errors = 0;
   uint32_t warnings = 0;
   uint32_t total() const { return errors + warnings; }
 };
+
+// Validation messages counted by every instance this process created, including those that
+// arrived while an instance was being created or destroyed.
+uint32_t validation_messages_in_process();
+
+// The instance, its optional validation layer and the debug messenger that counts messages.
+class Instance {
+ public:
+  Instance(bool validation, bool sync_validation, bool print_validation);
+  ~Instance();
+  Instance(const Instance&) = delete;
+  Instance& operator=(const Instance&) = delete;
+
+  VkInstance handle() const { return instance_; }
+  bool validation_enabled() const { return validation_; }
+  ValidationCounts validation_counts() const;
+  std::vector<std::string> validation_messages() const;  // the most recent ones, for test failures
+  void on_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT type, const char* message);
+
+  PFN_vkCmdBeginDebugUtilsLabelEXT cmd_begin_label = nullptr;
+  PFN_vkCmdEndDebugUtilsLabelEXT cmd_end_label = nullptr;
+  PFN_vkSetDebugUtilsObjectNameEXT set_object_name = nullptr;
+
+ private:
+  bool validation_ = false;
+  bool print_ = true;
+  mutable std::mutex mutex_;
+  ValidationCounts counts_;
+  std::vector<std::string> messages_;
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+};
+
+// Every device the loader sees, from a short-lived instance (for `icvk devices`).
+std::vector<DeviceInfo> list_devices(bool validation);
 
 class Context {
  public:
@@ -35,7 +72,7 @@ class Context {
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
 
-  VkInstance instance() const { return instance_; }
+  VkInstance instance() const { return instance_->handle(); }
   VkPhysicalDevice physical_device() const { return info_.handle; }
   VkDevice device() const { return device_; }
   VkQueue queue() const { return queue_; }
@@ -43,58 +80,51 @@ class Context {
   VkCommandPool command_pool() const { return command_pool_.get(); }
   const DeviceInfo& info() const { return info_; }
   const std::vector<DeviceInfo>& all_devices() const { return devices_; }
-  bool validation_enabled() const { return validation_; }
-
-  ValidationCounts validation_counts() const;
-  std::vector<std::string> validation_messages() const;  // the most recent ones, for test failures
+  bool validation_enabled() const { return instance_->validation_enabled(); }
+  ValidationCounts validation_counts() const { return instance_->validation_counts(); }
+  std::vector<std::string> validation_messages() const { return instance_->validation_messages(); }
 
   // A memory type index with all `required` flags, preferring one that also has `preferred`.
   // Throws naming `what` if none exists.
   uint32_t find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred,
                             const char* what) const;
   const VkPhysicalDeviceMemoryProperties& memory_properties() const { return memory_; }
+  // Every device-local memory type is also host-visible (lavapipe, integrated GPUs): device-local
+  // buffers are then mapped instead of staged.
+  bool unified_memory() const { return unified_memory_; }
 
-  // Device-local buffers go through staging copies even where they could be mapped: lets
-  // lavapipe (one memory type) exercise the path discrete GPUs take.
+  // Device-local buffers go through staging copies even on unified memory: lets lavapipe
+  // exercise the path discrete GPUs take.
   void set_force_staging(bool on) { force_staging_ = on; }
   bool force_staging() const { return force_staging_; }
 
-  // After a GPU timeout the device may still be running: teardown then skips waiting for it.
-  void mark_hung() { hung_ = true; }
+  // Called when GPU work is still running after its timeout and grace period. Nothing can then be
+  // freed safely (the GPU may still use it), so the default prints `message` and ends the process
+  // at once with exit code 3, without running destructors.
+  std::function<void(const std::string& message)> on_gpu_hang;
   bool hung() const { return hung_; }
+  void report_hang(const std::string& message);
 
   // Extension entry points (null when unavailable: labels are optional, push descriptors not).
   PFN_vkCmdPushDescriptorSetKHR cmd_push_descriptor_set = nullptr;
   PFN_vkCmdBeginDebugUtilsLabelEXT cmd_begin_label = nullptr;
   PFN_vkCmdEndDebugUtilsLabelEXT cmd_end_label = nullptr;
   PFN_vkSetDebugUtilsObjectNameEXT set_object_name = nullptr;
-
-  void on_validation_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT type,
-                             const char* message);
+  void name_object(VkObjectType type, uint64_t handle, const std::string& name) const;
 
  private:
-  void create_instance(const ContextOptions& options);
   void create_device();
 
-  bool validation_ = false;
-  bool print_validation_ = true;
-  bool force_staging_ = false;
-  std::atomic<bool> hung_{false};
-  mutable std::mutex messages_mutex_;
-  ValidationCounts counts_;
-  std::vector<std::string> messages_;
-
-  VkInstance instance_ = VK_NULL_HANDLE;
-  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  std::unique_ptr<Instance> instance_;
   std::vector<DeviceInfo> devices_;
   DeviceInfo info_;
   VkPhysicalDeviceMemoryProperties memory_{};
+  bool unified_memory_ = false;
+  bool force_staging_ = false;
+  std::atomic<bool> hung_{false};
   VkDevice device_ = VK_NULL_HANDLE;
   VkQueue queue_ = VK_NULL_HANDLE;
   UniqueCommandPool command_pool_;
 };
-
-// True when the environment variable is set to 1/true/yes/on.
-bool env_flag(const char* name);
 
 }  // namespace icvk::vk

@@ -7,11 +7,11 @@
 #include <stdexcept>
 
 namespace icvk::vk {
-namespace {
-
 bool has_extension(const std::vector<VkExtensionProperties>& exts, const char* name) {
   return std::any_of(exts.begin(), exts.end(), [&](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; });
 }
+
+namespace {
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -39,8 +39,10 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
   vkEnumerateDeviceExtensionProperties(pd, nullptr, &ext_count, exts.data());
   d.push_descriptors = has_extension(exts, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
   bool atomic_float_ext = has_extension(exts, VK_EXT_SHADER_ATOMIC_FLOAT_EXTENSION_NAME);
+  d.atomic_float_extension = atomic_float_ext;
 
-  VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+  VkPhysicalDevicePushDescriptorPropertiesKHR push{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PUSH_DESCRIPTOR_PROPERTIES_KHR};
+  VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES, d.push_descriptors ? &push : nullptr};
   VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES, &driver};
   VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &subgroup};
   vkGetPhysicalDeviceProperties2(pd, &props);
@@ -59,6 +61,8 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
   d.max_texel_buffer_elements = lim.maxTexelBufferElements;
   d.max_push_constants = lim.maxPushConstantsSize;
   d.max_workgroup_invocations = lim.maxComputeWorkGroupInvocations;
+  d.max_workgroup_count_x = lim.maxComputeWorkGroupCount[0];
+  d.max_push_descriptors = push.maxPushDescriptors;
   d.timestamp_period_ns = lim.timestampPeriod;
 
   VkPhysicalDeviceShaderAtomicFloatFeaturesEXT atomic_float{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_ATOMIC_FLOAT_FEATURES_EXT};

@@ -26,7 +26,10 @@ struct DeviceInfo {
   uint32_t max_texel_buffer_elements = 0;
   uint32_t max_push_constants = 0;
   uint32_t max_workgroup_invocations = 0;
-  bool float32_atomic_add = false;  // VK_EXT_shader_atomic_float, buffers
+  uint32_t max_workgroup_count_x = 0;
+  uint32_t max_push_descriptors = 0;
+  bool atomic_float_extension = false;  // VK_EXT_shader_atomic_float present
+  bool float32_atomic_add = false;      // ... and its shaderBufferFloat32AtomicAdd
   bool int64_atomics = false;       // shaderBufferInt64Atomics
   bool shader_int64 = false;
   float timestamp_period_ns = 0;  // nanoseconds per tick
@@ -41,6 +44,7 @@ struct DeviceInfo {
 };
 
 const char* device_type_name(VkPhysicalDeviceType type);
+bool has_extension(const std::vector<VkExtensionProperties>& extensions, const char* name);
 std::string api_version_string(uint32_t version);
 
 // Every device the instance sees, with the facts above.

@@ -1,6 +1,7 @@
 #pragma once
 // Move-only owner of one device-level Vulkan handle. Members of a class destroy in reverse
-// declaration order, so declaring handles in creation order gives the right teardown.
+// declaration order: declare an object after everything it refers to (a view after its image, a
+// pipeline after its layout) so that it is destroyed first.
 #include <vulkan/vulkan.h>
 
 #include <utility>

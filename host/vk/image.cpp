@@ -40,17 +40,11 @@ StorageImage::StorageImage(Context& ctx, uint32_t width, uint32_t height, VkForm
 
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(dev, img, &req);
-  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = ctx.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0, name_.c_str());
-  VkDeviceMemory m = VK_NULL_HANDLE;
-  VkResult r = vkAllocateMemory(dev, &ai, nullptr, &m);
-  if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
-    throw VulkanError(r, "out of GPU memory allocating image '" + name_ + "' (" + std::to_string(width) + "x" +
-                             std::to_string(height) + "); try a smaller resolution");
-  VK_CHECK(r);
-  memory_ = UniqueMemory(dev, m);
-  VK_CHECK(vkBindImageMemory(dev, img, m, 0));
+  memory_ = allocate_memory(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0,
+                            "image '" + name_ + "' (" + std::to_string(width) + "x" + std::to_string(height) + ")")
+                .memory;
+  VK_CHECK(vkBindImageMemory(dev, img, memory_.get(), 0));
+  ctx.name_object(VK_OBJECT_TYPE_IMAGE, reinterpret_cast<uint64_t>(img), name_);
 
   VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
   vi.image = img;

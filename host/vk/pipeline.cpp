@@ -25,15 +25,37 @@ std::string hex(const uint8_t* bytes, size_t n) {
   return s;
 }
 
-// True if `data` starts with a VkPipelineCacheHeaderVersionOne written by this very device and
-// driver; anything else is discarded rather than handed to the driver.
-bool cache_header_matches(const std::vector<char>& data, const DeviceInfo& info) {
-  if (data.size() < 16 + VK_UUID_SIZE) return false;
+// The cache file is the driver's data followed by our trailer: its length, its FNV-1a hash and
+// a magic word. A file whose trailer does not match (truncated, corrupted, not ours) is ignored.
+constexpr uint64_t k_trailer_magic = 0x3130435043564349ull;  // "ICVKPC01"
+struct CacheTrailer {
+  uint64_t size;
+  uint64_t hash;
+  uint64_t magic;
+};
+
+uint64_t fnv1a(const char* data, size_t n) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ull;
+  return h;
+}
+
+// The driver data inside a cache file, or nothing when the file is not an intact cache written by
+// this very device and driver (VkPipelineCacheHeaderVersionOne: 32 bytes, ids and UUID must match).
+std::vector<char> valid_cache_data(std::vector<char> file, const DeviceInfo& info) {
+  constexpr size_t header_size = 16 + VK_UUID_SIZE;
+  if (file.size() < sizeof(CacheTrailer) + header_size) return {};
+  CacheTrailer t;
+  std::memcpy(&t, file.data() + file.size() - sizeof t, sizeof t);
+  size_t data_size = file.size() - sizeof t;
+  if (t.magic != k_trailer_magic || t.size != data_size || t.hash != fnv1a(file.data(), data_size)) return {};
   uint32_t header[4];
-  std::memcpy(header, data.data(), sizeof header);
-  return header[0] >= 16 + VK_UUID_SIZE && header[1] == VK_PIPELINE_CACHE_HEADER_VERSION_ONE &&
-         header[2] == info.vendor_id && header[3] == info.device_id &&
-         std::memcmp(data.data() + 16, info.pipeline_cache_uuid, VK_UUID_SIZE) == 0;
+  std::memcpy(header, file.data(), sizeof header);
+  if (header[0] != header_size || header[1] != VK_PIPELINE_CACHE_HEADER_VERSION_ONE || header[2] != info.vendor_id ||
+      header[3] != info.device_id || std::memcmp(file.data() + 16, info.pipeline_cache_uuid, VK_UUID_SIZE) != 0)
+    return {};
+  file.resize(data_size);
+  return file;
 }
 
 }  // namespace
@@ -60,6 +82,10 @@ ComputePipeline::ComputePipeline(Context& ctx, VkPipelineCache cache, const Pipe
   if (desc.push_constant_size > info.max_push_constants || desc.push_constant_size % 4 != 0)
     throw std::invalid_argument("pipeline '" + name_ + "': push constants of " + std::to_string(desc.push_constant_size) +
                                 " bytes (the device allows " + std::to_string(info.max_push_constants) + ", multiple of 4)");
+  if (desc.bindings.size() > info.max_push_descriptors)
+    throw std::invalid_argument("pipeline '" + name_ + "': " + std::to_string(desc.bindings.size()) +
+                                " bindings; push descriptors allow " + std::to_string(info.max_push_descriptors) + " on " +
+                                info.name);
   for (const SpecConstant& c : desc.constants)
     if (c.id == ICVK_SPEC_LOCAL_SIZE_X)
       throw std::invalid_argument("pipeline '" + name_ + "': specialization constant id 0 is the workgroup size");
@@ -113,6 +139,7 @@ ComputePipeline::ComputePipeline(Context& ctx, VkPipelineCache cache, const Pipe
   VkPipeline pipeline = VK_NULL_HANDLE;
   VK_CHECK(vkCreateComputePipelines(dev, cache, 1, &ci, nullptr, &pipeline));
   pipeline_ = UniquePipeline(dev, pipeline);
+  ctx.name_object(VK_OBJECT_TYPE_PIPELINE, reinterpret_cast<uint64_t>(pipeline), name_);
 }
 
 PipelineLibrary::PipelineLibrary(Context& ctx) : ctx_(ctx) {
@@ -124,8 +151,7 @@ PipelineLibrary::PipelineLibrary(Context& ctx) : ctx_(ctx) {
   std::vector<char> data;
   if (!cache_file_.empty()) {
     std::ifstream in(cache_file_, std::ios::binary);
-    if (in) data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (!cache_header_matches(data, info)) data.clear();
+    if (in) data = valid_cache_data({std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()}, info);
   }
   VkPipelineCacheCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
   ci.initialDataSize = data.size();
@@ -165,7 +191,9 @@ bool PipelineLibrary::save() const {
   tmp += ".tmp" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    CacheTrailer trailer{size, fnv1a(data.data(), size), k_trailer_magic};
     out.write(data.data(), static_cast<std::streamsize>(size));
+    out.write(reinterpret_cast<const char*>(&trailer), sizeof trailer);
     if (!out) {
       std::cerr << "icvk: warning: could not write pipeline cache " << tmp << "\n";
       std::filesystem::remove(tmp, ec);

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "shared/layout.h"
-#include "vk/embedded_shader.h"
+#include "util/embedded_shader.h"
 #include "vk/handle.h"
 
 namespace icvk::vk {

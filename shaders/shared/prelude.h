@@ -7,6 +7,9 @@
 //   OUT(T)     output parameter (C++ `T&`, GLSL `out T`)
 //   INOUT(T)   in/out parameter (C++ `T&`, GLSL `inout T`)
 //   ICVK_BEGIN / ICVK_END  open and close namespace icvk::gpu in C++, nothing in GLSL
+//     (it also pulls in GLM's names, so `using namespace icvk::gpu` brings glm along).
+// OUT and INOUT differ in one way: GLSL copies out on return, C++ references alias. So never read
+// an OUT parameter before writing it, and never pass one variable to two OUT/INOUT parameters.
 #ifndef ICVK_SHARED_PRELUDE_H
 #define ICVK_SHARED_PRELUDE_H
 
@@ -31,6 +34,8 @@
 // GPU layout probe (tests/gpu/layout_probe_test.cpp) walk exactly the fields the struct has:
 //   #define ICVK_FIELDS_Name(F) F(vec4, a) F(uint, b) ...
 //   ICVK_STRUCT(Name)
+// Field types: float, int, uint and their 2-, 3- and 4-component vectors. Arrays and nested
+// structs are not supported (the std430 checks would not see them): flatten them into vec4s.
 #define ICVK_DECLARE_FIELD(type, name) type name;
 #define ICVK_STRUCT(Name) struct Name { ICVK_FIELDS_##Name(ICVK_DECLARE_FIELD) };
 

@@ -3,7 +3,10 @@
 // result is reproducible for a given seed on any device and on the CPU.
 //
 // Hash: pcg4d from Jarzynski & Olano, "Hash Functions for GPU Rendering", JCGT 9(3), 2020: a
-// 4-in/4-out PCG-style permutation with good avalanche at the cost of a few multiplies.
+// 4-in/4-out PCG-style permutation at the cost of a few multiplies, followed by one more
+// xorshift. pcg4d alone lets a flip of key bit k >= 17 reach only output bits >= k - 16 (2236 of
+// the 16384 input/output bit pairs miss [0.45, 0.55] flip probability); the final xorshift carries
+// high bits down (154 pairs miss), which matters for seeds and ids with high bits set.
 #ifndef ICVK_SHARED_RNG_H
 #define ICVK_SHARED_RNG_H
 #include "prelude.h"
@@ -26,7 +29,8 @@ INLINE uvec4 pcg4d(uvec4 v) {
 
 // Four independent 32-bit random words for (stream, dimension, sample, seed).
 INLINE uvec4 rng_hash(uint stream, uint dimension, uint sample_index, uint seed) {
-  return pcg4d(uvec4(stream, dimension, sample_index, seed));
+  uvec4 v = pcg4d(uvec4(stream, dimension, sample_index, seed));
+  return v ^ (v >> uvec4(16u));
 }
 
 // Uniform float in [0, 1) from the top 24 bits: exactly representable, never 1.

@@ -4,7 +4,8 @@
 // Cell (j, k) with jitter (u, v) in [0,1)^2 maps to
 //   sin^2 θ = (j + u) / M,   φ = 2π (k + v) / N,
 // so each cell has equal projected solid angle 1/(MN) and the density is p(ω) = cos θ / π
-// (REFERENCE.md §a.2). Directions are in the local frame, z along the normal.
+// (Ward & Heckbert, "Irradiance Gradients", EGWR 1992, §3). Directions are in the local frame,
+// z along the normal.
 #ifndef ICVK_SHARED_SAMPLING_H
 #define ICVK_SHARED_SAMPLING_H
 #include "prelude.h"
@@ -18,10 +19,12 @@ INLINE float cosine_hemisphere_pdf(float cos_theta) {
 }
 
 // Direction in stratum (j, k) of an M x N stratification; xi is the jitter inside the cell.
+// cos^2 θ = (M - j - u) / M is formed as ((M - 1 - j) + (1 - u)) / M, exact in its numerator, so
+// the top stratum never rounds onto the horizon: z > 0 and the pdf > 0 for every u < 1.
 INLINE vec3 sample_cosine_stratum(uint j, uint k, uint m, uint n, vec2 xi) {
-  float sin2 = (float(j) + xi.x) / float(m);
-  float sin_theta = sqrt(sin2);
-  float cos_theta = sqrt(max(0.0f, 1.0f - sin2));
+  float cos2 = (float(m - 1u - j) + (1.0f - xi.x)) / float(m);
+  float sin_theta = sqrt(max(0.0f, 1.0f - cos2));
+  float cos_theta = sqrt(cos2);
   vec2 cs = cos_sin_turns((float(k) + xi.y) / float(n));
   return vec3(cs.x * sin_theta, cs.y * sin_theta, cos_theta);
 }

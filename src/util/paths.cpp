@@ -1,19 +1,14 @@
 #include "util/paths.h"
 
-#include <cstdlib>
+#include "util/env.h"
 
 namespace icvk {
-namespace {
-const char* non_empty_env(const char* name) {
-  const char* v = std::getenv(name);
-  return (v && *v) ? v : nullptr;
-}
-}  // namespace
 
 std::filesystem::path user_cache_dir() {
-  if (const char* dir = non_empty_env("ICVK_CACHE_DIR")) return dir;
-  if (const char* xdg = non_empty_env("XDG_CACHE_HOME")) return std::filesystem::path(xdg) / "icvk";
-  if (const char* home = non_empty_env("HOME")) return std::filesystem::path(home) / ".cache" / "icvk";
+  if (std::string dir = env_string("ICVK_CACHE_DIR"); !dir.empty()) return dir;
+  if (std::string xdg = env_string("XDG_CACHE_HOME"); !xdg.empty()) return std::filesystem::path(xdg) / "icvk";
+  if (std::string home = env_string("HOME"); !home.empty()) return std::filesystem::path(home) / ".cache" / "icvk";
   return {};
 }
+
 }  // namespace icvk

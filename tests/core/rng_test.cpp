@@ -54,8 +54,15 @@ std::array<uint32_t, 4> reference_pcg4d(uint32_t x, uint32_t y, uint32_t z, uint
   return {x, y, z, w};
 }
 
-// Known answers, computed once with rng_hash and confirmed by an independent Python evaluation
-// of the paper's listing. They pin the function: GPU results are compared against the same key.
+// rng_hash: pcg4d plus a final xorshift by 16 (see rng.h).
+std::array<uint32_t, 4> reference_rng_hash(uint32_t x, uint32_t y, uint32_t z, uint32_t w) {
+  std::array<uint32_t, 4> v = reference_pcg4d(x, y, z, w);
+  for (uint32_t& c : v) c ^= c >> 16;
+  return v;
+}
+
+// Known answers of pcg4d, computed once and confirmed by an independent Python evaluation of the
+// paper's listing. They pin the published function that rng_hash builds on.
 struct KnownAnswer {
   std::array<uint32_t, 4> key;  // stream, dimension, sample, seed
   std::array<uint32_t, 4> hash;
@@ -73,17 +80,21 @@ std::array<uint32_t, 4> words(uvec4 v) { return {v.x, v.y, v.z, v.w}; }
 TEST(RngHash, KnownAnswers) {
   for (const KnownAnswer& ka : k_known_answers) {
     const auto [s, d, i, seed] = ka.key;
-    EXPECT_EQ(words(rng_hash(s, d, i, seed)), ka.hash) << "key " << s << "," << d << "," << i << "," << seed;
+    EXPECT_EQ(words(pcg4d(uvec4(s, d, i, seed))), ka.hash) << "key " << s << "," << d << "," << i << "," << seed;
     EXPECT_EQ(reference_pcg4d(s, d, i, seed), ka.hash);
+    std::array<uint32_t, 4> finalized = ka.hash;
+    for (uint32_t& c : finalized) c ^= c >> 16;
+    EXPECT_EQ(words(rng_hash(s, d, i, seed)), finalized);
   }
 }
 
-// rng_hash is pcg4d of (stream, dimension, sample, seed) in that order, for arbitrary keys.
+// rng_hash is pcg4d of (stream, dimension, sample, seed) in that order plus the final xorshift,
+// for arbitrary keys.
 TEST(RngHash, MatchesIndependentImplementation) {
   std::mt19937 gen(2024u);
   for (int k = 0; k < 100000; ++k) {
     const uint32_t s = gen(), d = gen(), i = gen(), seed = gen();
-    ASSERT_EQ(words(rng_hash(s, d, i, seed)), reference_pcg4d(s, d, i, seed));
+    ASSERT_EQ(words(rng_hash(s, d, i, seed)), reference_rng_hash(s, d, i, seed));
     ASSERT_EQ(words(pcg4d(uvec4(s, d, i, seed))), reference_pcg4d(s, d, i, seed));
   }
 }
@@ -209,11 +220,11 @@ std::vector<std::array<double, 128>> avalanche_matrix() {
   std::mt19937 gen(77u);
   for (int k = 0; k < k_avalanche_keys; ++k) {
     const uvec4 key(gen(), gen(), gen(), gen());
-    const uvec4 h = pcg4d(key);
+    const uvec4 h = rng_hash(key.x, key.y, key.z, key.w);
     for (int in_bit = 0; in_bit < 128; ++in_bit) {
       uvec4 flipped = key;
       flipped[in_bit / 32] ^= 1u << (in_bit % 32);
-      const uvec4 diff = pcg4d(flipped) ^ h;
+      const uvec4 diff = rng_hash(flipped.x, flipped.y, flipped.z, flipped.w) ^ h;
       for (int out_bit = 0; out_bit < 128; ++out_bit)
         flips[static_cast<size_t>(in_bit)][static_cast<size_t>(out_bit)] += (diff[out_bit / 32] >> (out_bit % 32)) & 1u;
     }
@@ -225,8 +236,7 @@ std::vector<std::array<double, 128>> avalanche_matrix() {
 
 // Avalanche where the renderer depends on it: the 24 low bits of each key word (stream ids of up
 // to 16M pixels, sample indices, dimensions, seeds below 2^24) against the bits rng_unit_float
-// consumes (bits 8..31 of words x and y, which rng_2d turns into floats). pcg4d does not
-// avalanche fully beyond that (see the disabled test below).
+// consumes (bits 8..31 of words x and y, which rng_2d turns into floats): every pair in range.
 TEST(RngHash, AvalancheOfConsumedBits) {
   const auto flips = avalanche_matrix();
   double lo = 1.0, hi = 0.0;
@@ -248,13 +258,12 @@ TEST(RngHash, AvalancheOfConsumedBits) {
   EXPECT_EQ(bad, 0);
 }
 
-// Strict avalanche over all 128 x 128 (input bit, output bit) pairs. pcg4d FAILS this, by design
-// of its arithmetic: a flip of input bit k >= 17 only reaches output bits >= k - 16 (the single
-// xorshift by 16 is the only path downwards), so e.g. input bit 31 never changes output bits
-// 0..14, and bit 0 of word x flips with probability ~0.37 for every low bit of the sample index. About 2200 of the
-// 16384 pairs fall outside [0.45, 0.55]. Kept, disabled, as the record of that limitation: run it
-// with --gtest_also_run_disabled_tests after any change to the hash.
-TEST(RngHash, DISABLED_StrictAvalancheAllBits) {
+// Avalanche over all 128 x 128 (input bit, output bit) pairs of rng_hash. Plain pcg4d misses
+// [0.45, 0.55] for 2236 pairs (a flip of input bit k >= 17 reaches only output bits >= k - 16);
+// rng_hash's final xorshift brings that to about 150. The bound keeps it there.
+constexpr int k_max_weak_pairs = 200;
+
+TEST(RngHash, AvalancheOfAllBitsWithinBound) {
   const auto flips = avalanche_matrix();
   int bad = 0;
   for (int in_bit = 0; in_bit < 128; ++in_bit)
@@ -262,8 +271,8 @@ TEST(RngHash, DISABLED_StrictAvalancheAllBits) {
       const double p = flips[static_cast<size_t>(in_bit)][static_cast<size_t>(out_bit)];
       if (p < k_avalanche_low || p > k_avalanche_high) ++bad;
     }
-  std::printf("strict avalanche: %d of 16384 pairs outside [%.2f, %.2f]\n", bad, k_avalanche_low, k_avalanche_high);
-  EXPECT_EQ(bad, 0);
+  std::printf("avalanche, all bits: %d of 16384 pairs outside [%.2f, %.2f]\n", bad, k_avalanche_low, k_avalanche_high);
+  EXPECT_LE(bad, k_max_weak_pairs);
 }
 
 }  // namespace

@@ -243,4 +243,17 @@ TEST(StratifiedEstimator, CosineRadianceConverges) {
   EXPECT_GT(rms16 / rms32, k_min_convergence_ratio);
 }
 
+// The largest jitter rng_unit_float can return must not round the top stratum onto the
+// horizon: a zero-pdf sample would divide by zero in every estimator that uses it.
+TEST(CosineSampling, TopStratumStaysAboveTheHorizon) {
+  const float max_jitter = rng_unit_float(0xFFFFFFFFu);
+  for (uint32_t m : {1u, 2u, 3u, 16u, 32u, 1024u, 4096u}) {
+    vec3 d = sample_cosine_stratum(m - 1u, 0u, m, 4u, vec2(max_jitter, max_jitter));
+    EXPECT_GT(d.z, 0.0f) << "M = " << m;
+    EXPECT_GT(cosine_hemisphere_pdf(d.z), 0.0f) << "M = " << m;
+    vec3 top = sample_cosine_stratum(0u, 0u, m, 4u, vec2(0.0f, 0.0f));
+    EXPECT_EQ(top.z, 1.0f) << "M = " << m << ": zero jitter in stratum 0 is the pole";
+  }
+}
+
 }  // namespace

@@ -137,13 +137,15 @@ TEST_F(ContextTest, ValidationErrorsAreCounted) {
   EXPECT_GE(acknowledge_validation_messages(), 1u);
 }
 
-TEST_F(ContextTest, MemoryTypesForEveryUse) {
+// Host-side buffers are always mapped; device-local ones exactly when all device-local memory is
+// host-visible (lavapipe), which is what decides between mapping and staging.
+TEST_F(ContextTest, MemoryUsesMapWhereTheyShould) {
   for (vk::MemoryUse use : {vk::MemoryUse::DeviceLocal, vk::MemoryUse::Upload, vk::MemoryUse::Readback}) {
     vk::Buffer b(ctx(), 256, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, use, "probe");
-    EXPECT_EQ(b.size(), 256u);
-    if (use != vk::MemoryUse::DeviceLocal) {
-      EXPECT_TRUE(b.mapped());
-    }
+    EXPECT_EQ(b.mapped(), use != vk::MemoryUse::DeviceLocal || ctx().unified_memory());
+  }
+  if (ctx().info().driver_name == "llvmpipe") {
+    EXPECT_TRUE(ctx().unified_memory());
   }
 }
 

@@ -49,7 +49,7 @@ using FrameDispatch = GpuTest;
 TEST_F(FrameDispatch, OrthonormalAndEqualToCpu) {
   std::vector<vec4> normals = test_normals();
   std::vector<FrameSample> gpu =
-      unit_dispatch<FrameSample, vec4>("tests/frame_probe", normals, static_cast<uint32_t>(normals.size()));
+      unit_dispatch<FrameSample, vec4>("tests/frame_probe", normals, static_cast<uint32_t>(normals.size()), normals.size());
   float worst_ortho = 0, worst_diff = 0;
   size_t bad = 0;
   for (size_t i = 0; i < normals.size(); ++i) {

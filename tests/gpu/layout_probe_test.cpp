@@ -51,26 +51,11 @@ TEST_F(LayoutProbe, EveryFieldOfEveryStructLandsAtItsOffset) {
   std::vector<uint32_t> push_fill(4 * 64, k_push_fill);
   push_copy.upload(ctx(), push_fill.data(), push_fill.size() * 4);
 
-  // Bindings are built at run time here, so record the dispatch by hand.
+  std::vector<vk::Binding> bindings = {vk::Binding::storage(push_copy)};
+  for (const vk::Buffer& b : outs) bindings.push_back(vk::Binding::storage(b));
   vk::CommandBatch batch(ctx(), "layout probe");
-  std::vector<VkDescriptorBufferInfo> infos;
-  infos.push_back({push_copy.handle(), 0, VK_WHOLE_SIZE});
-  for (const vk::Buffer& b : outs) infos.push_back({b.handle(), 0, VK_WHOLE_SIZE});
-  std::vector<VkWriteDescriptorSet> writes;
-  for (uint32_t i = 0; i < infos.size(); ++i) {
-    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    w.dstBinding = i;
-    w.descriptorCount = 1;
-    w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    w.pBufferInfo = &infos[i];
-    writes.push_back(w);
-  }
   batch.begin_pass("layout probe");
-  vkCmdBindPipeline(batch.cmd(), VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
-  ctx().cmd_push_descriptor_set(batch.cmd(), VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout(), 0,
-                                static_cast<uint32_t>(writes.size()), writes.data());
-  vkCmdPushConstants(batch.cmd(), pipeline.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-  vkCmdDispatch(batch.cmd(), 1, 1, 1);
+  batch.dispatch(pipeline, bindings, &push, sizeof push, 1);
   batch.end_pass();
   batch.submit_and_wait();
 

@@ -1,20 +1,18 @@
 // Pipelines are created once per (shader, constants) and the driver's pipeline cache survives
-// the process in the user's cache directory. Also prints the cold (first) and warm dispatch
-// times of every test kernel: on lavapipe the first dispatch is where LLVM compiles.
+// the process in the user's cache directory. (On lavapipe that cache holds only a header: Mesa's
+// own disk cache, MESA_SHADER_CACHE_DIR, is what makes later processes fast.)
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <vector>
 
 #include "support/gpu_env.h"
 #include "support/unit_dispatch.h"
 #include "vk/buffer.h"
 #include "vk/commands.h"
-
-namespace icvk::test_shaders {
-std::span<const EmbeddedShader> all();
-}
 
 namespace icvk::test {
 namespace {
@@ -61,42 +59,39 @@ TEST_F(PipelineCache, SavedAndReloadedFromTheCacheDirectory) {
   EXPECT_EQ(second.cache_file(), pipelines().cache_file());
 }
 
-TEST_F(PipelineCache, CorruptCacheFileIsIgnored) {
+// A cache file is used only when intact: garbage, a flipped byte anywhere, or a truncated file
+// are all ignored (the driver never sees them) and a fresh cache is written back.
+TEST_F(PipelineCache, DamagedCacheFilesAreIgnored) {
   pipelines().get(unit_desc("tests/frame_probe"));
   ASSERT_TRUE(pipelines().save());
-  std::filesystem::path f = pipelines().cache_file();
-  auto original = std::filesystem::file_size(f);
+  const std::filesystem::path f = pipelines().cache_file();
+  std::vector<char> good;
   {
+    std::ifstream in(f, std::ios::binary);
+    good.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(good.size(), 48u);
+  {
+    vk::PipelineLibrary intact(ctx());
+    EXPECT_TRUE(intact.loaded_from_disk());
+  }
+  auto write = [&](const std::vector<char>& bytes) {
     std::ofstream out(f, std::ios::binary | std::ios::trunc);
-    out << "this is not a pipeline cache, but it is long enough to have a header";
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  };
+  std::vector<std::vector<char>> damaged;
+  damaged.push_back(std::vector<char>(good.size(), 'x'));                   // garbage
+  damaged.push_back(good);
+  damaged.back()[good.size() / 2] ^= 0x40;                                // one flipped byte
+  damaged.push_back(std::vector<char>(good.begin(), good.end() - 5));       // truncated
+  damaged.push_back(std::vector<char>(good.begin(), good.begin() + 32));    // header only
+  for (size_t i = 0; i < damaged.size(); ++i) {
+    write(damaged[i]);
+    vk::PipelineLibrary lib(ctx());
+    EXPECT_FALSE(lib.loaded_from_disk()) << "damaged file " << i;
+    EXPECT_NO_THROW(lib.get(unit_desc("tests/frame_probe")));
   }
-  vk::PipelineLibrary lib(ctx());
-  EXPECT_FALSE(lib.loaded_from_disk());
-  EXPECT_NO_THROW(lib.get(unit_desc("tests/frame_probe")));
-  EXPECT_TRUE(lib.save());  // puts a valid cache back for the tests that follow
-  EXPECT_GT(original, 0u);
-}
-
-// Not a pass/fail check: the figures behind DESIGN.md §5's advice, for this build's kernels.
-TEST_F(PipelineCache, ReportsColdAndWarmDispatchTimes) {
-  vk::Buffer in(ctx(), 1 << 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "in");
-  vk::Buffer out(ctx(), 1 << 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "out");
-  for (const char* name : {"tests/rng_probe", "tests/sampling_probe", "tests/frame_probe", "tests/spin"}) {
-    const vk::ComputePipeline& p = pipelines().get(unit_desc(name));
-    double ms[2];
-    for (double& t : ms) {
-      UnitDispatchParams params{};
-      params.count = 64;
-      params.param0 = 4;
-      params.param1 = 4;
-      auto t0 = std::chrono::steady_clock::now();
-      vk::CommandBatch batch(ctx(), name);
-      batch.dispatch(p, {vk::Binding::storage(in), vk::Binding::storage(out)}, params, 1);
-      batch.submit_and_wait();
-      t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    }
-    std::cerr << name << ": first dispatch " << ms[0] << " ms, second " << ms[1] << " ms\n";
-  }
+  write(good);  // a valid cache for the tests that follow
 }
 
 }  // namespace

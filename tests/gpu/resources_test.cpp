@@ -42,7 +42,7 @@ TEST_F(Resources, StagedUploadsAndDownloadsRoundTrip) {
   std::vector<uvec4> keys(64);
   for (uint32_t i = 0; i < keys.size(); ++i) keys[i] = uvec4(i, 1u, 2u, 3u);
   ctx().set_force_staging(true);
-  std::vector<uvec4> out = unit_dispatch<uvec4, uvec4>("tests/rng_probe", keys, 128);
+  std::vector<uvec4> out = unit_dispatch<uvec4, uvec4>("tests/rng_probe", keys, 64, 128);
   ctx().set_force_staging(false);
   for (uint32_t i = 0; i < keys.size(); ++i) EXPECT_EQ(out[2 * i], rng_hash(i, 1u, 2u, 3u));
 }
@@ -85,7 +85,7 @@ TEST_F(Resources, TexelBufferImageAndSpecConstant) {
     vk::CommandBatch batch(ctx(), "resource probe");
     batch.begin_pass("resource probe");
     batch.dispatch(pipeline, {vk::Binding::texel(texels), vk::Binding::storage(out), vk::Binding::storage_image(image)}, p,
-                   vk::CommandBatch::groups_for(pipeline, count));
+                   batch.groups_for(pipeline, count));
     batch.end_pass();
     batch.submit_and_wait();
 

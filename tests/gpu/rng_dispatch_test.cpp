@@ -24,7 +24,7 @@ TEST_F(RngDispatch, BitwiseEqualToCpu) {
     for (uint32_t y : {0u, 0xFFFFFFFFu}) keys.push_back(uvec4(x, y, x ^ y, ~x));
   for (uint32_t i = 0; i < 4096; ++i) keys.push_back(pcg4d(uvec4(i, 99u, 7u, 3u)));  // scattered keys
 
-  std::vector<uvec4> gpu = unit_dispatch<uvec4, uvec4>("tests/rng_probe", keys, static_cast<uint32_t>(keys.size()) * 2);
+  std::vector<uvec4> gpu = unit_dispatch<uvec4, uvec4>("tests/rng_probe", keys, static_cast<uint32_t>(keys.size()), 2 * keys.size());
   size_t mismatches = 0;
   for (size_t i = 0; i < keys.size(); ++i) {
     uvec4 h = rng_hash(keys[i].x, keys[i].y, keys[i].z, keys[i].w);

@@ -25,7 +25,7 @@ TEST_F(SamplingDispatch, StratifiedSamplesMatchCpuWithin2Ulp) {
   p.seed = 77u;
   p.param0 = m;
   p.param1 = n;
-  std::vector<DirectionSample> gpu = unit_dispatch<DirectionSample>("tests/sampling_probe", std::span<const uint32_t>(), count, p);
+  std::vector<DirectionSample> gpu = unit_dispatch<DirectionSample>("tests/sampling_probe", std::span<const uint32_t>(), count, count, p);
   float worst = 0;
   size_t bad = 0;
   for (uint32_t i = 0; i < count; ++i) {
@@ -48,7 +48,7 @@ TEST_F(SamplingDispatch, GpuSamplesFitTheCosinePdf) {
   UnitDispatchParams p{};
   p.seed = 2024u;
   p.fparams = vec4(1.0f, 0.0f, 0.0f, 0.0f);  // unstratified: independent samples, as chi-square assumes
-  std::vector<DirectionSample> gpu = unit_dispatch<DirectionSample>("tests/sampling_probe", std::span<const uint32_t>(), count, p);
+  std::vector<DirectionSample> gpu = unit_dispatch<DirectionSample>("tests/sampling_probe", std::span<const uint32_t>(), count, count, p);
   std::vector<double> observed(theta_bins * phi_bins, 0.0);
   for (const DirectionSample& s : gpu) {
     int bin = hemisphere_bin(vec3(s.direction_pdf.x, s.direction_pdf.y, s.direction_pdf.z), theta_bins, phi_bins);

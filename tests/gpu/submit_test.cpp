@@ -1,7 +1,8 @@
-// Submission: GPU timestamps per named pass, and a fence timeout that names the stuck pass
-// instead of blocking forever.
+// Submission: GPU timestamps per named pass, a fence timeout that names the stuck pass instead of
+// blocking forever, and what lavapipe does to long loops.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <vector>
 
@@ -25,25 +26,36 @@ const vk::ComputePipeline& spin_pipeline(vk::PipelineLibrary& lib) {
   return lib.get(desc);
 }
 
+UnitDispatchParams hash_rounds(uint32_t threads, uint32_t rounds) {
+  UnitDispatchParams p{};
+  p.count = threads;
+  p.param0 = rounds;
+  p.param1 = 0;
+  return p;
+}
+
 using Submit = GpuTest;
 
 TEST_F(Submit, TimestampsLandInTheTimingTablePerPass) {
   const vk::ComputePipeline& spin = spin_pipeline(pipelines());
-  vk::Buffer in(ctx(), 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "in");
+  vk::Buffer flag(ctx(), 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "flag");
   vk::Buffer out(ctx(), 4096 * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "out");
+  {  // untimed warm-up: lavapipe compiles the kernel at its first dispatch
+    vk::CommandBatch warm(ctx(), "warm-up");
+    warm.dispatch(spin, {vk::Binding::storage(flag), vk::Binding::storage(out)}, hash_rounds(64, 1), 1);
+    warm.submit_and_wait();
+  }
   vk::TimingTable timings;
   for (int run = 0; run < 2; ++run) {
     vk::CommandBatch batch(ctx(), "timed", &timings);
-    UnitDispatchParams p{};
-    p.count = 4096;
-    p.param0 = 200;
     batch.begin_pass("short");
-    batch.dispatch(spin, {vk::Binding::storage(in), vk::Binding::storage(out)}, p, vk::CommandBatch::groups_for(spin, p.count));
+    batch.dispatch(spin, {vk::Binding::storage(flag), vk::Binding::storage(out)}, hash_rounds(4096, 200),
+                   batch.groups_for(spin, 4096));
     batch.end_pass();
     batch.barrier();
-    p.param0 = 4000;
     batch.begin_pass("long");
-    batch.dispatch(spin, {vk::Binding::storage(in), vk::Binding::storage(out)}, p, vk::CommandBatch::groups_for(spin, p.count));
+    batch.dispatch(spin, {vk::Binding::storage(flag), vk::Binding::storage(out)}, hash_rounds(4096, 8000),
+                   batch.groups_for(spin, 4096));
     batch.end_pass();
     batch.submit_and_wait();
   }
@@ -54,39 +66,78 @@ TEST_F(Submit, TimestampsLandInTheTimingTablePerPass) {
   EXPECT_EQ(s->count, 2u);
   EXPECT_EQ(l->count, 2u);
   EXPECT_GT(s->total_ms, 0.0);
-  EXPECT_GT(l->total_ms, s->total_ms) << "20x the work should take longer:\n" << timings.format();
+  EXPECT_GT(l->total_ms, s->total_ms) << "40x the work should take longer:\n" << timings.format();
   std::cerr << timings.format();
 }
 
-// A kernel that runs far longer than the timeout: submit_and_wait must give up with an error
-// naming the pass, and the context must stay usable once the GPU is done.
+// A kernel that waits for a flag only the host sets: submit_and_wait must give up at its timeout
+// with an error naming the batch and the pass; once the host lets the kernel finish, the batch
+// tears down normally and the context stays usable.
 TEST_F(Submit, TimeoutNamesTheStuckPass) {
   const vk::ComputePipeline& spin = spin_pipeline(pipelines());
-  vk::Buffer in(ctx(), 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "in");
-  vk::Buffer out(ctx(), 64 * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "out");
+  vk::Buffer flag(ctx(), 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Upload, "flag");
+  const uint32_t groups = 16384;  // of 64 threads, each polling up to 60000 times: seconds without the flag
+  vk::Buffer out(ctx(), groups * 64 * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Readback, "out");
+  auto* flag_word = static_cast<volatile uint32_t*>(flag.mapped_data());
+  *flag_word = 0;
   UnitDispatchParams p{};
-  p.count = 64;
-  p.param0 = 3'000'000;  // about 0.15 s on lavapipe: 30x the timeout
+  p.count = groups * 64;
+  p.param1 = 1;  // wait for the flag
   {
     vk::CommandBatch batch(ctx(), "spin batch");
-    batch.begin_pass("spin forever");
-    batch.dispatch(spin, {vk::Binding::storage(in), vk::Binding::storage(out)}, p, 1);
+    batch.begin_pass("wait for host");
+    batch.dispatch(spin, {vk::Binding::storage(flag), vk::Binding::storage(out)}, p, groups);
     batch.end_pass();
     auto t0 = std::chrono::steady_clock::now();
+    bool timed_out = false;
     try {
-      batch.submit_and_wait(std::chrono::milliseconds(5));
-      GTEST_SKIP() << "the device finished 3M hash rounds in under 5 ms; no timeout to test";
+      batch.submit_and_wait(std::chrono::milliseconds(50));
     } catch (const vk::GpuTimeoutError& e) {
+      timed_out = true;
       std::string m = e.what();
       EXPECT_NE(m.find("'spin batch'"), std::string::npos) << m;
-      EXPECT_NE(m.find("stuck in pass 'spin forever'"), std::string::npos) << m;
+      EXPECT_NE(m.find("stuck in pass 'wait for host'"), std::string::npos) << m;
     }
-    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2)) << "the wait did not stop at the timeout";
-  }  // the batch's destructor waits for the GPU to finish before freeing anything
+    auto waited = std::chrono::steady_clock::now() - t0;
+    *flag_word = 1;  // let the kernel finish
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+    EXPECT_TRUE(timed_out) << "the kernel cannot finish before the host sets its flag";
+    EXPECT_LT(waited, std::chrono::seconds(2)) << "the wait did not stop at the timeout";
+  }  // the destructor waits for the kernel before freeing anything
   EXPECT_FALSE(ctx().hung());
+  uvec4 result;
+  out.download(ctx(), &result, sizeof result);
+  EXPECT_GT(result.w, 0u) << "the kernel polled the flag";
   std::vector<uvec4> keys(4, uvec4(1u));
-  std::vector<uvec4> r = unit_dispatch<uvec4, uvec4>("tests/rng_probe", keys, 8);
+  std::vector<uvec4> r = unit_dispatch<uvec4, uvec4>("tests/rng_probe", keys, 4, 8);
   EXPECT_EQ(r[0], rng_hash(1u, 1u, 1u, 1u));
+}
+
+// lavapipe (gallivm, Mesa 22.3) silently ends the loops of a shader invocation once they have run
+// 65535 iterations in all. Kernels must keep each invocation's total loop work below that and
+// split longer work across invocations or dispatches; this test notices if a Mesa update changes it.
+TEST_F(Submit, LavapipeCapsLoopsAt65535Iterations) {
+  if (ctx().info().driver_name != "llvmpipe") GTEST_SKIP() << "not lavapipe";
+  const vk::ComputePipeline& spin = spin_pipeline(pipelines());
+  vk::Buffer flag(ctx(), 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "flag");
+  vk::Buffer out(ctx(), 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "out");
+  vk::CommandBatch batch(ctx(), "loop cap");
+  batch.dispatch(spin, {vk::Binding::storage(flag), vk::Binding::storage(out)}, hash_rounds(1, 100000), 1);
+  batch.submit_and_wait();
+  uvec4 r = out.download<uvec4>(ctx(), 1)[0];
+  EXPECT_EQ(r.w, 65535u) << "lavapipe's loop cap changed: update docs/architecture.md";
+  // The budget is per invocation, shared by all its loops: two loops of 40000 and a 100 x 1000
+  // nest are cut short too.
+  for (uint32_t mode : {2u, 3u}) {
+    vk::CommandBatch b2(ctx(), "loop cap " + std::to_string(mode));
+    UnitDispatchParams p = hash_rounds(1, mode == 2u ? 40000u : 100u);
+    p.param1 = mode;
+    b2.dispatch(spin, {vk::Binding::storage(flag), vk::Binding::storage(out)}, p, 1);
+    b2.submit_and_wait();
+    uint32_t done = out.download<uvec4>(ctx(), 1)[0].w;
+    EXPECT_GT(done, 65000u) << "mode " << mode;
+    EXPECT_LE(done, 65535u) << "mode " << mode << ": loops no longer share one budget; update docs/architecture.md";
+  }
 }
 
 }  // namespace

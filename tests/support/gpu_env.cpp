@@ -3,7 +3,6 @@
 #include <iostream>
 
 namespace icvk::test {
-
 namespace {
 GpuEnv g_env;
 }
@@ -16,6 +15,9 @@ GpuEnv& gpu_env() {
     g_env.ctx = std::make_unique<vk::Context>(o);
     g_env.pipelines = std::make_unique<vk::PipelineLibrary>(*g_env.ctx);
     std::cerr << "[gpu] device: " << g_env.ctx->info().name << " (" << g_env.ctx->info().driver_name << ")\n";
+    // Messages raised while the instance and device were created belong to no test: fail here.
+    if (vk::validation_messages_in_process() != 0)
+      ADD_FAILURE() << vk::validation_messages_in_process() << " validation message(s) while creating the Vulkan context";
   }
   return g_env;
 }
@@ -25,14 +27,15 @@ void shutdown_gpu_env() {
   g_env.ctx.reset();
 }
 
-void GpuTest::SetUp() { messages_before_ = ctx().validation_counts().total(); }
-
 uint32_t GpuTest::acknowledge_validation_messages() {
   uint32_t now = ctx().validation_counts().total();
   uint32_t seen = now - messages_before_;
   messages_before_ = now;
+  acknowledged_ += seen;
   return seen;
 }
+
+void GpuTest::SetUp() { messages_before_ = ctx().validation_counts().total(); }
 
 void GpuTest::TearDown() {
   uint32_t now = ctx().validation_counts().total();
@@ -43,12 +46,21 @@ void GpuTest::TearDown() {
   }
 }
 
+uint32_t GpuTest::acknowledged_ = 0;
+
 }  // namespace icvk::test
 
-// Tears the environment down before static destruction, in the order Vulkan requires.
+// Runs the tests, then tears the Vulkan context down (pipelines, then the device) and fails the
+// run if that raised validation messages (leaked objects, destruction-order mistakes) beyond
+// those tests provoked on purpose.
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   int rc = RUN_ALL_TESTS();
   icvk::test::shutdown_gpu_env();
+  uint32_t unexpected = icvk::vk::validation_messages_in_process() - icvk::test::GpuTest::acknowledged();
+  if (unexpected != 0) {
+    std::cerr << "FAILED: " << unexpected << " validation message(s) outside the tests (context creation or teardown)\n";
+    return 1;
+  }
   return rc;
 }

@@ -30,8 +30,12 @@ class GpuTest : public ::testing::Test {
   // For tests that provoke validation messages on purpose: accept those seen so far.
   uint32_t acknowledge_validation_messages();
 
+ public:
+  static uint32_t acknowledged() { return acknowledged_; }
+
  private:
   uint32_t messages_before_ = 0;
+  static uint32_t acknowledged_;  // provoked on purpose, over the whole process
 };
 
 }  // namespace icvk::test

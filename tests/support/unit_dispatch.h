@@ -31,9 +31,14 @@ inline const EmbeddedShader& test_shader(std::string_view name) {
   return *s;
 }
 
+// Runs `kernel` with `invocations` threads (params.count) and returns `outputs` items of Out.
+// A non-empty input must hold at least one item per invocation.
 template <class Out, class In = uint32_t>
-std::vector<Out> unit_dispatch(std::string_view kernel, std::span<const In> input, uint32_t count,
+std::vector<Out> unit_dispatch(std::string_view kernel, std::span<const In> input, uint32_t invocations, size_t outputs,
                                gpu::UnitDispatchParams params = {}) {
+  if (!input.empty() && input.size() < invocations)
+    throw std::invalid_argument("unit_dispatch of '" + std::string(kernel) + "': " + std::to_string(invocations) +
+                                " invocations but " + std::to_string(input.size()) + " input items");
   GpuEnv& env = gpu_env();
   vk::Context& ctx = *env.ctx;
   vk::PipelineDesc desc;
@@ -46,30 +51,18 @@ std::vector<Out> unit_dispatch(std::string_view kernel, std::span<const In> inpu
   vk::Buffer in(ctx, std::max<VkDeviceSize>(input.size_bytes(), 16), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                 vk::MemoryUse::DeviceLocal, "unit input");
   if (!input.empty()) in.upload(ctx, input);
-  vk::Buffer out(ctx, std::max<VkDeviceSize>(VkDeviceSize(count) * sizeof(Out), 16), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+  vk::Buffer out(ctx, std::max<VkDeviceSize>(outputs * sizeof(Out), 16), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                  vk::MemoryUse::DeviceLocal, "unit output");
 
-  params.count = count;
+  params.count = invocations;
   vk::CommandBatch batch(ctx, std::string(kernel));
   batch.fill_buffer(out, 0xDEADBEEFu);  // unwritten outputs stand out
   batch.barrier();
   batch.begin_pass(kernel);
-  batch.dispatch(pipeline, {vk::Binding::storage(in), vk::Binding::storage(out)}, params,
-                 vk::CommandBatch::groups_for(pipeline, count));
+  batch.dispatch(pipeline, {vk::Binding::storage(in), vk::Binding::storage(out)}, params, batch.groups_for(pipeline, invocations));
   batch.end_pass();
   batch.submit_and_wait();
-  return out.download<Out>(ctx, count);
-}
-
-// Distance in units in the last place between two floats (0 when bitwise equal).
-inline uint32_t ulp_distance(float a, float b) {
-  auto ordered = [](float f) {
-    int32_t i;
-    std::memcpy(&i, &f, sizeof i);
-    return i < 0 ? static_cast<int64_t>(INT32_MIN) - i : static_cast<int64_t>(i);
-  };
-  int64_t d = ordered(a) - ordered(b);
-  return static_cast<uint32_t>(d < 0 ? -d : d);
+  return out.download<Out>(ctx, outputs);
 }
 
 // |a - b| within n units in the last place of max(|a|, |b|, scale). With scale 1 this is "n ulp
