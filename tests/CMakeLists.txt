@@ -23,7 +23,7 @@ target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main)
 icvk_warnings(icvk_core_tests)
 gtest_discover_tests(icvk_core_tests DISCOVERY_MODE PRE_TEST
-                     PROPERTIES LABELS core ENVIRONMENT "${ICVK_TEST_ENV}")
+                     PROPERTIES LABELS core TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
 
 # The layering rule: core and shared code never include Vulkan or host headers.
 add_test(NAME layers.core_has_no_vulkan
@@ -52,7 +52,7 @@ target_include_directories(icvk_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_gpu_tests PRIVATE icvk_host icvk_test_shaders GTest::gtest)
 icvk_warnings(icvk_gpu_tests)
 gtest_discover_tests(icvk_gpu_tests DISCOVERY_MODE PRE_TEST
-                     PROPERTIES LABELS gpu ENVIRONMENT "${ICVK_TEST_ENV}")
+                     PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
 
 # The command-line tool, end to end.
 add_test(NAME cli.version COMMAND icvk --version)
@@ -83,6 +83,10 @@ add_test(NAME cli.no_driver_says_how_to_install_lavapipe
                  ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:icvk> -DARGS=devices "-DREGEX=no Vulkan driver found.*mesa-vulkan-drivers"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 set_tests_properties(cli.no_driver_says_how_to_install_lavapipe PROPERTIES LABELS core)
+
+# Every test has a time limit, also under a plain `ctest` (the GPU tests' own timeout is 120 s).
+get_property(icvk_all_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${icvk_all_tests} PROPERTIES TIMEOUT 300)
 
 # Benchmarks: print figures, assert nothing, not run by ctest.
 add_executable(icvk_dispatch_bench bench/dispatch_bench.cpp)

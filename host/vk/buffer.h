@@ -1,7 +1,7 @@
 #pragma once
 // GPU buffers. One VkDeviceMemory per buffer (no sub-allocator yet: the counts are small).
-// Where device-local memory is also host-visible (lavapipe, resizable-BAR GPUs) buffers are
-// mapped and written directly; elsewhere uploads and downloads go through a staging buffer.
+// On unified memory (every device-local type host-visible: lavapipe, integrated GPUs) buffers
+// are mapped and written directly; elsewhere uploads and downloads go through a staging buffer.
 #include <vulkan/vulkan.h>
 
 #include <cstddef>

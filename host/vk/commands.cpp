@@ -1,5 +1,6 @@
 #include "vk/commands.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 #include <stdexcept>
@@ -59,18 +60,13 @@ Binding Binding::storage_image(const StorageImage& i) {
 }
 
 std::chrono::milliseconds default_gpu_timeout() {
-  return std::chrono::milliseconds(static_cast<long long>(env_positive_number("ICVK_GPU_TIMEOUT_S", 300.0) * 1000.0));
+  double seconds = std::clamp(env_positive_number("ICVK_GPU_TIMEOUT_S", 300.0), 0.001, 1e6);
+  return std::chrono::milliseconds(static_cast<long long>(seconds * 1000.0));
 }
 
 CommandBatch::CommandBatch(Context& ctx, std::string name, TimingTable* timings)
     : ctx_(ctx), name_(std::move(name)), timings_(timings) {
-  if (ctx.hung()) throw std::runtime_error("batch '" + name_ + "': the GPU is hung; no further work can be submitted");
-  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  ai.commandPool = ctx.command_pool();
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
-  VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &ai, &cmd_));
-
+  if (ctx.device_lost()) throw std::runtime_error("batch '" + name_ + "': the GPU device was lost; no further work can be submitted");
   VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   VkFence fence = VK_NULL_HANDLE;
   VK_CHECK(vkCreateFence(ctx.device(), &fi, nullptr, &fence));
@@ -87,9 +83,16 @@ CommandBatch::CommandBatch(Context& ctx, std::string name, TimingTable* timings)
     queries_ = UniqueQueryPool(ctx.device(), pool);
   }
 
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = ctx.command_pool();
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &ai, &cmd_));
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
+  VkResult r = vkBeginCommandBuffer(cmd_, &bi);
+  if (r != VK_SUCCESS) vkFreeCommandBuffers(ctx.device(), ctx.command_pool(), 1, &cmd_);
+  VK_CHECK(r);
   if (timestamps_) vkCmdResetQueryPool(cmd_, queries_.get(), 0, query_capacity_);
   // Earlier submissions' writes (a staging copy, the previous batch) are visible to this one: a
   // fence orders work for the host only, not device writes before device reads.
@@ -102,18 +105,13 @@ CommandBatch::CommandBatch(Context& ctx, std::string name, TimingTable* timings)
 
 CommandBatch::~CommandBatch() {
   if (submitted_ && !finished_) {
-    // A batch abandoned after a timeout may still run: give it a grace period; if it is still
-    // running the GPU is hung, nothing it uses may be freed, and the context decides (by default
-    // it ends the process). If the handler returns, leak the batch's objects.
+    // A batch abandoned after a timeout may still run: give it a grace period. If it is still
+    // running then, the GPU is hung and nothing it uses may be freed: report_hang ends the
+    // process. (On device loss the wait fails at once, and freeing is allowed.)
     constexpr uint64_t k_grace_ns = 5'000'000'000ull;
-    if (vkWaitForFences(ctx_.device(), 1, &fence_.get_ref(), VK_TRUE, k_grace_ns) != VK_SUCCESS) {
-      ctx_.report_hang("GPU work in batch '" + name_ + "' is still running 5 s after its timeout; the device "
-                       "cannot be recovered safely");
-      fence_.release();
-      queries_.release();
-      for (Pass& p : passes_) p.done.release();
-      return;
-    }
+    if (vkWaitForFences(ctx_.device(), 1, &fence_.get_ref(), VK_TRUE, k_grace_ns) == VK_TIMEOUT)
+      ctx_.report_hang("GPU work in batch '" + name_ + "' (" + stuck_ +
+                       ") is still running 5 s after its timeout; the device cannot be recovered safely");
   }
   vkFreeCommandBuffers(ctx_.device(), ctx_.command_pool(), 1, &cmd_);
 }
@@ -148,7 +146,7 @@ void CommandBatch::end_pass() {
 
 uint32_t CommandBatch::groups_for(const ComputePipeline& pipeline, uint64_t invocations) const {
   uint64_t g = (invocations + pipeline.local_size_x() - 1) / pipeline.local_size_x();
-  uint32_t limit = ctx_.info().max_workgroup_count_x;
+  uint32_t limit = ctx_.info().max_workgroup_count[0];
   if (g > limit)
     throw std::invalid_argument("dispatch of " + std::to_string(invocations) + " invocations of '" + pipeline.name() +
                                 "' needs " + std::to_string(g) + " workgroups in x (device limit " + std::to_string(limit) + ")");
@@ -172,10 +170,20 @@ void CommandBatch::dispatch(const ComputePipeline& pipeline, std::span<const Bin
       throw std::invalid_argument("dispatch of '" + pipeline.name() + "': binding " + std::to_string(i) + " ('" +
                                   std::string(b.name) + "') is a " + descriptor_type_name(b.type) + ", pipeline expects a " +
                                   descriptor_type_name(declared[i]));
-    if (b.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER && b.buffer_range > ctx_.info().max_storage_buffer_range)
-      throw std::invalid_argument("dispatch of '" + pipeline.name() + "': binding '" + std::string(b.name) + "' spans " +
-                                  std::to_string(b.buffer_range) + " bytes; maxStorageBufferRange is " +
-                                  std::to_string(ctx_.info().max_storage_buffer_range));
+    if (b.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER || b.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) {
+      const DeviceInfo& info = ctx_.info();
+      bool storage = b.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      uint32_t max_range = storage ? info.max_storage_buffer_range : info.max_uniform_buffer_range;
+      uint32_t alignment = storage ? info.min_storage_offset_alignment : info.min_uniform_offset_alignment;
+      std::string what = "dispatch of '" + pipeline.name() + "': binding " + std::to_string(i) + " ('" + std::string(b.name) + "') ";
+      if (b.buffer_range == 0) throw std::invalid_argument(what + "is empty (offset at or past the end of the buffer)");
+      if (b.buffer_range > max_range)
+        throw std::invalid_argument(what + "spans " + std::to_string(b.buffer_range) + " bytes; the device allows " +
+                                    std::to_string(max_range));
+      if (alignment > 1 && b.buffer.offset % alignment != 0)
+        throw std::invalid_argument(what + "has offset " + std::to_string(b.buffer.offset) + ", not a multiple of " +
+                                    std::to_string(alignment));
+    }
     VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     w.dstBinding = i;
     w.descriptorCount = 1;
@@ -186,6 +194,11 @@ void CommandBatch::dispatch(const ComputePipeline& pipeline, std::span<const Bin
     writes.push_back(w);
     ++i;
   }
+  const uint32_t groups[3] = {gx, gy, gz};
+  for (int axis = 0; axis < 3; ++axis)
+    if (groups[axis] > ctx_.info().max_workgroup_count[axis])
+      throw std::invalid_argument("dispatch of '" + pipeline.name() + "': " + std::to_string(groups[axis]) + " workgroups along " +
+                                  std::string(1, "xyz"[axis]) + " (device limit " + std::to_string(ctx_.info().max_workgroup_count[axis]) + ")");
   vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
   if (!writes.empty())
     ctx_.cmd_push_descriptor_set(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout(), 0,
@@ -267,13 +280,17 @@ void CommandBatch::submit_and_wait(std::chrono::milliseconds timeout) {
   VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, fence_.get()));
   submitted_ = true;
 
-  uint64_t ns = static_cast<uint64_t>(timeout.count()) * 1000000ull;
-  VkResult r = vkWaitForFences(ctx_.device(), 1, &fence_.get_ref(), VK_TRUE, ns);
+  long long ms = std::clamp<long long>(timeout.count(), 0, 1'000'000'000LL);
+  VkResult r = vkWaitForFences(ctx_.device(), 1, &fence_.get_ref(), VK_TRUE, static_cast<uint64_t>(ms) * 1000000ull);
   if (r == VK_TIMEOUT) {
-    throw GpuTimeoutError("GPU work in batch '" + name_ + "' did not finish within " + std::to_string(timeout.count() / 1000.0) +
-                          " s (" + stuck_pass_description() +
-                          "). The kernel may be stuck in a loop, or the work is too large for this device; "
+    stuck_ = stuck_pass_description();
+    throw GpuTimeoutError("GPU work in batch '" + name_ + "' did not finish within " + std::to_string(ms / 1000.0) + " s (" +
+                          stuck_ + "). The kernel may be stuck in a loop, or the work is too large for this device; "
                           "ICVK_GPU_TIMEOUT_S raises the limit.");
+  }
+  if (r == VK_ERROR_DEVICE_LOST) {
+    finished_ = true;  // nothing runs on a lost device: its objects may be freed
+    ctx_.mark_device_lost();
   }
   VK_CHECK(r);
   finished_ = true;

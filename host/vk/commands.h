@@ -11,6 +11,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "vk/handle.h"
@@ -60,11 +61,19 @@ class CommandBatch {
   // declared size; a mismatch throws std::invalid_argument before anything is recorded.
   void dispatch(const ComputePipeline& pipeline, std::span<const Binding> bindings, const void* push, uint32_t push_size,
                 uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1);
+  // The usual form: a push-constant struct by value (never a pointer: that would push its bytes).
   template <class Push>
+    requires(!std::is_pointer_v<Push>)
   void dispatch(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings, const Push& push,
                 uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1) {
     dispatch(pipeline, std::span<const Binding>(bindings.begin(), bindings.size()), &push, sizeof(Push), groups_x, groups_y,
              groups_z);
+  }
+  template <class Push>
+    requires(!std::is_pointer_v<Push>)
+  void dispatch(const ComputePipeline& pipeline, std::span<const Binding> bindings, const Push& push, uint32_t groups_x,
+                uint32_t groups_y = 1, uint32_t groups_z = 1) {
+    dispatch(pipeline, bindings, &push, sizeof(Push), groups_x, groups_y, groups_z);
   }
   // Enough workgroups of the pipeline's size to cover `invocations` threads in x (throws past the
   // device's maxComputeWorkGroupCount).
@@ -106,6 +115,7 @@ class CommandBatch {
   bool finished_ = false;
   std::vector<Pass> passes_;
   int open_pass_ = -1;
+  std::string stuck_;  // where the GPU was when the wait timed out
 };
 
 }  // namespace icvk::vk

@@ -158,7 +158,9 @@ std::vector<std::string> Instance::validation_messages() const {
 
 std::vector<DeviceInfo> list_devices(bool validation) {
   Instance instance(validation, false, true);
-  return describe_devices(instance.handle());
+  std::vector<DeviceInfo> devices = describe_devices(instance.handle());
+  for (DeviceInfo& d : devices) d.handle = VK_NULL_HANDLE;  // the instance is gone with this function
+  return devices;
 }
 
 Context::Context(const ContextOptions& options)
@@ -177,10 +179,7 @@ Context::Context(const ContextOptions& options)
   cmd_begin_label = instance_->cmd_begin_label;
   cmd_end_label = instance_->cmd_end_label;
   set_object_name = instance_->set_object_name;
-  on_gpu_hang = [](const std::string& message) {
-    std::cerr << "icvk: fatal: " << message << "\n" << std::flush;
-    std::_Exit(3);
-  };
+  on_gpu_hang = [](const std::string& message) { std::cerr << "icvk: fatal: " << message << "\n" << std::flush; };
   create_device();
 }
 
@@ -196,7 +195,7 @@ void Context::create_device() {
   // Features icvk uses where present; kernels that need one are only built when it is there.
   VkPhysicalDeviceShaderAtomicFloatFeaturesEXT atomic_float{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_ATOMIC_FLOAT_FEATURES_EXT};
   atomic_float.shaderBufferFloat32AtomicAdd = info_.float32_atomic_add ? VK_TRUE : VK_FALSE;
-  atomic_float.shaderBufferFloat32Atomics = info_.float32_atomic_add ? VK_TRUE : VK_FALSE;
+  atomic_float.shaderBufferFloat32Atomics = info_.float32_atomics ? VK_TRUE : VK_FALSE;
   VkPhysicalDeviceVulkan12Features v12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
   v12.shaderBufferInt64Atomics = info_.int64_atomics ? VK_TRUE : VK_FALSE;
   if (info_.float32_atomic_add) {
@@ -232,21 +231,15 @@ void Context::create_device() {
 }
 
 Context::~Context() {
-  if (hung_) {
-    // Only reached when on_gpu_hang returned: the GPU may still run, so leave the device (and the
-    // memory it uses) to the operating system instead of destroying it under the GPU.
-    command_pool_.release();
-    instance_.release();
-    return;
-  }
-  if (device_) vkDeviceWaitIdle(device_);
+  if (device_) vkDeviceWaitIdle(device_);  // returns at once on a lost device
   command_pool_.reset();
   if (device_) vkDestroyDevice(device_, nullptr);
 }
 
 void Context::report_hang(const std::string& message) {
-  hung_ = true;
   if (on_gpu_hang) on_gpu_hang(message);
+  // Whatever the handler did (log, flush), nothing may be freed now: end the process here.
+  std::_Exit(3);
 }
 
 void Context::name_object(VkObjectType type, uint64_t handle, const std::string& name) const {

@@ -98,12 +98,16 @@ class Context {
   void set_force_staging(bool on) { force_staging_ = on; }
   bool force_staging() const { return force_staging_; }
 
-  // Called when GPU work is still running after its timeout and grace period. Nothing can then be
-  // freed safely (the GPU may still use it), so the default prints `message` and ends the process
-  // at once with exit code 3, without running destructors.
+  // GPU work still running after its timeout and grace period: nothing it uses can be freed safely,
+  // so report_hang calls on_gpu_hang (by default: print `message`) and then ends the process at
+  // once with exit code 3, without running destructors. The handler is for logging; it cannot
+  // prevent the exit.
   std::function<void(const std::string& message)> on_gpu_hang;
-  bool hung() const { return hung_; }
-  void report_hang(const std::string& message);
+  [[noreturn]] void report_hang(const std::string& message);
+
+  // After VK_ERROR_DEVICE_LOST no new work is accepted; objects may still be destroyed.
+  void mark_device_lost() { lost_ = true; }
+  bool device_lost() const { return lost_; }
 
   // Extension entry points (null when unavailable: labels are optional, push descriptors not).
   PFN_vkCmdPushDescriptorSetKHR cmd_push_descriptor_set = nullptr;
@@ -121,7 +125,7 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_{};
   bool unified_memory_ = false;
   bool force_staging_ = false;
-  std::atomic<bool> hung_{false};
+  std::atomic<bool> lost_{false};
   VkDevice device_ = VK_NULL_HANDLE;
   VkQueue queue_ = VK_NULL_HANDLE;
   UniqueCommandPool command_pool_;

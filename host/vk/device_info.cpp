@@ -61,7 +61,10 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
   d.max_texel_buffer_elements = lim.maxTexelBufferElements;
   d.max_push_constants = lim.maxPushConstantsSize;
   d.max_workgroup_invocations = lim.maxComputeWorkGroupInvocations;
-  d.max_workgroup_count_x = lim.maxComputeWorkGroupCount[0];
+  for (int i = 0; i < 3; ++i) d.max_workgroup_count[i] = lim.maxComputeWorkGroupCount[i];
+  d.max_uniform_buffer_range = lim.maxUniformBufferRange;
+  d.min_storage_offset_alignment = static_cast<uint32_t>(lim.minStorageBufferOffsetAlignment);
+  d.min_uniform_offset_alignment = static_cast<uint32_t>(lim.minUniformBufferOffsetAlignment);
   d.max_push_descriptors = push.maxPushDescriptors;
   d.timestamp_period_ns = lim.timestampPeriod;
 
@@ -71,6 +74,7 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
   if (d.api_version >= VK_API_VERSION_1_2) vkGetPhysicalDeviceFeatures2(pd, &features);
   d.int64_atomics = v12.shaderBufferInt64Atomics == VK_TRUE;
   d.float32_atomic_add = atomic_float_ext && atomic_float.shaderBufferFloat32AtomicAdd == VK_TRUE;
+  d.float32_atomics = atomic_float_ext && atomic_float.shaderBufferFloat32Atomics == VK_TRUE;
   d.shader_int64 = features.features.shaderInt64 == VK_TRUE;
 
   uint32_t family_count = 0;
@@ -159,8 +163,11 @@ const DeviceInfo& select_device(const std::vector<DeviceInfo>& devices, const st
   }
   bool numeric = std::all_of(selector.begin(), selector.end(), [](unsigned char c) { return std::isdigit(c); });
   if (numeric) {
-    unsigned long idx = std::stoul(selector);
-    if (idx < devices.size()) chosen = &devices[idx];
+    // Digits only; more than 9 of them cannot be an index (and would overflow stoul).
+    if (selector.size() <= 9) {
+      unsigned long idx = std::stoul(selector);
+      if (idx < devices.size()) chosen = &devices[idx];
+    }
   } else {
     for (const DeviceInfo& d : devices)
       if (lower(d.name).find(lower(selector)) != std::string::npos) {

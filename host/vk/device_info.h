@@ -26,10 +26,14 @@ struct DeviceInfo {
   uint32_t max_texel_buffer_elements = 0;
   uint32_t max_push_constants = 0;
   uint32_t max_workgroup_invocations = 0;
-  uint32_t max_workgroup_count_x = 0;
+  uint32_t max_workgroup_count[3] = {0, 0, 0};
+  uint32_t max_uniform_buffer_range = 0;
+  uint32_t min_storage_offset_alignment = 1;
+  uint32_t min_uniform_offset_alignment = 1;
   uint32_t max_push_descriptors = 0;
   bool atomic_float_extension = false;  // VK_EXT_shader_atomic_float present
   bool float32_atomic_add = false;      // ... and its shaderBufferFloat32AtomicAdd
+  bool float32_atomics = false;         // ... and its shaderBufferFloat32Atomics (load/store/exchange)
   bool int64_atomics = false;       // shaderBufferInt64Atomics
   bool shader_int64 = false;
   float timestamp_period_ns = 0;  // nanoseconds per tick

@@ -142,9 +142,10 @@ ComputePipeline::ComputePipeline(Context& ctx, VkPipelineCache cache, const Pipe
   ctx.name_object(VK_OBJECT_TYPE_PIPELINE, reinterpret_cast<uint64_t>(pipeline), name_);
 }
 
-PipelineLibrary::PipelineLibrary(Context& ctx) : ctx_(ctx) {
+PipelineLibrary::PipelineLibrary(Context& ctx) : PipelineLibrary(ctx, user_cache_dir()) {}
+
+PipelineLibrary::PipelineLibrary(Context& ctx, const std::filesystem::path& dir) : ctx_(ctx) {
   const DeviceInfo& info = ctx.info();
-  std::filesystem::path dir = user_cache_dir();
   if (!dir.empty())
     cache_file_ = dir / ("pipelines-" + std::to_string(info.vendor_id) + "-" + std::to_string(info.device_id) + "-" +
                          hex(info.pipeline_cache_uuid, VK_UUID_SIZE) + ".bin");
@@ -163,7 +164,7 @@ PipelineLibrary::PipelineLibrary(Context& ctx) : ctx_(ctx) {
 }
 
 PipelineLibrary::~PipelineLibrary() {
-  if (!ctx_.hung() && !pipelines_.empty()) save();
+  if (!ctx_.device_lost() && !pipelines_.empty()) save();
 }
 
 const ComputePipeline& PipelineLibrary::get(const PipelineDesc& desc) {

@@ -61,7 +61,9 @@ class ComputePipeline {
 
 class PipelineLibrary {
  public:
+  // The pipeline cache file lives in `cache_dir` (default: user_cache_dir(); empty: none).
   explicit PipelineLibrary(Context& ctx);
+  PipelineLibrary(Context& ctx, const std::filesystem::path& cache_dir);
   ~PipelineLibrary();  // saves the pipeline cache
   PipelineLibrary(const PipelineLibrary&) = delete;
   PipelineLibrary& operator=(const PipelineLibrary&) = delete;

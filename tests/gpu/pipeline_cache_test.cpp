@@ -9,6 +9,8 @@
 #include <iterator>
 #include <vector>
 
+#include <unistd.h>
+
 #include "support/gpu_env.h"
 #include "support/unit_dispatch.h"
 #include "vk/buffer.h"
@@ -24,6 +26,14 @@ vk::PipelineDesc unit_desc(const char* shader, uint32_t local_size = ICVK_DEFAUL
   d.bindings = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
   d.push_constant_size = sizeof(UnitDispatchParams);
   d.local_size_x = local_size;
+  return d;
+}
+
+// Tests that save, damage and reload cache files use a directory of their own: other test
+// processes save into the shared one concurrently.
+std::filesystem::path private_cache_dir() {
+  std::filesystem::path d = std::filesystem::temp_directory_path() / ("icvk-cache-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
   return d;
 }
 
@@ -50,21 +60,31 @@ TEST_F(PipelineCache, InvalidDescriptionsAreRejected) {
 }
 
 TEST_F(PipelineCache, SavedAndReloadedFromTheCacheDirectory) {
-  pipelines().get(unit_desc("tests/frame_probe"));
-  ASSERT_FALSE(pipelines().cache_file().empty()) << "no cache directory (ICVK_CACHE_DIR, XDG_CACHE_HOME, HOME)";
-  ASSERT_TRUE(pipelines().save());
-  ASSERT_TRUE(std::filesystem::exists(pipelines().cache_file()));
-  vk::PipelineLibrary second(ctx());
+  EXPECT_FALSE(pipelines().cache_file().empty()) << "no user cache directory (ICVK_CACHE_DIR, XDG_CACHE_HOME, HOME)";
+  const std::filesystem::path dir = private_cache_dir();
+  {
+    vk::PipelineLibrary first(ctx(), dir);
+    first.get(unit_desc("tests/frame_probe"));
+    ASSERT_TRUE(first.save());
+    ASSERT_TRUE(std::filesystem::exists(first.cache_file()));
+    EXPECT_EQ(first.cache_file().parent_path(), dir);
+  }
+  vk::PipelineLibrary second(ctx(), dir);
   EXPECT_TRUE(second.loaded_from_disk());
-  EXPECT_EQ(second.cache_file(), pipelines().cache_file());
+  std::filesystem::remove_all(dir);
 }
 
 // A cache file is used only when intact: garbage, a flipped byte anywhere, or a truncated file
 // are all ignored (the driver never sees them) and a fresh cache is written back.
 TEST_F(PipelineCache, DamagedCacheFilesAreIgnored) {
-  pipelines().get(unit_desc("tests/frame_probe"));
-  ASSERT_TRUE(pipelines().save());
-  const std::filesystem::path f = pipelines().cache_file();
+  const std::filesystem::path dir = private_cache_dir();
+  std::filesystem::path f;
+  {
+    vk::PipelineLibrary lib(ctx(), dir);
+    lib.get(unit_desc("tests/frame_probe"));
+    ASSERT_TRUE(lib.save());
+    f = lib.cache_file();
+  }
   std::vector<char> good;
   {
     std::ifstream in(f, std::ios::binary);
@@ -72,7 +92,7 @@ TEST_F(PipelineCache, DamagedCacheFilesAreIgnored) {
   }
   ASSERT_GT(good.size(), 48u);
   {
-    vk::PipelineLibrary intact(ctx());
+    vk::PipelineLibrary intact(ctx(), dir);
     EXPECT_TRUE(intact.loaded_from_disk());
   }
   auto write = [&](const std::vector<char>& bytes) {
@@ -87,11 +107,12 @@ TEST_F(PipelineCache, DamagedCacheFilesAreIgnored) {
   damaged.push_back(std::vector<char>(good.begin(), good.begin() + 32));    // header only
   for (size_t i = 0; i < damaged.size(); ++i) {
     write(damaged[i]);
-    vk::PipelineLibrary lib(ctx());
+    vk::PipelineLibrary lib(ctx(), dir);
     EXPECT_FALSE(lib.loaded_from_disk()) << "damaged file " << i;
     EXPECT_NO_THROW(lib.get(unit_desc("tests/frame_probe")));
+    lib.save();  // puts a valid file back: every damaged case starts from garbage written above
   }
-  write(good);  // a valid cache for the tests that follow
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
+#include <thread>
 #include <vector>
 
 #include "shared/rng.h"
@@ -76,12 +78,27 @@ TEST_F(Submit, TimestampsLandInTheTimingTablePerPass) {
 TEST_F(Submit, TimeoutNamesTheStuckPass) {
   const vk::ComputePipeline& spin = spin_pipeline(pipelines());
   vk::Buffer flag(ctx(), 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Upload, "flag");
-  const uint32_t groups = 16384;  // of 64 threads, each polling up to 60000 times: seconds without the flag
+  // Thousands of workgroups, each polling up to `polls` times: seconds of work without the flag.
+  // lavapipe ends an invocation's loops at 65535 iterations; other drivers can poll far longer.
+  const uint32_t groups = 16384;
+  const uint32_t polls = ctx().info().driver_name == "llvmpipe" ? 60000u : (1u << 24);
   vk::Buffer out(ctx(), groups * 64 * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Readback, "out");
-  auto* flag_word = static_cast<volatile uint32_t*>(flag.mapped_data());
-  *flag_word = 0;
+  auto* words = static_cast<volatile uint32_t*>(flag.mapped_data());
+  words[0] = 1;  // warm-up: compile the kernel (lavapipe compiles at the first dispatch), no waiting
+  {
+    vk::CommandBatch warm(ctx(), "warm-up");
+    UnitDispatchParams p{};
+    p.count = 1;
+    p.param0 = polls;
+    p.param1 = 1;
+    warm.dispatch(spin, {vk::Binding::storage(flag), vk::Binding::storage(out)}, p, 1);
+    warm.submit_and_wait();
+  }
+  words[0] = 0;
+  words[1] = 0;
   UnitDispatchParams p{};
   p.count = groups * 64;
+  p.param0 = polls;
   p.param1 = 1;  // wait for the flag
   {
     vk::CommandBatch batch(ctx(), "spin batch");
@@ -99,15 +116,19 @@ TEST_F(Submit, TimeoutNamesTheStuckPass) {
       EXPECT_NE(m.find("stuck in pass 'wait for host'"), std::string::npos) << m;
     }
     auto waited = std::chrono::steady_clock::now() - t0;
-    *flag_word = 1;  // let the kernel finish
+    // Let the kernel finish, once it has started (under load its first workgroup may start late).
+    for (auto w0 = std::chrono::steady_clock::now(); words[1] == 0 && std::chrono::steady_clock::now() - w0 < std::chrono::seconds(10);)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    words[0] = 1;
     std::atomic_thread_fence(std::memory_order_seq_cst);
     EXPECT_TRUE(timed_out) << "the kernel cannot finish before the host sets its flag";
     EXPECT_LT(waited, std::chrono::seconds(2)) << "the wait did not stop at the timeout";
   }  // the destructor waits for the kernel before freeing anything
-  EXPECT_FALSE(ctx().hung());
-  uvec4 result;
-  out.download(ctx(), &result, sizeof result);
-  EXPECT_GT(result.w, 0u) << "the kernel polled the flag";
+  EXPECT_FALSE(ctx().device_lost());
+  std::vector<uvec4> results = out.download<uvec4>(ctx(), size_t(groups) * 64);
+  uint32_t most_polls = 0;
+  for (const uvec4& r : results) most_polls = std::max(most_polls, r.w);
+  EXPECT_GT(most_polls, 0u) << "the kernel polled the flag";
   std::vector<uvec4> keys(4, uvec4(1u));
   std::vector<uvec4> r = unit_dispatch<uvec4, uvec4>("tests/rng_probe", keys, 4, 8);
   EXPECT_EQ(r[0], rng_hash(1u, 1u, 1u, 1u));
