@@ -1,7 +1,6 @@
 #include "vk/commands.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <iostream>
 #include <stdexcept>
 

@@ -218,7 +218,6 @@ void Context::create_device() {
     vkDestroyDevice(device_, nullptr);
     throw std::runtime_error("vkCmdPushDescriptorSetKHR is missing on " + info_.name);
   }
-  info_.debug_utils_labels = cmd_begin_label && cmd_end_label;
 
   VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT | VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;

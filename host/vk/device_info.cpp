@@ -39,7 +39,6 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
   vkEnumerateDeviceExtensionProperties(pd, nullptr, &ext_count, exts.data());
   d.push_descriptors = has_extension(exts, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
   bool atomic_float_ext = has_extension(exts, VK_EXT_SHADER_ATOMIC_FLOAT_EXTENSION_NAME);
-  d.atomic_float_extension = atomic_float_ext;
 
   VkPhysicalDevicePushDescriptorPropertiesKHR push{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PUSH_DESCRIPTOR_PROPERTIES_KHR};
   VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES, d.push_descriptors ? &push : nullptr};

@@ -31,15 +31,13 @@ struct DeviceInfo {
   uint32_t min_storage_offset_alignment = 1;
   uint32_t min_uniform_offset_alignment = 1;
   uint32_t max_push_descriptors = 0;
-  bool atomic_float_extension = false;  // VK_EXT_shader_atomic_float present
-  bool float32_atomic_add = false;      // ... and its shaderBufferFloat32AtomicAdd
-  bool float32_atomics = false;         // ... and its shaderBufferFloat32Atomics (load/store/exchange)
+  bool float32_atomic_add = false;  // VK_EXT_shader_atomic_float's shaderBufferFloat32AtomicAdd
+  bool float32_atomics = false;     // ... and its shaderBufferFloat32Atomics (load/store/exchange)
   bool int64_atomics = false;       // shaderBufferInt64Atomics
   bool shader_int64 = false;
   float timestamp_period_ns = 0;  // nanoseconds per tick
   uint32_t timestamp_valid_bits = 0;  // of the compute queue; 0 = no timestamps
   bool push_descriptors = false;
-  bool debug_utils_labels = false;
 
   int compute_queue_family = -1;
   std::string unsuitable_reason;  // empty when icvk can run on it

@@ -30,8 +30,6 @@ class DeviceHandle {
     if (handle_ != VK_NULL_HANDLE) Destroy(device_, handle_, nullptr);
     handle_ = VK_NULL_HANDLE;
   }
-  // Gives up ownership without destroying (used when a hung GPU may still use the object).
-  T release() { return std::exchange(handle_, VK_NULL_HANDLE); }
   T get() const { return handle_; }
   const T& get_ref() const { return handle_; }  // for APIs taking a pointer to handles
   explicit operator bool() const { return handle_ != VK_NULL_HANDLE; }

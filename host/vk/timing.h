@@ -19,7 +19,6 @@ class TimingTable {
   const std::vector<PassTiming>& rows() const { return rows_; }  // in first-seen order
   const PassTiming* find(std::string_view pass) const;
   double total_ms() const;
-  void clear() { rows_.clear(); }
   // A fixed-width table: pass, total ms, count, ms per execution.
   std::string format() const;
 
