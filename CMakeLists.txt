@@ -16,6 +16,11 @@ option(ICVK_BUILD_HOST "Build the Vulkan host layer, the kernels and the icvk ex
 
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(OpenEXR 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 if(ICVK_BUILD_HOST)
   find_package(Vulkan REQUIRED)
   find_package(CLI11 REQUIRED)

@@ -5,9 +5,16 @@ add_library(icvk_core STATIC
   util/env.cpp
   util/paths.cpp
   util/shared_headers.cpp
-  util/version.cpp)
+  util/version.cpp
+  util/progress.cpp
+  util/interrupt.cpp
+  scene/scene.cpp
+  scene/scene_loader.cpp
+  io/image_io.cpp
+  accel/bvh_build.cpp)
 target_include_directories(icvk_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(icvk_core PUBLIC icvk_shared Threads::Threads)
+target_link_libraries(icvk_core PUBLIC icvk_shared Threads::Threads
+                      PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader OpenEXR::OpenEXR PkgConfig::STB)
 target_compile_definitions(icvk_core PRIVATE ICVK_VERSION_STRING="${PROJECT_VERSION}")
 icvk_warnings(icvk_core)
 icvk_float_checks(icvk_core)

@@ -18,6 +18,10 @@ add_executable(icvk_core_tests
   core/frame_test.cpp
   core/chi2_test.cpp
   core/paths_test.cpp
+  core/scene_loader_test.cpp
+  core/image_io_test.cpp
+  core/progress_test.cpp
+  core/bvh_build_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main)

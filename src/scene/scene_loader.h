@@ -1,0 +1,29 @@
+// scene_loader.h: reads a JSON scene (docs/scene-format.md) or a bare Wavefront OBJ.
+#pragma once
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "scene/scene.h"
+
+namespace icvk {
+
+// A user error in an input file. what() names the file, where in it, and the problem:
+//   "scene.json: materials[2].albdo: unknown key"
+//   "box.obj: line 17: face refers to vertex 9 of 8"
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Loads `path`: a .json scene, or a .obj model (its MTL materials, a camera framed automatically
+// on its bounds, default settings). Throws InputError for any problem with the input: missing or
+// unreadable file, malformed JSON or OBJ, unknown keys, wrong types, out-of-range values, missing
+// MTL, no triangles, non-finite vertices, a scene with no light. Zero-area triangles are dropped
+// and counted in Scene::dropped_degenerate.
+Scene load_scene(const std::filesystem::path& path);
+
+// A camera looking at the box [lo, hi] from its front (+z side), the whole box in view.
+Camera frame_camera(glm::vec3 lo, glm::vec3 hi, uint32_t width, uint32_t height);
+
+}  // namespace icvk
