@@ -32,6 +32,7 @@ include(cmake/Warnings.cmake)
 
 add_subdirectory(shaders)
 add_subdirectory(src)
+add_subdirectory(tools)
 if(ICVK_BUILD_HOST)
   add_subdirectory(host)
 endif()

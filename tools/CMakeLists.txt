@@ -1,0 +1,18 @@
+# Build-time tools. make_bench_scene writes the large traversal-benchmark scene into the build
+# tree (it is generated, not committed: ~20 MB of OBJ text).
+add_executable(icvk_make_bench_scene make_bench_scene.cpp)
+target_link_libraries(icvk_make_bench_scene PRIVATE glm::glm)
+icvk_warnings(icvk_make_bench_scene)
+icvk_float_checks(icvk_make_bench_scene)
+
+set(ICVK_BENCH_SCENE_DIR ${CMAKE_BINARY_DIR}/assets)
+add_custom_command(
+  OUTPUT ${ICVK_BENCH_SCENE_DIR}/bench-large.obj ${ICVK_BENCH_SCENE_DIR}/bench-large.mtl
+         ${ICVK_BENCH_SCENE_DIR}/bench-large.json
+  COMMAND icvk_make_bench_scene ${ICVK_BENCH_SCENE_DIR}
+  DEPENDS icvk_make_bench_scene
+  COMMENT "Generating the benchmark scene assets/bench-large.{obj,mtl,json}"
+  VERBATIM)
+add_custom_target(icvk_bench_scene ALL
+  DEPENDS ${ICVK_BENCH_SCENE_DIR}/bench-large.obj ${ICVK_BENCH_SCENE_DIR}/bench-large.mtl
+          ${ICVK_BENCH_SCENE_DIR}/bench-large.json)
