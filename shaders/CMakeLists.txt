@@ -9,7 +9,11 @@ endif()
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake)
 
 # Kernels of the renderer (one entry point per file under passes/). Later issues add them here.
-set(ICVK_PASS_SHADERS "")
+set(ICVK_PASS_SHADERS
+  passes/trace_rays.comp
+  passes/primary.comp
+  passes/direct.comp
+  passes/pathtrace.comp)
 
 # Kernels used only by tests: embedded into the test binaries, never into icvk.
 set(ICVK_TEST_SHADERS
@@ -23,3 +27,7 @@ set(ICVK_TEST_SHADERS
 icvk_embed_shaders(icvk_test_shaders NAMESPACE icvk::test_shaders ROOT ${CMAKE_CURRENT_SOURCE_DIR}
                    INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR} SOURCES ${ICVK_TEST_SHADERS})
 target_include_directories(icvk_test_shaders PUBLIC ${PROJECT_SOURCE_DIR}/src)
+
+icvk_embed_shaders(icvk_pass_shaders NAMESPACE icvk::pass_shaders ROOT ${CMAKE_CURRENT_SOURCE_DIR}
+                   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR} SOURCES ${ICVK_PASS_SHADERS})
+target_include_directories(icvk_pass_shaders PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -9,12 +9,18 @@ add_library(icvk_core STATIC
   util/progress.cpp
   util/interrupt.cpp
   scene/scene.cpp
-  scene/scene_loader.cpp
-  io/image_io.cpp
-  accel/bvh_build.cpp)
+  scene/scene_loader.cpp scene/json_reader.cpp scene/obj_reader.cpp scene/triangulate.cpp scene/scene_geometry.cpp scene/scene_materials.cpp
+  io/image_io.cpp io/exr_io.cpp io/png_io.cpp io/atomic_file.cpp
+  accel/bvh_build.cpp
+  accel/gpu_bvh.cpp
+  accel/cpu_trace.cpp
+  render/frame_setup.cpp
+  util/asset_paths.cpp)
 target_include_directories(icvk_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_core PUBLIC icvk_shared Threads::Threads
                       PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader OpenEXR::OpenEXR PkgConfig::STB)
-target_compile_definitions(icvk_core PRIVATE ICVK_VERSION_STRING="${PROJECT_VERSION}")
+target_compile_definitions(icvk_core PRIVATE ICVK_VERSION_STRING="${PROJECT_VERSION}"
+                           ICVK_SOURCE_SCENE_DIR="${PROJECT_SOURCE_DIR}/assets/scenes"
+                           ICVK_BUILD_ASSET_DIR="${CMAKE_BINARY_DIR}/assets")
 icvk_warnings(icvk_core)
 icvk_float_checks(icvk_core)

@@ -22,9 +22,12 @@ add_executable(icvk_core_tests
   core/image_io_test.cpp
   core/progress_test.cpp
   core/bvh_build_test.cpp
+  core/traverse_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main)
+target_compile_definitions(icvk_core_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ICVK_BENCH_SCENE="${CMAKE_BINARY_DIR}/assets/bench-large.json")
+add_dependencies(icvk_core_tests icvk_bench_scene)
 icvk_warnings(icvk_core_tests)
 gtest_discover_tests(icvk_core_tests DISCOVERY_MODE PRE_TEST
                      PROPERTIES LABELS core TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
@@ -51,7 +54,8 @@ add_executable(icvk_gpu_tests
   gpu/resources_test.cpp
   gpu/submit_test.cpp
   gpu/sync_validation_test.cpp
-  gpu/pipeline_cache_test.cpp)
+  gpu/pipeline_cache_test.cpp
+  gpu/traverse_dispatch_test.cpp)
 target_include_directories(icvk_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_gpu_tests PRIVATE icvk_host icvk_test_shaders GTest::gtest)
 icvk_warnings(icvk_gpu_tests)

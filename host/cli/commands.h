@@ -1,14 +1,51 @@
 #pragma once
 // Entry points of the icvk subcommands; each returns the process exit code.
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "vk/context.h"
+
+namespace CLI {
+class App;
+}
 
 namespace icvk::cli {
 
 struct GlobalOptions {
   std::string device;  // --device NAME|INDEX
   bool validation = false;
+  bool quiet = false;  // --quiet: no progress or diagnostics on stderr
 };
 
+struct BenchOptions {
+  std::vector<std::string> scenes;  // names or paths; empty: cornell-box and bench-large
+  uint32_t rays = 1u << 20;
+  uint32_t repeat = 3;
+  bool no_cpu = false;
+  std::string json;
+};
+
+// `icvk render`: what was given on the command line; unset values keep the scene's own settings.
+struct RenderCliOptions {
+  std::string scene;   // name ("cornell-box") or .json/.obj path
+  std::string output;  // .exr or .png; empty: "<scene name>.exr" in the current directory
+  std::string method;  // "pt" or "direct"; empty: the scene's default
+  std::optional<uint32_t> spp, seed, max_depth;
+  std::string resolution;  // "WxH"; empty: the scene camera's
+  std::string backend = "gpu";
+  float exposure = 0.0f;  // EV, for PNG output
+  bool stats = false;
+  std::string stats_json;
+};
+
+vk::ContextOptions context_options(const GlobalOptions& options);
+
 int run_devices(const GlobalOptions& options);
+int run_bench_traversal(const GlobalOptions& options, const BenchOptions& bench);
+// Adds the `render` subcommand and its options (validated while parsing) to `app`.
+CLI::App* add_render_command(CLI::App& app, RenderCliOptions& render);
+int run_render(const GlobalOptions& options, const RenderCliOptions& render);
 
 }  // namespace icvk::cli

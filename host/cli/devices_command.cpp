@@ -54,3 +54,14 @@ int run_devices(const GlobalOptions& options) {
 }
 
 }  // namespace icvk::cli
+
+namespace icvk::cli {
+
+vk::ContextOptions context_options(const GlobalOptions& options) {
+  vk::ContextOptions o;
+  o.device = options.device;
+  o.validation = options.validation;
+  return o;
+}
+
+}  // namespace icvk::cli

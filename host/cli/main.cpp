@@ -17,6 +17,17 @@ int main(int argc, char** argv) {
   app.add_option("--device", options.device, "Vulkan device: index or name substring (see `icvk devices`); env ICVK_DEVICE");
   app.add_flag("--validation", options.validation, "Enable the Khronos validation layer; env ICVK_VALIDATION=1");
   CLI::App* devices = app.add_subcommand("devices", "List Vulkan devices and the limits icvk depends on");
+  app.add_flag("-q,--quiet", options.quiet, "No progress or diagnostics on stderr");
+
+  cli::BenchOptions bench;
+  CLI::App* bench_cmd = app.add_subcommand("bench", "Benchmarks that print figures");
+  CLI::App* bench_traversal = bench_cmd->add_subcommand("traversal", "Mrays/s of GPU and CPU traversal, coherent and incoherent rays");
+  bench_traversal->add_option("--scene", bench.scenes, "Scene names or files (default: cornell-box bench-large)");
+  bench_traversal->add_option("--rays", bench.rays, "Rays per set")->check(CLI::Range(1u, 1u << 24));
+  bench_traversal->add_option("--repeat", bench.repeat, "Timed repetitions (the best is kept)")->check(CLI::Range(1u, 100u));
+  bench_traversal->add_flag("--no-cpu", bench.no_cpu, "Skip the CPU traversal");
+  bench_traversal->add_option("--json", bench.json, "Also write the figures as JSON");
+  bench_cmd->require_subcommand(1);
   app.require_subcommand(0, 1);
 
   try {
@@ -27,6 +38,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*devices) return cli::run_devices(options);
+    if (*bench_traversal) return cli::run_bench_traversal(options, bench);
     std::cout << app.help();
     return 0;
   } catch (const std::exception& e) {

@@ -7,6 +7,38 @@
 // Specialization constant ids (0..15 are reserved for the framework).
 #define ICVK_SPEC_LOCAL_SIZE_X 0
 
+// Kernels that trace rays: spec constant 1 selects closest-hit (0) or any-hit (1) queries where a
+// kernel offers both.
+#define ICVK_SPEC_TRACE_ANY_HIT 1
+
+// Scene bindings shared by every kernel that traces rays (shaders/lib/scene_bvh.glsl).
+#define ICVK_BINDING_BVH_NODES 0
+#define ICVK_BINDING_BVH_TRIANGLES 1
+// Scene shading data (shaders/lib/scene_shading.glsl).
+#define ICVK_BINDING_SHADING_NORMALS 2
+#define ICVK_BINDING_MATERIALS 3
+#define ICVK_BINDING_LIGHTS 4
+#define ICVK_BINDING_FRAME 5
+// Pass-specific bindings start here.
+#define ICVK_BINDING_PASS0 6
+// The ray-tracing test and benchmark kernel (shaders/passes/trace_rays.comp) reads only the BVH:
+// its rays and hits follow it directly, so it binds four buffers.
+#define ICVK_BINDING_TRACE_RAYS 2
+#define ICVK_BINDING_TRACE_HITS 3
+// G-buffer (written by primary.comp, read by later passes) and accumulation buffers.
+#define ICVK_BINDING_GBUFFER_POSITION ICVK_BINDING_PASS0
+#define ICVK_BINDING_GBUFFER_NORMAL (ICVK_BINDING_PASS0 + 1)
+#define ICVK_BINDING_GBUFFER_GEOMETRY (ICVK_BINDING_PASS0 + 2)
+#define ICVK_BINDING_GBUFFER_ALBEDO (ICVK_BINDING_PASS0 + 3)
+#define ICVK_BINDING_ACCUM_COLOR (ICVK_BINDING_PASS0 + 4)
+#define ICVK_BINDING_ACCUM_DIRECT (ICVK_BINDING_PASS0 + 5)
+
+// Specialization constants of the render passes: the scene's features (SceneFeatures), so code a
+// scene does not need is folded away when the pipeline is created.
+#define ICVK_SPEC_HAS_SKY 2
+#define ICVK_SPEC_HAS_LIGHTS 3
+#define ICVK_SPEC_HAS_NORMALS 4
+
 // Default 1D workgroup size the host specializes kernels with.
 #define ICVK_DEFAULT_LOCAL_SIZE_X 64
 

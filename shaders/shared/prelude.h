@@ -6,6 +6,7 @@
 //   INLINE     function qualifier (C++ `inline`, nothing in GLSL)
 //   OUT(T)     output parameter (C++ `T&`, GLSL `out T`)
 //   INOUT(T)   in/out parameter (C++ `T&`, GLSL `inout T`)
+//   PRECISE    GLSL `precise` (no fused multiply-add); nothing in C++, built with -ffp-contract=off
 //   ICVK_BEGIN / ICVK_END  open and close namespace icvk::gpu in C++, nothing in GLSL
 //     (it also pulls in GLM's names, so `using namespace icvk::gpu` brings glm along).
 // OUT and INOUT differ in one way: GLSL copies out on return, C++ references alias. So never read
@@ -20,12 +21,14 @@
 #define INLINE inline
 #define OUT(T) T&
 #define INOUT(T) T&
+#define PRECISE
 #define ICVK_BEGIN namespace icvk::gpu { using namespace glm;
 #define ICVK_END }
 #else
 #define INLINE
 #define OUT(T) out T
 #define INOUT(T) inout T
+#define PRECISE precise
 #define ICVK_BEGIN
 #define ICVK_END
 #endif

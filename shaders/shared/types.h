@@ -46,6 +46,78 @@ ICVK_STRUCT(FrameSample)
   F(vec2, v2b)
 ICVK_STRUCT(LayoutCanary)
 
+// A ray as the traversal test and benchmark kernels read it.
+#define ICVK_FIELDS_RayDesc(F) \
+  F(vec3, origin)              \
+  F(float, tmin)               \
+  F(vec3, dir)                 \
+  F(float, tmax)
+ICVK_STRUCT(RayDesc)
+
+// A closest-hit result: distance, the triangle's index in the BVH leaf order (k_no_hit on a miss) and the
+// barycentric weights of the triangle's second and third vertices.
+#define ICVK_FIELDS_RayHit(F) \
+  F(float, t)                 \
+  F(uint, prim)               \
+  F(float, b1)                \
+  F(float, b2)
+ICVK_STRUCT(RayHit)
+
+// Per-frame constants every render pass reads (one uniform buffer): the camera, the image, the
+// sky and the light list, and the path tracer's settings. Filled by host/render/frame_uniforms.cpp.
+#define ICVK_FIELDS_FrameUniforms(F) \
+  F(vec3, cam_position)              \
+  F(float, cam_tan_half_fov)         \
+  F(vec3, cam_forward)               \
+  F(float, cam_aspect)               \
+  F(vec3, cam_right)                 \
+  F(float, cam_pixel_spread)         \
+  F(vec3, cam_up)                    \
+  F(uint, width)                     \
+  F(vec3, sky_radiance)              \
+  F(uint, height)                    \
+  F(uint, seed)                      \
+  F(uint, max_depth)                 \
+  F(uint, rr_start_depth)            \
+  F(uint, light_count)               \
+  F(float, light_total_power)        \
+  F(float, scene_radius)             \
+  F(uint, reserved0)                 \
+  F(uint, reserved1)
+ICVK_STRUCT(FrameUniforms)
+
+// A material. Diffuse now; the reserved vec4s hold the glossy lobe and the participating medium
+// of later issues, so the layout (and every kernel's binding) stays put when they arrive.
+#define ICVK_FIELDS_GpuMaterial(F) \
+  F(vec3, albedo)                  \
+  F(uint, flags)                   \
+  F(vec3, emission)                \
+  F(float, reserved0)              \
+  F(vec4, glossy_reserved)         \
+  F(vec4, medium_reserved)
+ICVK_STRUCT(GpuMaterial)
+
+// An emissive triangle of the light list, with its alias-table entry (Walker's alias method:
+// slot i is taken with probability alias_prob, else slot alias_index).
+#define ICVK_FIELDS_GpuLight(F) \
+  F(vec3, v0)                   \
+  F(float, alias_prob)          \
+  F(vec3, edge1)                \
+  F(uint, alias_index)          \
+  F(vec3, edge2)                \
+  F(float, select_pdf)          \
+  F(vec3, emission)             \
+  F(float, area)
+ICVK_STRUCT(GpuLight)
+
+// Push constants of the sample passes: which sample of the progressive render this dispatch adds.
+#define ICVK_FIELDS_SamplePush(F) \
+  F(uint, sample_index)           \
+  F(uint, samples_per_dispatch)   \
+  F(uint, reserved0)              \
+  F(uint, reserved1)
+ICVK_STRUCT(SamplePush)
+
 ICVK_END
 
 // X(Name, index, is_push_constant) for every shared struct. index counts up from 0 in order: the
@@ -54,6 +126,12 @@ ICVK_END
   X(UnitDispatchParams, 0, 1)      \
   X(DirectionSample, 1, 0)         \
   X(FrameSample, 2, 0)             \
-  X(LayoutCanary, 3, 0)
+  X(LayoutCanary, 3, 0)            \
+  X(RayDesc, 4, 0)                 \
+  X(RayHit, 5, 0)                  \
+  X(FrameUniforms, 6, 0)           \
+  X(GpuMaterial, 7, 0)             \
+  X(GpuLight, 8, 0)                \
+  X(SamplePush, 9, 0)
 
 #endif

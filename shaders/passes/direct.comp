@@ -1,0 +1,30 @@
+#version 460
+// direct: adds samples of direct lighting at each pixel's G-buffer surface (emission seen, NEE
+// and a BSDF-sampled ray, MIS-combined) to the running sums.
+#extension GL_GOOGLE_include_directive : require
+#include "lib/scene_shading.glsl"
+
+layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
+layout(push_constant) uniform Push { SamplePush pc; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_POSITION) readonly buffer G0 { vec4 g_position[]; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_NORMAL) readonly buffer G1 { vec4 g_normal[]; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_GEOMETRY) readonly buffer G2 { vec4 g_geometry[]; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_ALBEDO) readonly buffer G3 { vec4 g_albedo[]; };
+layout(std430, binding = ICVK_BINDING_ACCUM_COLOR) buffer A0 { vec4 accum_color[]; };
+
+void main() {
+  uvec2 p = tiled_pixel(gl_GlobalInvocationID.x, (frame.width + 7u) / 8u);
+  if (p.x >= frame.width || p.y >= frame.height) return;
+  uint i = p.y * frame.width + p.x;
+  GBufferTexel g;
+  g.position_depth = g_position[i];
+  g.normal_material = g_normal[i];
+  g.geometry_cone = g_geometry[i];
+  g.albedo_emission = g_albedo[i];
+  vec4 color = accum_color[i];
+  for (uint k = 0u; k < pc.samples_per_dispatch; ++k) {
+    PathSample s = direct_sample(frame, c_features, p.x, p.y, pc.sample_index + k, g);
+    color += vec4(s.color, float(s.rays));
+  }
+  accum_color[i] = color;
+}

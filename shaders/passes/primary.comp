@@ -1,0 +1,22 @@
+#version 460
+// primary: the G-buffer, one camera ray through each pixel centre.
+#extension GL_GOOGLE_include_directive : require
+#include "lib/scene_shading.glsl"
+
+layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
+layout(push_constant) uniform Push { SamplePush pc; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_POSITION) writeonly buffer G0 { vec4 g_position[]; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_NORMAL) writeonly buffer G1 { vec4 g_normal[]; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_GEOMETRY) writeonly buffer G2 { vec4 g_geometry[]; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_ALBEDO) writeonly buffer G3 { vec4 g_albedo[]; };
+
+void main() {
+  uvec2 p = tiled_pixel(gl_GlobalInvocationID.x, (frame.width + 7u) / 8u);
+  if (p.x >= frame.width || p.y >= frame.height) return;
+  uint i = p.y * frame.width + p.x;
+  GBufferTexel g = primary_gbuffer(frame, c_features, p.x, p.y);
+  g_position[i] = g.position_depth;
+  g_normal[i] = g.normal_material;
+  g_geometry[i] = g.geometry_cone;
+  g_albedo[i] = g.albedo_emission;
+}

@@ -1,0 +1,166 @@
+// path_tracer.h: one sample of the reference path tracer and of the direct pass, the same code on
+// the GPU (shaders/passes/pathtrace.comp, direct.comp) and the CPU (src/render/cpu_renderer.cpp).
+//
+// Diffuse surfaces; at every vertex next-event estimation (shading.h) plus a cosine-sampled
+// continuation whose emission or sky is MIS-weighted; Russian roulette from rr_start_depth.
+// A contribution that reaches the camera after b diffuse bounces counts only when b <= max_depth;
+// b <= 1 is "direct" (emission seen directly, and light after one bounce), the rest "indirect".
+//
+// Random numbers: rng_hash(pixel index, dimension, sample index, seed); dimension 0 is the pixel
+// jitter, 1 + 3d .. 3 + 3d the light, sky, continuation and roulette choices at vertex d.
+#ifndef ICVK_SHARED_PATH_TRACER_H
+#define ICVK_SHARED_PATH_TRACER_H
+#include "prelude.h"
+#include "camera.h"
+#include "shading.h"
+
+ICVK_BEGIN
+
+struct PathSample {
+  vec3 color;
+  vec3 direct;
+  uint rays;
+};
+
+INLINE vec4 rng_vec4(uvec4 h) {
+  return vec4(rng_unit_float(h.x), rng_unit_float(h.y), rng_unit_float(h.z), rng_unit_float(h.w));
+}
+
+INLINE void add_contribution(INOUT(PathSample) ps, vec3 c, uint bounces) {
+  ps.color += c;
+  if (bounces <= 1u) ps.direct += c;
+}
+
+// Follows a path from `origin` along unit `dir`. bsdf_pdf is the density the first ray was
+// sampled with (0 for a camera ray); `bounces` the diffuse bounces before it.
+INLINE void continue_path(FrameUniforms f, uint features, uint stream, uint sample_index, vec3 origin, vec3 dir,
+                          vec3 throughput, float bsdf_pdf, uint first_bounce, INOUT(PathSample) ps) {
+  for (uint depth = first_bounce;; ++depth) {
+    RayHit hit;
+    ps.rays += 1u;
+    if (!trace_closest(prepare_ray(origin, dir, 0.0f), k_ray_far, hit)) {
+      add_contribution(ps, throughput * sky_found(f, features, bsdf_pdf), depth);
+      break;
+    }
+    Surface s = surface_at(hit, dir, features);
+    GpuMaterial m = scene_material(s.material);
+    add_contribution(ps, throughput * emission_found(features, s, m, dir, hit.t, bsdf_pdf), depth);
+    if (depth >= f.max_depth) break;
+
+    vec4 u_light = rng_vec4(rng_hash(stream, 1u + 3u * depth, sample_index, f.seed));
+    vec4 u_other = rng_vec4(rng_hash(stream, 2u + 3u * depth, sample_index, f.seed));
+    vec3 nee = next_event(f, features, s, m.albedo, u_light, vec2(u_other.x, u_other.y), ps.rays);
+    add_contribution(ps, throughput * nee, depth + 1u);
+
+    vec3 t;
+    vec3 b;
+    frame_from_normal(s.ns, t, b);
+    vec3 local = sample_cosine_hemisphere(vec2(u_other.z, u_other.w));
+    vec3 wi = frame_to_world(local, t, b, s.ns);
+    // A shading normal may send the sample below the geometric surface: end the path there
+    // rather than leak light through the surface.
+    if (dot(wi, s.ng) <= 0.0f || local.z <= 0.0f) break;
+    throughput *= m.albedo;  // f * cos / pdf = (albedo / pi) * cos / (cos / pi)
+    bsdf_pdf = local.z * k_inv_pi;
+    if (depth + 1u >= f.rr_start_depth) {
+      float q = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95f);
+      float u_rr = rng_unit_float(rng_hash(stream, 3u + 3u * depth, sample_index, f.seed).x);
+      if (!(u_rr < q)) break;
+      throughput /= q;
+    }
+    origin = offset_ray_origin(s.position, s.ng);
+    dir = wi;
+  }
+}
+
+// One path-traced sample of pixel (x, y): a jittered camera ray, then continue_path.
+INLINE PathSample path_trace_sample(FrameUniforms f, uint features, uint x, uint y, uint sample_index) {
+  uint stream = y * f.width + x;
+  vec4 u = rng_vec4(rng_hash(stream, 0u, sample_index, f.seed));
+  vec3 dir = camera_direction(f, float(x) + u.x, float(y) + u.y);
+  PathSample ps;
+  ps.color = vec3(0.0f);
+  ps.direct = vec3(0.0f);
+  ps.rays = 0u;
+  continue_path(f, features, stream, sample_index, f.cam_position, dir, vec3(1.0f), 0.0f, 0u, ps);
+  return ps;
+}
+
+// Pixels are visited in 8x8 tiles (one 64-invocation workgroup each) so neighbouring rays run
+// together; `tiles_x` = ceil(width / 8).
+INLINE uvec2 tiled_pixel(uint invocation, uint tiles_x) {
+  uint tile = invocation / 64u;
+  uint within = invocation % 64u;
+  return uvec2((tile % tiles_x) * 8u + within % 8u, (tile / tiles_x) * 8u + within / 8u);
+}
+
+// The G-buffer of pixel (x, y): the surface through the pixel centre.
+struct GBufferTexel {
+  vec4 position_depth;   // xyz position, w distance along the camera ray (k_ray_far on a miss)
+  vec4 normal_material;  // xyz shading normal facing the camera, w material id (bits; k_no_hit on a miss)
+  vec4 geometry_cone;    // xyz geometric normal facing the camera, w ray-cone width at the hit
+  vec4 albedo_emission;  // xyz albedo, w luminance of the emission seen (front faces only)
+};
+
+INLINE GBufferTexel primary_gbuffer(FrameUniforms f, uint features, uint x, uint y) {
+  vec3 dir = camera_direction(f, float(x) + 0.5f, float(y) + 0.5f);
+  GBufferTexel g;
+  RayHit hit;
+  if (!trace_closest(prepare_ray(f.cam_position, dir, 0.0f), k_ray_far, hit)) {
+    g.position_depth = vec4(0.0f, 0.0f, 0.0f, k_ray_far);
+    g.normal_material = vec4(0.0f, 0.0f, 0.0f, uintBitsToFloat(k_no_hit));
+    g.geometry_cone = vec4(0.0f);
+    g.albedo_emission = vec4(0.0f);
+    return g;
+  }
+  Surface s = surface_at(hit, dir, features);
+  GpuMaterial m = scene_material(s.material);
+  g.position_depth = vec4(s.position, hit.t);
+  g.normal_material = vec4(s.ns, uintBitsToFloat(s.material));
+  g.geometry_cone = vec4(s.ng, camera_cone_width(f, hit.t));
+  g.albedo_emission = vec4(m.albedo, s.front ? luminance(m.emission) : 0.0f);
+  return g;
+}
+
+// One sample of direct lighting at the G-buffer surface of pixel (x, y): emission seen, plus
+// next-event estimation and one BSDF-sampled ray, MIS-combined (the light after one bounce).
+INLINE PathSample direct_sample(FrameUniforms f, uint features, uint x, uint y, uint sample_index, GBufferTexel g) {
+  PathSample ps;
+  ps.color = vec3(0.0f);
+  ps.direct = vec3(0.0f);
+  ps.rays = 0u;
+  uint material = floatBitsToUint(g.normal_material.w);
+  if (material == k_no_hit) {
+    add_contribution(ps, sky_found(f, features, 0.0f), 0u);
+    return ps;
+  }
+  GpuMaterial m = scene_material(material);
+  if (g.albedo_emission.w > 0.0f) add_contribution(ps, m.emission, 0u);
+  Surface s;
+  s.position = vec3(g.position_depth.x, g.position_depth.y, g.position_depth.z);
+  s.ns = vec3(g.normal_material.x, g.normal_material.y, g.normal_material.z);
+  s.ng = vec3(g.geometry_cone.x, g.geometry_cone.y, g.geometry_cone.z);
+  s.material = material;
+  s.front = true;
+  s.select_pdf = 0.0f;
+  s.area = 0.0f;
+  uint stream = y * f.width + x;
+  FrameUniforms one_bounce = f;
+  one_bounce.max_depth = 1u;
+  one_bounce.rr_start_depth = 1000u;
+  vec4 u_light = rng_vec4(rng_hash(stream, 1u, sample_index, f.seed));
+  vec4 u_other = rng_vec4(rng_hash(stream, 2u, sample_index, f.seed));
+  add_contribution(ps, next_event(f, features, s, m.albedo, u_light, vec2(u_other.x, u_other.y), ps.rays), 1u);
+  vec3 t;
+  vec3 b;
+  frame_from_normal(s.ns, t, b);
+  vec3 local = sample_cosine_hemisphere(vec2(u_other.z, u_other.w));
+  vec3 wi = frame_to_world(local, t, b, s.ns);
+  if (dot(wi, s.ng) > 0.0f && local.z > 0.0f)
+    continue_path(one_bounce, features, stream, sample_index, offset_ray_origin(s.position, s.ng), wi, m.albedo,
+                  local.z * k_inv_pi, 1u, ps);
+  return ps;
+}
+
+ICVK_END
+#endif
