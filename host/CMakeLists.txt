@@ -11,12 +11,13 @@ add_library(icvk_host STATIC
   vk/timing.cpp
   render/gpu_bvh_buffers.cpp
   render/ray_tracer.cpp
+  render/renderer.cpp
   bench/traversal_bench.cpp)
 target_include_directories(icvk_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_host PUBLIC icvk_core icvk_pass_shaders Vulkan::Vulkan)
 icvk_warnings(icvk_host)
 icvk_float_checks(icvk_host)
 
-add_executable(icvk cli/main.cpp cli/devices_command.cpp cli/bench_command.cpp)
+add_executable(icvk cli/main.cpp cli/devices_command.cpp cli/bench_command.cpp cli/render_command.cpp)
 target_link_libraries(icvk PRIVATE icvk_host CLI11::CLI11 nlohmann_json::nlohmann_json)
 icvk_warnings(icvk)

@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
   bench_traversal->add_flag("--no-cpu", bench.no_cpu, "Skip the CPU traversal");
   bench_traversal->add_option("--json", bench.json, "Also write the figures as JSON");
   bench_cmd->require_subcommand(1);
+  cli::RenderCliOptions render;
+  CLI::App* render_cmd = cli::add_render_command(app, render);
   app.require_subcommand(0, 1);
 
   try {
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
   try {
     if (*devices) return cli::run_devices(options);
     if (*bench_traversal) return cli::run_bench_traversal(options, bench);
+    if (*render_cmd) return cli::run_render(options, render);
     std::cout << app.help();
     return 0;
   } catch (const std::exception& e) {

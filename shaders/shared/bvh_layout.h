@@ -46,5 +46,10 @@ INLINE uint bvh_leaf_entry(uint first_triangle, uint count) {
   return k_bvh_entry_leaf | ((count - 1u) << 29u) | first_triangle;
 }
 
+// The position a triangle texel holds in xyz.
+INLINE vec3 triangle_vertex(uvec4 texel) {
+  return vec3(uintBitsToFloat(texel.x), uintBitsToFloat(texel.y), uintBitsToFloat(texel.z));
+}
+
 ICVK_END
 #endif

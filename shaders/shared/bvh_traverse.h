@@ -92,10 +92,6 @@ INLINE void order_far_first(INOUT(float) ta, INOUT(uint) ea, INOUT(float) tb, IN
 INLINE uint leaf_first_triangle(uint entry) { return entry & (k_bvh_max_triangles - 1u); }
 INLINE uint leaf_triangle_count(uint entry) { return ((entry >> 29u) & 3u) + 1u; }
 
-INLINE vec3 triangle_vertex(uvec4 texel) {
-  return vec3(uintBitsToFloat(texel.x), uintBitsToFloat(texel.y), uintBitsToFloat(texel.z));
-}
-
 // Closest hit in (r.tmin, t_max]; hit.prim is the hit triangle's index in the BVH's leaf order
 // (its texels start at 3 * prim; texel 0.w holds the scene's own triangle index). Equal distances go to the lower index, so the result
 // does not depend on traversal order. Returns false (hit.prim = k_no_hit) on a miss.

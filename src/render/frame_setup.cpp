@@ -2,15 +2,17 @@
 
 #include <cmath>
 
+#include "shared/features.h"
+
 namespace icvk {
 
-gpu::FrameUniforms frame_uniforms(const Scene& scene, uint32_t width, uint32_t height) {
+gpu::FrameUniforms camera_uniforms(const Scene& scene, uint32_t width, uint32_t height) {
   const Camera& c = scene.camera;
   gpu::FrameUniforms f{};
-  glm::vec3 forward = glm::normalize(c.forward);
-  glm::vec3 right = glm::normalize(glm::cross(forward, c.up));
-  glm::vec3 up = glm::cross(right, forward);
-  float tan_half = std::tan(glm::radians(c.vertical_fov_deg) * 0.5f);
+  const glm::vec3 forward = glm::normalize(c.forward);
+  const glm::vec3 right = glm::normalize(glm::cross(forward, c.up));
+  const glm::vec3 up = glm::cross(right, forward);
+  const float tan_half = std::tan(glm::radians(c.vertical_fov_deg) * 0.5f);
   f.cam_position = c.position;
   f.cam_tan_half_fov = tan_half;
   f.cam_forward = forward;
@@ -20,10 +22,19 @@ gpu::FrameUniforms frame_uniforms(const Scene& scene, uint32_t width, uint32_t h
   f.cam_up = up;
   f.width = width;
   f.height = height;
+  return f;
+}
+
+gpu::FrameUniforms frame_uniforms(const Scene& scene, const SceneTables& tables, const RenderOptions& options) {
+  gpu::FrameUniforms f = camera_uniforms(scene, options.width, options.height);
   f.sky_radiance = scene.sky_radiance;
-  f.seed = scene.settings.seed;
-  f.max_depth = scene.settings.max_depth;
-  f.rr_start_depth = scene.settings.rr_start_depth;
+  f.seed = options.seed;
+  f.max_depth = options.method == RenderMethod::Direct ? 1u : options.max_depth;
+  f.rr_start_depth = options.rr_start_depth;
+  const bool has_lights = (tables.feature_mask & gpu::k_feature_lights) != 0u;
+  f.light_count = has_lights ? static_cast<uint32_t>(tables.lights.size()) : 0u;
+  f.light_total_power = tables.total_light_power;
+  f.scene_radius = tables.scene_radius;
   return f;
 }
 

@@ -1,12 +1,17 @@
-// frame_setup.h: the per-frame constants (shaders/shared/types.h FrameUniforms) from a scene.
+// frame_setup.h: the per-frame constants (shaders/shared/types.h FrameUniforms) of a render.
 #pragma once
+#include "render/render_types.h"
+#include "render/scene_tables.h"
 #include "scene/scene.h"
 #include "shared/types.h"
 
 namespace icvk {
 
-// Camera and sky from the scene; image size width x height; the path tracer's settings; light
-// count and total power from the caller (see src/render/light_table.h).
-gpu::FrameUniforms frame_uniforms(const Scene& scene, uint32_t width, uint32_t height);
+// The camera of `scene` for a width x height image, the other fields zero.
+gpu::FrameUniforms camera_uniforms(const Scene& scene, uint32_t width, uint32_t height);
+
+// Camera and sky from the scene; image size, seed and path settings from `options`; the light
+// list's size and power from `tables`.
+gpu::FrameUniforms frame_uniforms(const Scene& scene, const SceneTables& tables, const RenderOptions& options);
 
 }  // namespace icvk

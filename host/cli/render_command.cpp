@@ -1,0 +1,273 @@
+// `icvk render`: loads a scene, renders it on the GPU (or the CPU reference), writes an EXR with
+// AOV layers or a tone-mapped PNG, and optionally prints or saves statistics. Ctrl-C stops after
+// the current sample and still writes the partial image (exit code 130).
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+
+#include "commands.h"
+#include "io/atomic_file.h"
+#include "io/image_io.h"
+#include "render/cpu_renderer.h"
+#include "render/renderer.h"
+#include "scene/scene_loader.h"
+#include "util/asset_paths.h"
+#include "util/interrupt.h"
+#include "util/progress.h"
+#include "util/version.h"
+#include "vk/pipeline.h"
+
+namespace icvk::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The loader's limits for a camera resolution (src/scene/scene_loader.cpp), so that a size the
+// command line accepts is also one a scene file may give.
+constexpr uint32_t k_max_side = 16384;
+constexpr uint64_t k_max_pixels = uint64_t(1) << 26;
+constexpr double k_max_exposure = 64.0;
+
+const std::map<std::string, RenderMethod> k_methods = {{"pt", RenderMethod::PathTrace}, {"direct", RenderMethod::Direct}};
+
+const char* method_name(RenderMethod m) { return m == RenderMethod::Direct ? "direct" : "pt"; }
+
+std::optional<std::pair<uint32_t, uint32_t>> parse_resolution(const std::string& s) {
+  const size_t x = s.find_first_of("xX");
+  if (x == std::string::npos) return std::nullopt;
+  auto side = [](const char* begin, const char* end) -> std::optional<uint32_t> {
+    uint32_t v = 0;
+    const auto [ptr, ec] = std::from_chars(begin, end, v);
+    if (ec != std::errc() || ptr != end || begin == end || v < 1 || v > k_max_side) return std::nullopt;
+    return v;
+  };
+  const std::optional<uint32_t> w = side(s.data(), s.data() + x), h = side(s.data() + x + 1, s.data() + s.size());
+  if (!w || !h || uint64_t(*w) * *h > k_max_pixels) return std::nullopt;
+  return std::pair(*w, *h);
+}
+
+const CLI::Validator k_resolution_check(
+    [](std::string& s) -> std::string {
+      if (parse_resolution(s)) return {};
+      return "resolution '" + s + "' is not WxH with W and H in [1, " + std::to_string(k_max_side) +
+             "] and W*H at most " + std::to_string(k_max_pixels) + " pixels";
+    },
+    "WxH", "resolution");
+
+// CLI::Range lets NaN through; the exposure must be a finite number of stops.
+const CLI::Validator k_exposure_check(
+    [](std::string& s) -> std::string {
+      double v = 0.0;
+      if (CLI::detail::lexical_cast(s, v) && std::isfinite(v) && std::fabs(v) <= k_max_exposure) return {};
+      return "exposure '" + s + "' is not a number in [-64, 64]";
+    },
+    "EV", "exposure");
+
+enum class OutputFormat { Exr, Png };
+
+OutputFormat output_format(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext == ".exr") return OutputFormat::Exr;
+  if (ext == ".png") return OutputFormat::Png;
+  throw std::runtime_error(path.string() + ": unknown output format '" + path.extension().string() +
+                           "' (expected .exr or .png)");
+}
+
+RenderOptions render_options(const Scene& scene, const RenderCliOptions& cli) {
+  RenderOptions o = default_render_options(scene);
+  if (!cli.method.empty()) o.method = k_methods.at(cli.method);
+  if (cli.spp) o.spp = *cli.spp;
+  if (cli.seed) o.seed = *cli.seed;
+  if (cli.max_depth) o.max_depth = *cli.max_depth;
+  if (!cli.resolution.empty()) std::tie(o.width, o.height) = *parse_resolution(cli.resolution);
+  return o;
+}
+
+double mrays_per_s(uint64_t rays, double ms) { return ms > 0.0 ? static_cast<double>(rays) / (ms * 1e3) : 0.0; }
+
+RenderResult render(const GlobalOptions& global, const RenderCliOptions& cli, const Scene& scene,
+                    const RenderOptions& options) {
+  Progress progress("render", options.spp, "spp", global.quiet);
+  const auto start = std::chrono::steady_clock::now();
+  const RenderProgress on_progress = [&](uint32_t samples_done, uint64_t rays) {
+    const std::chrono::duration<double, std::milli> elapsed = std::chrono::steady_clock::now() - start;
+    char rate[48];
+    // The GPU renderer counts rays only at the end: it reports samples per second meanwhile.
+    if (rays > 0)
+      std::snprintf(rate, sizeof rate, "%.2f Mrays/s", mrays_per_s(rays, elapsed.count()));
+    else
+      std::snprintf(rate, sizeof rate, "%.2f spp/s", samples_done * 1e3 / std::max(elapsed.count(), 1e-3));
+    progress.update(samples_done, rate);
+    return !interrupt_requested();
+  };
+  RenderResult result;
+  if (cli.backend == "cpu") {
+    result = render_cpu(scene, options, on_progress);
+  } else {
+    vk::Context ctx(context_options(global));
+    vk::PipelineLibrary pipelines(ctx);
+    result = render_gpu(ctx, pipelines, scene, options, on_progress);
+  }
+  progress.finish();
+  return result;
+}
+
+void write_image(const fs::path& path, OutputFormat format, const Scene& scene, const RenderOptions& options,
+                 const RenderResult& r, float exposure) {
+  if (format == OutputFormat::Png) {
+    write_png(path, r.width, r.height, r.color, exposure);
+    return;
+  }
+  LayeredImage image;
+  image.width = r.width;
+  image.height = r.height;
+  image.layers = {{"", 3, r.color},         {"albedo", 3, r.albedo}, {"normal", 3, r.normal},
+                  {"depth", 1, r.depth},    {"direct", 3, r.direct}, {"indirect", 3, r.indirect}};
+  image.attributes = {{"icvk.version", std::string(version())},
+                      {"icvk.scene", scene.source.string()},
+                      {"icvk.method", method_name(options.method)},
+                      {"icvk.spp", std::to_string(r.samples_done)},
+                      {"icvk.seed", std::to_string(options.seed)},
+                      {"icvk.max_depth", std::to_string(options.max_depth)},
+                      {"icvk.device", r.device},
+                      {"icvk.resolution", std::to_string(r.width) + "x" + std::to_string(r.height)}};
+  write_exr(path, image);
+}
+
+double gpu_ms(const RenderResult& r) {
+  double ms = 0.0;
+  for (const PassTime& p : r.passes) ms += p.ms;
+  return ms;
+}
+
+void print_stats(const Scene& scene, const RenderOptions& options, const RenderResult& r) {
+  std::string features;
+  for (const std::string& f : feature_names(scene_features(scene))) features += (features.empty() ? "" : ", ") + f;
+  std::printf("scene        %s (%s)\n", scene.name.c_str(), scene.source.string().c_str());
+  std::printf("triangles    %zu\n", scene.triangle_count());
+  std::printf("features     %s\n", features.c_str());
+  std::printf("device       %s\n", r.device.c_str());
+  std::printf("method       %s, max depth %u, seed %u\n", method_name(options.method), options.max_depth, options.seed);
+  std::printf("resolution   %ux%u\n", r.width, r.height);
+  std::printf("spp          %u of %u%s\n", r.samples_done, options.spp, r.interrupted ? " (interrupted)" : "");
+  if (!r.passes.empty()) {
+    std::printf("%-24s %10s %11s %12s\n", "GPU pass", "ms", "dispatches", "ms/dispatch");
+    for (const PassTime& p : r.passes) {
+      const double per = p.dispatches ? p.ms / p.dispatches : 0.0;
+      std::printf("  %-22s %10.3f %11u %12.4f\n", p.name.c_str(), p.ms, p.dispatches, per);
+    }
+  }
+  const double gpu = gpu_ms(r);
+  std::printf("GPU time     %.3f ms\n", gpu);
+  if (r.compile_ms > 0.0) std::printf("compile      %.3f ms (first dispatches)\n", r.compile_ms);
+  std::printf("wall time    %.3f ms\n", r.wall_ms);
+  std::printf("rays         %llu (%.2f Mrays/s wall", static_cast<unsigned long long>(r.rays), mrays_per_s(r.rays, r.wall_ms));
+  if (gpu > 0.0) std::printf(", %.2f Mrays/s GPU", mrays_per_s(r.rays, gpu));
+  std::printf(")\n");
+}
+
+void write_stats_json(const fs::path& path, const Scene& scene, const RenderOptions& options, const RenderResult& r) {
+  nlohmann::json passes = nlohmann::json::array();
+  for (const PassTime& p : r.passes) passes.push_back({{"name", p.name}, {"ms", p.ms}, {"dispatches", p.dispatches}});
+  const double gpu = gpu_ms(r);
+  const nlohmann::json out = {
+      {"scene", scene.name},
+      {"scene_path", scene.source.string()},
+      {"triangles", scene.triangle_count()},
+      {"features", feature_names(scene_features(scene))},
+      {"device", r.device},
+      {"settings",
+       {{"method", method_name(options.method)},
+        {"spp", options.spp},
+        {"width", r.width},
+        {"height", r.height},
+        {"seed", options.seed},
+        {"max_depth", options.max_depth}}},
+      {"passes", passes},
+      {"gpu_ms", gpu},
+      {"compile_ms", r.compile_ms},
+      {"wall_ms", r.wall_ms},
+      {"rays", r.rays},
+      {"mrays_per_s", mrays_per_s(r.rays, r.wall_ms)},
+      {"gpu_mrays_per_s", mrays_per_s(r.rays, gpu)},
+      {"samples_done", r.samples_done},
+      {"interrupted", r.interrupted}};
+  const std::string text = out.dump(2) + "\n";
+  AtomicFile file(path);
+  file.write(text.data(), text.size());
+  file.commit();
+}
+
+}  // namespace
+
+CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
+  CLI::App* cmd = app.add_subcommand("render", "Render a scene to an EXR (with AOV layers) or a PNG");
+  // Global options (--device, --validation, --quiet) may also follow `render`.
+  cmd->fallthrough();
+  cmd->footer("Global options --device, --validation and -q/--quiet may be given before or after `render`.");
+  cmd->add_option("SCENE", r.scene, "Scene name (e.g. cornell-box) or a .json/.obj file")->required();
+  cmd->add_option("-o,--output", r.output, "Output .exr (float, AOV layers) or .png (tone-mapped sRGB); default: <scene name>.exr");
+  cmd->add_option("--method", r.method, "pt (path tracer) or direct (direct lighting only); default: pt")
+      ->check(CLI::IsMember({"pt", "direct"}));
+  cmd->add_option("--spp", r.spp, "Samples per pixel; default: the scene's")->check(CLI::Range(1u, 1000000u));
+  cmd->add_option("--resolution", r.resolution, "Image size WxH, e.g. 640x480; default: the scene camera's")
+      ->check(k_resolution_check);
+  cmd->add_option("--seed", r.seed, "Random seed (any 32-bit unsigned value); default: the scene's");
+  cmd->add_option("--max-depth", r.max_depth, "Bounces, 1 = direct lighting only; default: the scene's")
+      ->check(CLI::Range(1u, 64u));
+  cmd->add_option("--backend", r.backend, "gpu (Vulkan) or cpu (the reference renderer, slow)")
+      ->check(CLI::IsMember({"gpu", "cpu"}))
+      ->capture_default_str();
+  cmd->add_option("--exposure", r.exposure, "Exposure in stops applied before tone mapping (PNG only)")
+      ->check(k_exposure_check)
+      ->capture_default_str();
+  cmd->add_flag("--stats", r.stats, "Print scene, device, GPU time per pass and Mrays/s after the render");
+  cmd->add_option("--stats-json", r.stats_json, "Also write the statistics as JSON to this file");
+  return cmd;
+}
+
+int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
+  install_interrupt_handler();
+  const fs::path scene_path = resolve_scene_path(cli.scene);
+  // Scene::name is the file's stem, known before loading: outputs are checked first, so a bad
+  // output path fails before a long load and render rather than after.
+  const fs::path output = cli.output.empty() ? fs::path(scene_path.stem().string() + ".exr") : fs::path(cli.output);
+  const OutputFormat format = output_format(output);
+  check_writable(output);
+  if (!cli.stats_json.empty()) check_writable(cli.stats_json);
+
+  const Scene scene = load_scene(scene_path);
+  if (scene.dropped_degenerate && !global.quiet) {
+    std::cerr << scene.source.string() << ": dropped " << scene.dropped_degenerate << " degenerate triangles\n";
+  }
+  const RenderOptions options = render_options(scene, cli);
+  const RenderResult result = render(global, cli, scene, options);
+
+  const bool wrote = result.samples_done > 0;  // an image of no samples holds nothing worth keeping
+  if (wrote) write_image(output, format, scene, options, result, cli.exposure);
+  if (cli.stats) print_stats(scene, options, result);
+  if (!cli.stats_json.empty()) write_stats_json(cli.stats_json, scene, options, result);
+  if (!result.interrupted) return 0;
+  if (!global.quiet) {
+    if (wrote)
+      std::cerr << "interrupted after " << result.samples_done << " of " << options.spp << " samples; wrote "
+                << output.string() << "\n";
+    else
+      std::cerr << "interrupted before the first sample; nothing written\n";
+  }
+  return 130;
+}
+
+}  // namespace icvk::cli

@@ -1,0 +1,22 @@
+// render_output.h: turns the renderers' running sums and G-buffer into RenderResult images. The
+// GPU and CPU renderers keep the same per-pixel layout (the kernels' buffers), so both finish here.
+#pragma once
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/render_types.h"
+
+namespace icvk {
+
+struct RenderAccumulators {
+  // Per pixel, row-major: colour sum (w: rays traced), direct-light sum, and the G-buffer texels of
+  // shaders/shared/path_tracer.h GBufferTexel.
+  std::vector<glm::vec4> color, direct;
+  std::vector<glm::vec4> position_depth, normal_material, geometry_cone, albedo_emission;
+};
+
+// Fills r.color/direct/indirect (sums divided by `samples`) and the AOVs, and r.rays.
+void finish_images(const RenderAccumulators& acc, uint32_t width, uint32_t height, uint32_t samples, RenderResult& r);
+
+}  // namespace icvk

@@ -1,0 +1,61 @@
+// render_types.h: what a render is asked for and what it returns, shared by the GPU renderer
+// (host/render/renderer.h) and the CPU reference renderer (src/render/cpu_renderer.h).
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace icvk {
+
+enum class RenderMethod {
+  PathTrace,  // "pt": the reference path tracer
+  Direct,     // "direct": emission + direct lighting only (the direct pass, NEE + BSDF sampling, MIS)
+};
+
+struct RenderOptions {
+  RenderMethod method = RenderMethod::PathTrace;
+  uint32_t width = 512;
+  uint32_t height = 512;
+  uint32_t spp = 64;
+  uint32_t seed = 0;
+  uint32_t max_depth = 8;       // bounces: 1 = direct lighting only
+  uint32_t rr_start_depth = 3;  // Russian roulette from this bounce on
+};
+
+// Options from the scene's own render settings and camera resolution.
+RenderOptions default_render_options(const Scene& scene);
+
+// Per-pass GPU time (from timestamps), summed over the render.
+struct PassTime {
+  std::string name;
+  double ms = 0.0;
+  uint32_t dispatches = 0;
+};
+
+// Images are width*height pixels, row-major from the top-left.
+struct RenderResult {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  std::vector<float> color;     // RGB: the estimate of pixel radiance
+  std::vector<float> direct;    // RGB: emission seen directly + light after one bounce
+  std::vector<float> indirect;  // RGB: color - direct (two or more bounces)
+  std::vector<float> albedo;    // RGB of the surface seen through the pixel centre (0 on a miss)
+  std::vector<float> normal;    // RGB: shading normal facing the camera (0 on a miss)
+  std::vector<float> depth;     // 1 channel: distance along the camera ray (+inf on a miss)
+  uint32_t samples_done = 0;    // per pixel; < spp when interrupted
+  uint64_t rays = 0;            // rays traced (camera, bounce and shadow rays)
+  bool interrupted = false;
+  double wall_ms = 0.0;
+  double compile_ms = 0.0;      // first dispatches (pipeline compilation) when measurable
+  std::vector<PassTime> passes;
+  std::string device;           // "llvmpipe (LLVM 15...)" or "cpu (2 threads)"
+};
+
+// Called after every sample pass with the samples done so far and rays traced; returning false
+// stops the render early (the result then holds the samples done).
+using RenderProgress = std::function<bool(uint32_t samples_done, uint64_t rays)>;
+
+}  // namespace icvk

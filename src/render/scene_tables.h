@@ -1,0 +1,34 @@
+// scene_tables.h: the scene as the shading code reads it (shaders/shared/shading.h): the packed
+// BVH, materials, the emissive-triangle light list with its alias table, shading normals in BVH
+// leaf order, and the feature mask. Built once per scene; uploaded by host/render/, read
+// directly by the CPU reference renderer.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "accel/gpu_bvh.h"
+#include "scene/scene.h"
+#include "shared/types.h"
+
+namespace icvk {
+
+struct SceneTables {
+  GpuBvh bvh;                                // triangle texel 2.w holds each triangle's light select pdf
+  std::vector<gpu::GpuMaterial> materials;
+  std::vector<gpu::GpuLight> lights;         // one dummy entry when the scene has none
+  std::vector<glm::uvec4> shading_normals;   // 3 per BVH triangle, or one dummy texel without normals
+  SceneFeatures features;
+  uint32_t feature_mask = 0;                 // k_feature_* bits
+  float total_light_power = 0.0f;            // sum of pi * area * luminance(emission)
+  float scene_radius = 0.0f;                 // half the diagonal of the scene's bounds
+};
+
+SceneTables build_scene_tables(const Scene& scene);
+
+// Walker/Vose alias table over `weights` (not all zero): fills alias_prob and alias_index of
+// lights[i] so that choose_light() picks i with probability weights[i] / sum.
+void build_alias_table(const std::vector<double>& weights, std::vector<gpu::GpuLight>& lights);
+
+}  // namespace icvk
