@@ -55,9 +55,12 @@ add_executable(icvk_gpu_tests
   gpu/submit_test.cpp
   gpu/sync_validation_test.cpp
   gpu/pipeline_cache_test.cpp
-  gpu/traverse_dispatch_test.cpp)
+  gpu/traverse_dispatch_test.cpp
+  gpu/render_test.cpp)
 target_include_directories(icvk_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(icvk_gpu_tests PRIVATE icvk_host icvk_test_shaders GTest::gtest)
+target_link_libraries(icvk_gpu_tests PRIVATE icvk_host icvk_test_shaders GTest::gtest nlohmann_json::nlohmann_json)
+target_compile_definitions(icvk_gpu_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ICVK_BENCH_SCENE="${CMAKE_BINARY_DIR}/assets/bench-large.json")
+add_dependencies(icvk_gpu_tests icvk_bench_scene)
 icvk_warnings(icvk_gpu_tests)
 gtest_discover_tests(icvk_gpu_tests DISCOVERY_MODE PRE_TEST
                      PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
@@ -92,6 +95,9 @@ add_test(NAME cli.no_driver_says_how_to_install_lavapipe
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 set_tests_properties(cli.no_driver_says_how_to_install_lavapipe PROPERTIES LABELS core)
 
+# `icvk render` end to end: outputs, options and every kind of bad input.
+include(cli/render_cli_tests.cmake)
+
 # Every test has a time limit, also under a plain `ctest` (the GPU tests' own timeout is 120 s).
 get_property(icvk_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${icvk_all_tests} PROPERTIES TIMEOUT 300)
@@ -100,3 +106,9 @@ set_tests_properties(${icvk_all_tests} PROPERTIES TIMEOUT 300)
 add_executable(icvk_dispatch_bench bench/dispatch_bench.cpp)
 target_link_libraries(icvk_dispatch_bench PRIVATE icvk_host icvk_test_shaders)
 icvk_warnings(icvk_dispatch_bench)
+
+# Writes tests/data/cornell-box-reference.json (run by hand; see the file's description).
+add_executable(icvk_make_cornell_reference tools/make_cornell_reference.cpp)
+target_include_directories(icvk_make_cornell_reference PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(icvk_make_cornell_reference PRIVATE icvk_host nlohmann_json::nlohmann_json)
+icvk_warnings(icvk_make_cornell_reference)

@@ -27,7 +27,7 @@ std::vector<RayDesc> camera_rays(const Scene& scene, uint32_t count) {
   float aspect = static_cast<float>(scene.camera.width) / static_cast<float>(scene.camera.height);
   uint32_t h = std::max(1u, static_cast<uint32_t>(std::sqrt(static_cast<float>(count) / aspect)));
   uint32_t w = std::max(1u, count / h);
-  gpu::FrameUniforms f = frame_uniforms(scene, w, h);
+  gpu::FrameUniforms f = camera_uniforms(scene, w, h);
   std::vector<RayDesc> rays;
   rays.reserve(size_t{w} * h);
   for (uint32_t y = 0; y < h; ++y)

@@ -14,6 +14,7 @@ SceneFeatures scene_features(const Scene& scene) {
     if (any_positive(scene.materials[id].emission)) ++f.emissive_triangle_count;
   }
   f.has_emissive_triangles = f.emissive_triangle_count > 0;
+  f.has_shading_normals = !scene.normals.empty();
   return f;
 }
 
@@ -23,6 +24,7 @@ std::vector<std::string> feature_names(const SceneFeatures& features) {
   if (features.has_emissive_triangles) {
     names.push_back("emissive-triangles (" + std::to_string(features.emissive_triangle_count) + ")");
   }
+  if (features.has_shading_normals) names.push_back("shading-normals");
   if (names.empty()) names.push_back("none");
   return names;
 }

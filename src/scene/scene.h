@@ -59,6 +59,7 @@ struct SceneFeatures {
   bool has_sky = false;                 // sky_radiance is non-zero
   bool has_emissive_triangles = false;  // some triangle's material emits
   uint32_t emissive_triangle_count = 0;
+  bool has_shading_normals = false;     // some triangle has interpolated vertex normals
   // Later: has_glossy, has_media.
 };
 

@@ -17,13 +17,16 @@ std::vector<std::filesystem::path> scene_search_dirs() {
 
 std::filesystem::path resolve_scene_path(const std::string& name_or_path) {
   std::filesystem::path p(name_or_path);
-  if (std::filesystem::exists(p)) return p;
+  // A regular file only: a directory of the same name (assets/scenes/cornell-box/) is not a scene.
+  if (std::filesystem::is_regular_file(p)) return p;
   bool bare = p.parent_path().empty() && !p.has_extension();
-  if (!bare) throw std::runtime_error(name_or_path + ": no such file");
+  if (!bare) {
+    throw std::runtime_error(name_or_path + (std::filesystem::exists(p) ? ": not a file" : ": no such file"));
+  }
   std::string looked;
   for (const std::filesystem::path& dir : scene_search_dirs()) {
     std::filesystem::path candidate = dir / (name_or_path + ".json");
-    if (std::filesystem::exists(candidate)) return candidate;
+    if (std::filesystem::is_regular_file(candidate)) return candidate;
     looked += "\n  " + candidate.string();
   }
   throw std::runtime_error("no scene named '" + name_or_path + "'; looked for:" + looked);

@@ -11,6 +11,10 @@
 #include "render/ray_tracer.h"
 #include "support/gpu_env.h"
 #include "support/traversal_scenes.h"
+#include "render/frame_setup.h"
+#include "scene/scene_loader.h"
+#include "shared/camera.h"
+#include "util/asset_paths.h"
 
 namespace icvk::test {
 namespace {
@@ -63,6 +67,26 @@ TEST_F(TraverseDispatch, FarFromOriginMatchesCpu) {
   TriangleSoup soup = random_soup(5000, 10.0f, glm::vec3(1e5f, 0.0f, -1e5f), 13);
   expect_gpu_matches_cpu(soup, random_rays(20000, glm::vec3(1e5f, 0.0f, -1e5f), glm::vec3(1e5f + 10.0f, 10.0f, -1e5f + 10.0f), 14));
 }
+
+// Half camera rays through jittered pixels (coherent), half from random points inside the scene's
+// bounds in random directions (incoherent).
+void expect_scene_matches_cpu(const Scene& scene) {
+  TriangleSoup soup{scene.positions, scene.material_ids};
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const glm::vec3& p : scene.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const glm::vec3 margin = 0.01f * (hi - lo);
+  std::vector<RayDesc> rays = random_rays(50000, lo + margin, hi - margin, 21);
+  const FrameUniforms f = camera_uniforms(scene, 250, 200);
+  for (uint32_t k = 0; k < 50000; ++k) {
+    const float jitter = 0.5f + 0.4f * std::sin(static_cast<float>(k));
+    rays.push_back({f.cam_position, 0.0f, camera_direction(f, static_cast<float>(k % 250) + jitter, static_cast<float>(k / 250) + 0.5f), 1e30f});
+  }
+  expect_gpu_matches_cpu(soup, rays);
+}
+
+TEST_F(TraverseDispatch, CornellBoxMatchesCpu) { expect_scene_matches_cpu(load_scene(resolve_scene_path("cornell-box"))); }
+
+TEST_F(TraverseDispatch, LargeBenchSceneMatchesCpu) { expect_scene_matches_cpu(load_scene(ICVK_BENCH_SCENE)); }
 
 }  // namespace
 }  // namespace icvk::test

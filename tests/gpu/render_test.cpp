@@ -1,0 +1,144 @@
+// The GPU renderer against analytic answers (furnace, sky-plane), the CPU reference renderer
+// running the same shared code, a stored high-sample reference of the Cornell box, and itself
+// (determinism).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "render/cpu_renderer.h"
+#include "render/renderer.h"
+#include "scene/scene_loader.h"
+#include "support/gpu_env.h"
+#include "support/image_stats.h"
+#include "util/asset_paths.h"
+
+namespace icvk::test {
+namespace {
+
+class Render : public GpuTest {
+ protected:
+  RenderResult render(const Scene& scene, const RenderOptions& o) { return render_gpu(ctx(), pipelines(), scene, o); }
+};
+
+Scene builtin(const char* name) { return load_scene(resolve_scene_path(name)); }
+
+RenderOptions small(const Scene& scene, uint32_t size, uint32_t spp, uint32_t seed = 1) {
+  RenderOptions o = default_render_options(scene);
+  o.width = o.height = size;
+  o.spp = spp;
+  o.seed = seed;
+  return o;
+}
+
+// Every pixel of the image is an independent estimate of the same radiance: their mean is within
+// 3 standard errors of it (the error estimated from the pixels' spread).
+void expect_uniform_radiance(const RenderResult& r, double expected) {
+  for (int c = 0; c < 3; ++c) {
+    const MeanAndError m = channel_mean(r.color, c);
+    EXPECT_NEAR(m.mean, expected, 3.0 * m.error + 1e-6) << "channel " << c << " error " << m.error;
+    EXPECT_LT(m.error, 0.004 * expected) << "too noisy to test anything";
+  }
+  for (float v : r.color) ASSERT_TRUE(std::isfinite(v));
+}
+
+TEST_F(Render, FurnaceRadianceIsEmissionOverOneMinusAlbedo) {
+  const Scene scene = builtin("furnace");  // a = 0.5, e = 1: L = 2 (truncated at 64 bounces: 2 - 2^-63)
+  const RenderResult r = render(scene, small(scene, 48, 16));
+  expect_uniform_radiance(r, 2.0);
+  EXPECT_EQ(r.samples_done, 16u);
+  EXPECT_GT(r.rays, 48u * 48u * 16u);
+}
+
+TEST_F(Render, SkyPlaneRadianceIsAlbedoTimesIrradianceOverPi) {
+  const Scene scene = builtin("sky-plane");  // E = pi L, L_out = a E / pi = 0.5
+  expect_uniform_radiance(render(scene, small(scene, 32, 16)), 0.5);
+  RenderOptions direct = small(scene, 32, 16);
+  direct.method = RenderMethod::Direct;
+  expect_uniform_radiance(render(scene, direct), 0.5);
+}
+
+TEST_F(Render, AovsDescribeTheVisibleSurface) {
+  const Scene scene = builtin("sky-plane");
+  const RenderResult r = render(scene, small(scene, 16, 1));
+  // The camera looks straight down from 3 units: depth 3 / cos(angle off axis), normal +y, albedo 0.5.
+  const size_t centre = 8 * 16 + 8;
+  EXPECT_NEAR(r.depth[centre], 3.0f, 0.05f);
+  for (size_t i = 0; i < size_t{16} * 16; ++i) {
+    EXPECT_GE(r.depth[i], 3.0f - 1e-4f);
+    EXPECT_NEAR(r.normal[3 * i + 1], 1.0f, 1e-5f);
+    EXPECT_NEAR(r.albedo[3 * i], 0.5f, 1e-6f);
+  }
+}
+
+TEST_F(Render, SameSeedIsBitIdenticalAndAnotherSeedIsNot) {
+  const Scene scene = builtin("cornell-box");
+  const RenderResult a = render(scene, small(scene, 24, 3, 7));
+  const RenderResult b = render(scene, small(scene, 24, 3, 7));
+  const RenderResult c = render(scene, small(scene, 24, 3, 8));
+  EXPECT_EQ(a.color, b.color);
+  EXPECT_EQ(a.direct, b.direct);
+  EXPECT_EQ(a.rays, b.rays);
+  EXPECT_NE(a.color, c.color);
+}
+
+// The CPU reference renderer runs the same shared functions with the same random numbers: pixel
+// for pixel the results agree to float rounding, except where rounding flips a branch (a ray that
+// grazes an edge, a roulette draw at its threshold).
+TEST_F(Render, GpuMatchesCpuReferenceRenderer) {
+  const Scene scene = builtin("cornell-box");
+  for (RenderMethod method : {RenderMethod::PathTrace, RenderMethod::Direct}) {
+    RenderOptions o = small(scene, 24, 2, 3);
+    o.method = method;
+    const RenderResult gpu = render(scene, o);
+    const RenderResult cpu = render_cpu(scene, o);
+    ASSERT_EQ(gpu.color.size(), cpu.color.size());
+    size_t differing = 0;
+    for (size_t i = 0; i < gpu.color.size(); ++i) {
+      const float tolerance = 1e-3f * std::max(1.0f, std::fabs(cpu.color[i]));
+      if (std::fabs(gpu.color[i] - cpu.color[i]) > tolerance) ++differing;
+    }
+    EXPECT_LE(differing, gpu.color.size() / 50) << "values differing between GPU and CPU";
+    EXPECT_EQ(gpu.albedo, cpu.albedo);
+    for (int c = 0; c < 3; ++c) {
+      const MeanAndError g = channel_mean(gpu.color, c), k = channel_mean(cpu.color, c);
+      EXPECT_NEAR(g.mean, k.mean, 0.01 * k.mean) << "channel " << c;
+    }
+  }
+}
+
+// Patch means of the Cornell box against tests/data/cornell-box-reference.json (how it was made
+// is written in the file). Two independent renders give each pixel's noise: the variance of
+// (a - b) / 2 is that of the average of a and b.
+TEST_F(Render, CornellBoxMatchesStoredReference) {
+  std::ifstream in(ICVK_SOURCE_DIR "/tests/data/cornell-box-reference.json");
+  ASSERT_TRUE(in) << "missing tests/data/cornell-box-reference.json";
+  const nlohmann::json ref = nlohmann::json::parse(in);
+  const Scene scene = builtin("cornell-box");
+  const uint32_t size = ref.at("resolution"), patch = ref.at("patch");
+  const uint32_t spp = 16;
+  const RenderResult a = render(scene, small(scene, size, spp, 101));
+  const RenderResult b = render(scene, small(scene, size, spp, 202));
+  const std::vector<PatchStats> patches = patch_means_from_pair(a.color, b.color, size, patch);
+  const auto& expected = ref.at("patches");
+  ASSERT_EQ(expected.size(), patches.size());
+  size_t outside = 0;
+  double worst = 0.0;
+  for (size_t p = 0; p < patches.size(); ++p) {
+    for (int c = 0; c < 3; ++c) {
+      const double want = expected[p].at("mean")[c], want_error = expected[p].at("error")[c];
+      const double error = std::sqrt(patches[p].error[c] * patches[p].error[c] + want_error * want_error);
+      const double z = std::fabs(patches[p].mean[c] - want) / std::max(error, 1e-9);
+      worst = std::max(worst, z);
+      if (z > 3.0) ++outside;
+      EXPECT_LT(z, 5.0) << "patch " << p << " channel " << c << ": " << patches[p].mean[c] << " vs " << want;
+    }
+  }
+  // Of 3 * patches values, about 0.3% lie past 3 standard errors by chance.
+  EXPECT_LE(outside, 2 + patches.size() * 3 / 100) << "worst z " << worst;
+}
+
+}  // namespace
+}  // namespace icvk::test
