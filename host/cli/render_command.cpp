@@ -250,7 +250,8 @@ int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
 
   const Scene scene = load_scene(scene_path);
   if (scene.dropped_degenerate && !global.quiet) {
-    std::cerr << scene.source.string() << ": dropped " << scene.dropped_degenerate << " degenerate triangles\n";
+    std::cerr << scene.source.string() << ": dropped " << scene.dropped_degenerate << " degenerate triangle"
+              << (scene.dropped_degenerate == 1 ? "" : "s") << "\n";
   }
   const RenderOptions options = render_options(scene, cli);
   const RenderResult result = render(global, cli, scene, options);

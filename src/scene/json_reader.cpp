@@ -33,10 +33,16 @@ class DuplicateKeyCheck {
  public:
   explicit DuplicateKeyCheck(const std::string& display) : display_(&display) {}
 
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+  bool operator()(int depth, json::parse_event_t event, json& parsed) {
     switch (event) {
       case json::parse_event_t::object_start:
       case json::parse_event_t::array_start:
+        // A scene nests a few levels; a file nested thousands deep is broken or hostile, and
+        // paths (and the parser's recursion when the document is freed) grow with the depth.
+        if (depth >= k_max_depth) {
+          throw InputError(*display_ + ": " + element_path() + ": nested deeper than " + std::to_string(k_max_depth) +
+                           " levels");
+        }
         frames_.push_back({event == json::parse_event_t::object_start, {}, element_path(), 0, {}});
         break;
       case json::parse_event_t::object_end:
@@ -76,6 +82,7 @@ class DuplicateKeyCheck {
     return parent.path + "[" + std::to_string(parent.next_index++) + "]";
   }
 
+  static constexpr int k_max_depth = 64;
   const std::string* display_;
   std::vector<Frame> frames_;
 };

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <sstream>
 #include <string_view>
 
 #include <tiny_obj_loader.h>
@@ -211,7 +212,9 @@ class ObjParser {
     }
   }
 
-  void load_mtl(std::istream& in, const std::string& mtl_display) {
+  void load_mtl(std::istream& file, const std::string& mtl_display) {
+    const std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+    std::istringstream in(text);
     std::map<std::string, int> ids;
     std::vector<tinyobj::material_t> materials;
     std::string warnings, errors;
@@ -240,6 +243,43 @@ class ObjParser {
         }
       }
       if (!replaced) mesh_.mtl_materials.push_back(std::move(material));
+    }
+    apply_strict_colors(text, mtl_display);
+  }
+
+  // tinyobjloader reads an unparsable number as 0 and "Kd 0.5" as (0.5, 0, 0): the colours we
+  // use are read again here, strictly (one value means grey, as the MTL format has it).
+  void apply_strict_colors(const std::string& text, const std::string& mtl_display) {
+    std::istringstream lines(text);
+    std::string line, current;
+    for (size_t number_of_line = 1; std::getline(lines, line); ++number_of_line) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (const size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+      const std::vector<std::string_view> words = split_words(trim(line));
+      if (words.empty()) continue;
+      if (words[0] == "newmtl" && words.size() > 1) {
+        current = std::string(trim(std::string_view(line).substr(line.find("newmtl") + 6)));
+        continue;
+      }
+      if (words[0] != "Kd" && words[0] != "Ke") continue;
+      const std::string where = mtl_display + ": line " + std::to_string(number_of_line) + ": " + std::string(words[0]);
+      if (words.size() != 2 && words.size() != 4) throw InputError(where + ": needs 1 or 3 numbers");
+      float v[3];
+      for (size_t i = 1; i < words.size(); ++i) {
+        std::string_view w = words[i];
+        if (w.size() > 1 && w[0] == '+') w.remove_prefix(1);
+        double d = 0.0;
+        const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), d);
+        if (ec != std::errc() || end != w.data() + w.size() || !std::isfinite(static_cast<float>(d))) {
+          throw InputError(where + ": '" + std::string(words[i]) + "' is not a finite number");
+        }
+        v[i - 1] = static_cast<float>(d);
+      }
+      const glm::vec3 color = words.size() == 2 ? glm::vec3(v[0]) : glm::vec3(v[0], v[1], v[2]);
+      for (ObjMaterial& m : mesh_.mtl_materials) {
+        if (m.name != current || m.mtl_file != mtl_display) continue;
+        (words[0] == "Kd" ? m.albedo : m.emission) = color;
+      }
     }
   }
 

@@ -159,7 +159,8 @@ PendingMesh read_mesh(const JsonValue& value, const fs::path& json_dir, const st
     const JsonValue file = o.at("file");
     const std::string name = file.string();
     const fs::path resolved = json_dir / name;
-    if (name.empty() || !fs::is_regular_file(resolved)) {
+    if (name.empty()) file.fail("empty file name");
+    if (!fs::is_regular_file(resolved)) {
       file.fail("cannot open '" + name + "' (resolved to " + fs::absolute(resolved).lexically_normal().string() + ")");
     }
     mesh.prefix = display + ": " + file.path() + ": ";
