@@ -733,6 +733,22 @@ TEST_F(SceneLoader, ObjTolerancesThatAreNotErrors) {
   EXPECT_EQ(material_of(s, 0).emission, glm::vec3(2.0f));
 }
 
+TEST_F(SceneLoader, MtlColoursAreReadStrictly) {
+  // One value is grey (tinyobjloader alone would give (0.5, 0, 0)); CRLF and comments are fine.
+  const fs::path p = write("c.obj", "mtllib c.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl glow\nf 1 2 3\n");
+  write("c.mtl", "newmtl glow\r\nKd 0.5 # grey\r\nKe 2\r\n");
+  const Scene s = icvk::load_scene(p);
+  EXPECT_EQ(material_of(s, 0).albedo, glm::vec3(0.5f));
+  EXPECT_EQ(material_of(s, 0).emission, glm::vec3(2.0f));
+  // Numbers tinyobjloader would silently read as 0 are errors naming the MTL, its line and key.
+  write("c.mtl", "newmtl glow\nKd 0.5 0.5 0.5\nKe 1 one 1\n");
+  EXPECT_CONTAINS(error_of(p), "c.mtl: line 3: Ke: 'one' is not a finite number");
+  write("c.mtl", "newmtl glow\nKd nan 0.5 0.5\nKe 1 1 1\n");
+  EXPECT_CONTAINS(error_of(p), "c.mtl: line 2: Kd: 'nan' is not a finite number");
+  write("c.mtl", "newmtl glow\nKd 0.5 0.5\nKe 1 1 1\n");
+  EXPECT_CONTAINS(error_of(p), "c.mtl: line 2: Kd: needs 1 or 3 numbers");
+}
+
 TEST_F(SceneLoader, MissingMtlNamesTheObjAndTheMtl) {
   const fs::path p = write("m.obj", "v 0 0 0\nmtllib missing.mtl\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_EQ(error_of(p), p.string() + ": line 2: cannot open material library 'missing.mtl' (resolved to " +
