@@ -9,6 +9,8 @@
 #include "accel/aabb.h"
 #include "accel/cpu_trace.h"
 #include "accel/gpu_bvh.h"
+#include "shared/frame.h"
+#include "shared/sampling.h"
 
 namespace icvk {
 namespace {
@@ -133,6 +135,51 @@ TEST(Traverse, NoRayLeaksThroughSharedEdges) {
       if (!trace_any(prepare_ray(o, target - o, 0.0f), 10.0f)) ++misses;
     }
   EXPECT_EQ(misses, 0u);
+}
+
+// Offset origins (ray.h offset_ray_origin) never re-hit their own surface, and never cross it: a
+// thin slab (two faces 1e-4 apart, at scales from 1e-2 to 1e4 and far from the origin) blocks a
+// ray that leaves one face towards the other side, and a ray leaving outward misses its own face.
+TEST(Traverse, OffsetOriginsNeitherSelfHitNorTunnel) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  uint32_t self_hits = 0, tunnels = 0, rays = 0;
+  for (float scale : {1e-2f, 1.0f, 1e2f, 1e4f}) {
+    for (glm::vec3 offset : {glm::vec3(0.0f), glm::vec3(3e3f, -1e4f, 7e3f)}) {
+      // A tilted slab: top face (normal n) and bottom face 1e-4 * scale below, both wide.
+      const glm::vec3 n = glm::normalize(glm::vec3(0.3f, 1.0f, 0.2f));
+      glm::vec3 t, b;
+      frame_from_normal(n, t, b);
+      const glm::vec3 c = offset, below = c - 1e-4f * scale * n;
+      const float r = 10.0f * scale;
+      const glm::vec3 quad[4] = {-t - b, t - b, t + b, -t + b};
+      Soup s;
+      for (const glm::vec3 base : {c, below}) {
+        const bool top = base == c;
+        glm::vec3 q[4];
+        for (int k = 0; k < 4; ++k) q[k] = base + r * quad[k];
+        if (top) s.positions.insert(s.positions.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+        else s.positions.insert(s.positions.end(), {q[0], q[2], q[1], q[0], q[3], q[2]});
+        s.materials.insert(s.materials.end(), {0u, 0u});
+      }
+      GpuBvh bvh = build_gpu_bvh(s.positions, s.materials);
+      CpuSceneBinding bind(bvh);
+      for (int i = 0; i < 2000; ++i) {
+        // A point on the top face, from the barycentrics as the shading code computes it.
+        const glm::vec3 p = c + r * ((2.0f * u(rng) - 1.0f) * 0.5f * t + (2.0f * u(rng) - 1.0f) * 0.5f * b);
+        const glm::vec3 up_dir = frame_to_world(sample_cosine_hemisphere(glm::vec2(u(rng), u(rng))), t, b, n);
+        const glm::vec3 origin = offset_ray_origin(p, n);
+        RayHit h;
+        ++rays;
+        if (trace_closest(prepare_ray(origin, up_dir, 0.0f), 1e30f, h)) ++self_hits;
+        // Towards a point under the slab: the top face itself must block it.
+        const glm::vec3 target = p - 5.0f * scale * n + scale * (u(rng) - 0.5f) * t;
+        if (!trace_any(prepare_ray(origin, target - origin, 0.0f), 1.0f)) ++tunnels;
+      }
+    }
+  }
+  EXPECT_EQ(self_hits, 0u) << "of " << rays;
+  EXPECT_EQ(tunnels, 0u) << "of " << rays;
 }
 
 TEST(Traverse, PackedBoxesContainTheirTriangles) {
