@@ -22,7 +22,8 @@ set(ICVK_TEST_SHADERS
   tests/frame_probe.comp
   tests/layout_probe.comp
   tests/resource_probe.comp
-  tests/spin.comp)
+  tests/spin.comp
+  tests/grid_probe.comp)
 
 icvk_embed_shaders(icvk_test_shaders NAMESPACE icvk::test_shaders ROOT ${CMAKE_CURRENT_SOURCE_DIR}
                    INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR} SOURCES ${ICVK_TEST_SHADERS})

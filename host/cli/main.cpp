@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   CLI::App* bench_cmd = app.add_subcommand("bench", "Benchmarks that print figures");
   CLI::App* bench_traversal = bench_cmd->add_subcommand("traversal", "Mrays/s of GPU and CPU traversal, coherent and incoherent rays");
   bench_traversal->add_option("--scene", bench.scenes, "Scene names or files (default: cornell-box bench-large)");
-  bench_traversal->add_option("--rays", bench.rays, "Rays per set")->check(CLI::Range(1u, 1u << 24));
+  bench_traversal->add_option("--rays", bench.rays, "Rays per set")->check(CLI::Range(1u, 1u << 22));
   bench_traversal->add_option("--repeat", bench.repeat, "Timed repetitions (the best is kept)")->check(CLI::Range(1u, 100u));
   bench_traversal->add_flag("--no-cpu", bench.no_cpu, "Skip the CPU traversal");
   bench_traversal->add_option("--json", bench.json, "Also write the figures as JSON");

@@ -28,10 +28,11 @@ std::vector<gpu::RayHit> RayTracer::trace(const std::vector<gpu::RayDesc>& rays,
   uint32_t count = static_cast<uint32_t>(rays.size());
   vk::CommandBatch batch(ctx_, "trace rays", timings);
   batch.begin_pass(any_hit ? "trace any" : "trace closest");
+  const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(pipeline, count);
   batch.dispatch(pipeline,
                  {bvh_.node_binding(), bvh_.triangle_binding(), vk::Binding::storage(ray_buffer),
                   vk::Binding::storage(hit_buffer)},
-                 count, batch.groups_for(pipeline, count));
+                 count, grid.x, grid.y);
   batch.end_pass();
   batch.submit_and_wait();
   return hit_buffer.download<gpu::RayHit>(ctx_, rays.size());

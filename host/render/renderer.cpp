@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <span>
+#include <stdexcept>
+#include <string>
 
 #include "render/frame_setup.h"
 #include "render/gpu_bvh_buffers.h"
@@ -124,6 +126,15 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
   // Whole 8x8 tiles (shared/path_tracer.h tiled_pixel): invocations past the image return at once.
   const uint64_t invocations = uint64_t{(w + 7) / 8} * ((h + 7) / 8) * 64;
 
+  // Every per-pixel buffer is bound whole as a storage buffer: say so plainly when one is too big.
+  const uint64_t image_bytes = uint64_t{pixels} * sizeof(glm::vec4);
+  const uint64_t limit = ctx.info().max_storage_buffer_range;
+  if (image_bytes > limit) {
+    throw std::runtime_error("resolution " + std::to_string(w) + "x" + std::to_string(h) + " needs " +
+                             std::to_string((image_bytes + (1u << 20) - 1) >> 20) + " MiB per image buffer, more than the " +
+                             std::to_string(limit >> 20) + " MiB a storage buffer may span on " + ctx.info().name +
+                             " (at most " + std::to_string(limit / sizeof(glm::vec4)) + " pixels)");
+  }
   RenderBuffers buffers(ctx, tables, frame, pixels);
   const std::vector<vk::Binding> bindings = buffers.bindings();
   const vk::ComputePipeline& primary = render_pipeline(pipelines, "passes/primary", tables.feature_mask);
@@ -143,7 +154,8 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
     batch.fill_buffer(buffers.accum_direct, 0u);
     batch.begin_pass("primary");
     gpu::SamplePush push{};
-    batch.dispatch(primary, std::span<const vk::Binding>(bindings), push, batch.groups_for(primary, invocations));
+    const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(primary, invocations);
+    batch.dispatch(primary, std::span<const vk::Binding>(bindings), push, grid.x, grid.y);
     batch.end_pass();
     batch.submit_and_wait();
     r.compile_ms += std::max(0.0, ms_since(t0) - timings.total_ms());
@@ -158,12 +170,13 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
       vk::CommandBatch batch(ctx, "render samples", &timings);
       batch.barrier();  // the G-buffer and the previous batch's sums
       batch.begin_pass(sample_pass);
+      const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(sampler, invocations);
       for (uint32_t k = 0; k < count; ++k) {
         // One sample per dispatch: a pixel's sum is read and written by one invocation per
         // dispatch, and dispatches are ordered by the barrier, so sums are deterministic.
         if (k > 0) batch.barrier();
         gpu::SamplePush push{samples + k, 1u, 0u, 0u};
-        batch.dispatch(sampler, std::span<const vk::Binding>(bindings), push, batch.groups_for(sampler, invocations));
+        batch.dispatch(sampler, std::span<const vk::Binding>(bindings), push, grid.x, grid.y);
       }
       batch.end_pass();
       batch.submit_and_wait();

@@ -152,6 +152,20 @@ uint32_t CommandBatch::groups_for(const ComputePipeline& pipeline, uint64_t invo
   return static_cast<uint32_t>(g);
 }
 
+CommandBatch::GroupGrid CommandBatch::groups_2d_for(const ComputePipeline& pipeline, uint64_t invocations) const {
+  const uint64_t g = (invocations + pipeline.local_size_x() - 1) / pipeline.local_size_x();
+  const uint64_t limit_x = ctx_.info().max_workgroup_count[0], limit_y = ctx_.info().max_workgroup_count[1];
+  GroupGrid grid;
+  grid.x = static_cast<uint32_t>(std::max<uint64_t>(1, std::min(g, limit_x)));
+  const uint64_t y = (g + grid.x - 1) / grid.x;
+  if (y > limit_y)
+    throw std::invalid_argument("dispatch of " + std::to_string(invocations) + " invocations of '" + pipeline.name() +
+                                "' needs " + std::to_string(g) + " workgroups, more than the device's " +
+                                std::to_string(limit_x) + " x " + std::to_string(limit_y));
+  grid.y = static_cast<uint32_t>(std::max<uint64_t>(1, y));
+  return grid;
+}
+
 void CommandBatch::dispatch(const ComputePipeline& pipeline, std::span<const Binding> bindings, const void* push,
                             uint32_t push_size, uint32_t gx, uint32_t gy, uint32_t gz) {
   const auto& declared = pipeline.bindings();

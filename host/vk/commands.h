@@ -78,6 +78,12 @@ class CommandBatch {
   // Enough workgroups of the pipeline's size to cover `invocations` threads in x (throws past the
   // device's maxComputeWorkGroupCount).
   uint32_t groups_for(const ComputePipeline& pipeline, uint64_t invocations) const;
+  // The same as a 2D grid (x * y >= the groups needed, x at most the device's x limit), for
+  // dispatches past 65535 workgroups; the kernel flattens it (shaders/lib/invocation.glsl).
+  struct GroupGrid {
+    uint32_t x = 1, y = 1;
+  };
+  GroupGrid groups_2d_for(const ComputePipeline& pipeline, uint64_t invocations) const;
 
   // Every shader and transfer write recorded before is visible to every shader (storage, uniform,
   // texel) and transfer access recorded after. Passes that depend on each other need one between them.

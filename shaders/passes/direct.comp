@@ -5,6 +5,7 @@
 #include "lib/scene_shading.glsl"
 
 layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
+#include "lib/invocation.glsl"
 layout(push_constant) uniform Push { SamplePush pc; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_POSITION) readonly buffer G0 { vec4 g_position[]; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_NORMAL) readonly buffer G1 { vec4 g_normal[]; };
@@ -13,7 +14,7 @@ layout(std430, binding = ICVK_BINDING_GBUFFER_ALBEDO) readonly buffer G3 { vec4 
 layout(std430, binding = ICVK_BINDING_ACCUM_COLOR) buffer A0 { vec4 accum_color[]; };
 
 void main() {
-  uvec2 p = tiled_pixel(gl_GlobalInvocationID.x, (frame.width + 7u) / 8u);
+  uvec2 p = tiled_pixel(flat_invocation_index(), (frame.width + 7u) / 8u);
   if (p.x >= frame.width || p.y >= frame.height) return;
   uint i = p.y * frame.width + p.x;
   GBufferTexel g;

@@ -5,12 +5,13 @@
 #include "lib/scene_shading.glsl"
 
 layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
+#include "lib/invocation.glsl"
 layout(push_constant) uniform Push { SamplePush pc; };
 layout(std430, binding = ICVK_BINDING_ACCUM_COLOR) buffer A0 { vec4 accum_color[]; };
 layout(std430, binding = ICVK_BINDING_ACCUM_DIRECT) buffer A1 { vec4 accum_direct[]; };
 
 void main() {
-  uvec2 p = tiled_pixel(gl_GlobalInvocationID.x, (frame.width + 7u) / 8u);
+  uvec2 p = tiled_pixel(flat_invocation_index(), (frame.width + 7u) / 8u);
   if (p.x >= frame.width || p.y >= frame.height) return;
   uint i = p.y * frame.width + p.x;
   vec4 color = accum_color[i];

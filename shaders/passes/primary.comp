@@ -4,6 +4,7 @@
 #include "lib/scene_shading.glsl"
 
 layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
+#include "lib/invocation.glsl"
 layout(push_constant) uniform Push { SamplePush pc; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_POSITION) writeonly buffer G0 { vec4 g_position[]; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_NORMAL) writeonly buffer G1 { vec4 g_normal[]; };
@@ -11,7 +12,7 @@ layout(std430, binding = ICVK_BINDING_GBUFFER_GEOMETRY) writeonly buffer G2 { ve
 layout(std430, binding = ICVK_BINDING_GBUFFER_ALBEDO) writeonly buffer G3 { vec4 g_albedo[]; };
 
 void main() {
-  uvec2 p = tiled_pixel(gl_GlobalInvocationID.x, (frame.width + 7u) / 8u);
+  uvec2 p = tiled_pixel(flat_invocation_index(), (frame.width + 7u) / 8u);
   if (p.x >= frame.width || p.y >= frame.height) return;
   uint i = p.y * frame.width + p.x;
   GBufferTexel g = primary_gbuffer(frame, c_features, p.x, p.y);

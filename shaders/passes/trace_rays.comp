@@ -8,13 +8,14 @@
 #include "lib/scene_bvh.glsl"
 
 layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
+#include "lib/invocation.glsl"
 layout(constant_id = ICVK_SPEC_TRACE_ANY_HIT) const bool c_any_hit = false;
 layout(push_constant) uniform Push { uint ray_count; } pc;
 layout(std430, binding = ICVK_BINDING_TRACE_RAYS) readonly buffer Rays { RayDesc rays[]; };
 layout(std430, binding = ICVK_BINDING_TRACE_HITS) writeonly buffer Hits { RayHit hits[]; };
 
 void main() {
-  uint i = gl_GlobalInvocationID.x;
+  uint i = flat_invocation_index();
   if (i >= pc.ray_count) return;
   RayDesc d = rays[i];
   PreparedRay r = prepare_ray(d.origin, d.dir, d.tmin);

@@ -201,3 +201,11 @@ add_test(NAME cli.render.interrupt_writes_partial_image
          COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/interrupt_render.sh $<TARGET_FILE:icvk>
                  ${icvk_render_dir}/cli.render.interrupt_writes_partial_image)
 set_tests_properties(cli.render.interrupt_writes_partial_image PROPERTIES LABELS gpu ENVIRONMENT "${ICVK_TEST_ENV}")
+
+# Images past one dispatch row of workgroups (65535 x 64 pixels) render: the grid goes 2D.
+icvk_render_test(cli.render.more_pixels_than_one_dispatch_row ARGS sky-plane --resolution 2100x2000 --spp 1 --method direct
+                 -o out.png --stats-json stats.json FILES out.png stats.json JSON stats.json JSON_CHECKS samples_done=1)
+# Past what a storage buffer may span on lavapipe (128 MiB): a clear error before anything runs.
+icvk_render_test(cli.render.resolution_beyond_device_buffers RC 1
+                 REGEX "resolution 4096x4096 needs 256 MiB per image buffer, more than the 128 MiB"
+                 ARGS furnace --resolution 4096x4096 --spp 1 -o out.exr)

@@ -163,3 +163,42 @@ TEST_F(Submit, LavapipeCapsLoopsAt65535Iterations) {
 
 }  // namespace
 }  // namespace icvk::test
+
+namespace icvk::test {
+namespace {
+
+class Grid : public GpuTest {};
+
+// More workgroups than the device allows in x: groups_2d_for spreads them over y, and the flat
+// index (shaders/lib/invocation.glsl) visits every invocation exactly once.
+TEST_F(Grid, TwoDimensionalGridsCoverEveryInvocationOnce) {
+  vk::PipelineDesc desc;
+  desc.shader = &test_shader("tests/grid_probe");
+  desc.bindings = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+  desc.push_constant_size = sizeof(gpu::UnitDispatchParams);
+  desc.local_size_x = 1;  // so that a small count already passes the x limit
+  const vk::ComputePipeline& pipeline = pipelines().get(desc);
+  const uint32_t limit = ctx().info().max_workgroup_count[0];
+  const uint32_t count = limit + 1000;
+  vk::Buffer in(ctx(), 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "unused");
+  vk::Buffer out(ctx(), (size_t{count} + 64) * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "indices");
+  gpu::UnitDispatchParams p{};
+  p.count = count;
+  vk::CommandBatch batch(ctx(), "grid");
+  batch.fill_buffer(out, 0u);
+  batch.barrier();
+  const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(pipeline, count);
+  EXPECT_EQ(grid.x, limit);
+  EXPECT_EQ(grid.y, 2u);
+  EXPECT_THROW((void)batch.groups_for(pipeline, count), std::invalid_argument);
+  batch.begin_pass("grid");
+  batch.dispatch(pipeline, {vk::Binding::storage(in), vk::Binding::storage(out)}, p, grid.x, grid.y);
+  batch.end_pass();
+  batch.submit_and_wait();
+  const std::vector<uint32_t> v = out.download<uint32_t>(ctx(), size_t{count} + 64);
+  for (uint32_t i = 0; i < count; ++i) ASSERT_EQ(v[i], i + 1) << "invocation " << i;
+  for (uint32_t i = count; i < count + 64; ++i) ASSERT_EQ(v[i], 0u) << "past the count: " << i;
+}
+
+}  // namespace
+}  // namespace icvk::test
