@@ -104,11 +104,7 @@ RenderResult render(const GlobalOptions& global, const RenderCliOptions& cli, co
   const RenderProgress on_progress = [&](uint32_t samples_done, uint64_t rays) {
     const std::chrono::duration<double, std::milli> elapsed = std::chrono::steady_clock::now() - start;
     char rate[48];
-    // The GPU renderer counts rays only at the end: it reports samples per second meanwhile.
-    if (rays > 0)
-      std::snprintf(rate, sizeof rate, "%.2f Mrays/s", mrays_per_s(rays, elapsed.count()));
-    else
-      std::snprintf(rate, sizeof rate, "%.2f spp/s", samples_done * 1e3 / std::max(elapsed.count(), 1e-3));
+    std::snprintf(rate, sizeof rate, "%.2f Mrays/s", mrays_per_s(rays, elapsed.count()));
     progress.update(samples_done, rate);
     return !interrupt_requested();
   };

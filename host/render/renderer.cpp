@@ -189,8 +189,9 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
     const double per_sample = std::max(batch_gpu_ms / count, 1e-3);
     per_batch = std::clamp(static_cast<uint32_t>(k_batch_target_ms / per_sample), 1u, k_max_samples_per_batch);
     if (progress) {
-      // Rays so far are only known at the end; report an estimate from the pixel count.
-      if (!progress(samples, 0) && samples < options.spp) {
+      // The rays so far are in the sums: a read of one buffer per batch (a copy on lavapipe).
+      const uint64_t rays = rays_traced(buffers.accum_color.download<glm::vec4>(ctx, pixels));
+      if (!progress(samples, rays) && samples < options.spp) {
         r.interrupted = true;
         break;
       }

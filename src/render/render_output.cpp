@@ -18,6 +18,12 @@ void put3(std::vector<float>& image, size_t i, glm::vec3 v) {
 
 }  // namespace
 
+uint64_t rays_traced(const std::vector<glm::vec4>& color_sums) {
+  uint64_t rays = color_sums.size();
+  for (const glm::vec4& c : color_sums) rays += static_cast<uint64_t>(c.w);
+  return rays;
+}
+
 void finish_images(const RenderAccumulators& acc, uint32_t width, uint32_t height, uint32_t samples, RenderResult& r) {
   const size_t n = size_t{width} * height;
   r.width = width;
@@ -26,21 +32,19 @@ void finish_images(const RenderAccumulators& acc, uint32_t width, uint32_t heigh
   for (std::vector<float>* image : {&r.color, &r.direct, &r.indirect, &r.albedo, &r.normal}) image->assign(3 * n, 0.0f);
   r.depth.assign(n, std::numeric_limits<float>::infinity());
   const float scale = samples > 0 ? 1.0f / static_cast<float>(samples) : 0.0f;
-  r.rays = 0;
   for (size_t i = 0; i < n; ++i) {
     const glm::vec3 color = glm::vec3(acc.color[i]) * scale;
     const glm::vec3 direct = glm::vec3(acc.direct[i]) * scale;
     put3(r.color, i, color);
     put3(r.direct, i, direct);
     put3(r.indirect, i, color - direct);
-    r.rays += static_cast<uint64_t>(acc.color[i].w);
     if (std::bit_cast<uint32_t>(acc.normal_material[i].w) == gpu::k_no_hit) continue;
     put3(r.albedo, i, glm::vec3(acc.albedo_emission[i]));
     put3(r.normal, i, glm::vec3(acc.normal_material[i]));
     const float depth = acc.position_depth[i].w;
     if (depth < k_ray_far) r.depth[i] = depth;
   }
-  r.rays += n;  // the primary (G-buffer) rays
+  r.rays = rays_traced(acc.color);
 }
 
 }  // namespace icvk

@@ -16,6 +16,10 @@ struct RenderAccumulators {
   std::vector<glm::vec4> position_depth, normal_material, geometry_cone, albedo_emission;
 };
 
+// Rays traced so far: the kernels count each pixel's rays in colour sum .w (plus one primary ray
+// per pixel for the G-buffer).
+uint64_t rays_traced(const std::vector<glm::vec4>& color_sums);
+
 // Fills r.color/direct/indirect (sums divided by `samples`) and the AOVs, and r.rays.
 void finish_images(const RenderAccumulators& acc, uint32_t width, uint32_t height, uint32_t samples, RenderResult& r);
 
