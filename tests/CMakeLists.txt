@@ -23,6 +23,7 @@ add_executable(icvk_core_tests
   core/progress_test.cpp
   core/bvh_build_test.cpp
   core/traverse_test.cpp
+  core/light_table_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main)

@@ -95,6 +95,9 @@ RenderOptions render_options(const Scene& scene, const RenderCliOptions& cli) {
   return o;
 }
 
+// The bounces a render follows: the direct method stops after one whatever --max-depth says.
+uint32_t effective_max_depth(const RenderOptions& o) { return o.method == RenderMethod::Direct ? 1u : o.max_depth; }
+
 double mrays_per_s(uint64_t rays, double ms) { return ms > 0.0 ? static_cast<double>(rays) / (ms * 1e3) : 0.0; }
 
 RenderResult render(const GlobalOptions& global, const RenderCliOptions& cli, const Scene& scene,
@@ -136,7 +139,7 @@ void write_image(const fs::path& path, OutputFormat format, const Scene& scene, 
                       {"icvk.method", method_name(options.method)},
                       {"icvk.spp", std::to_string(r.samples_done)},
                       {"icvk.seed", std::to_string(options.seed)},
-                      {"icvk.max_depth", std::to_string(options.max_depth)},
+                      {"icvk.max_depth", std::to_string(effective_max_depth(options))},
                       {"icvk.device", r.device},
                       {"icvk.resolution", std::to_string(r.width) + "x" + std::to_string(r.height)}};
   write_exr(path, image);
@@ -155,7 +158,7 @@ void print_stats(const Scene& scene, const RenderOptions& options, const RenderR
   std::printf("triangles    %zu\n", scene.triangle_count());
   std::printf("features     %s\n", features.c_str());
   std::printf("device       %s\n", r.device.c_str());
-  std::printf("method       %s, max depth %u, seed %u\n", method_name(options.method), options.max_depth, options.seed);
+  std::printf("method       %s, max depth %u, seed %u\n", method_name(options.method), effective_max_depth(options), options.seed);
   std::printf("resolution   %ux%u\n", r.width, r.height);
   std::printf("spp          %u of %u%s\n", r.samples_done, options.spp, r.interrupted ? " (interrupted)" : "");
   if (!r.passes.empty()) {
@@ -190,7 +193,7 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
         {"width", r.width},
         {"height", r.height},
         {"seed", options.seed},
-        {"max_depth", options.max_depth}}},
+        {"max_depth", effective_max_depth(options)}}},
       {"passes", passes},
       {"gpu_ms", gpu},
       {"compile_ms", r.compile_ms},

@@ -146,12 +146,10 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
   RenderResult r;
   vk::TimingTable timings;
   {
-    // The G-buffer, and zeroed running sums. Its wall time beyond the GPU time is mostly the
-    // first-dispatch pipeline compilation (lavapipe compiles there, not at pipeline creation).
+    // The G-buffer. Its wall time beyond the GPU time is mostly the first-dispatch pipeline
+    // compilation (lavapipe compiles there, not at pipeline creation).
     const Clock::time_point t0 = Clock::now();
     vk::CommandBatch batch(ctx, "render setup", &timings);
-    batch.fill_buffer(buffers.accum_color, 0u);
-    batch.fill_buffer(buffers.accum_direct, 0u);
     batch.begin_pass("primary");
     gpu::SamplePush push{};
     const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(primary, invocations);
@@ -161,6 +159,11 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
     r.compile_ms += std::max(0.0, ms_since(t0) - timings.total_ms());
   }
 
+  // Each batch sums at most k_max_samples_per_batch samples in float on the GPU; the host adds the
+  // batch sums in double.
+  RenderAccumulators acc;
+  acc.color.assign(pixels, glm::dvec4(0.0));
+  acc.direct.assign(pixels, glm::dvec4(0.0));
   uint32_t samples = 0, per_batch = 1, batches = 0;
   while (samples < options.spp) {
     const uint32_t count = std::min(per_batch, options.spp - samples);
@@ -168,7 +171,9 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
     const Clock::time_point t0 = Clock::now();
     {
       vk::CommandBatch batch(ctx, "render samples", &timings);
-      batch.barrier();  // the G-buffer and the previous batch's sums
+      batch.fill_buffer(buffers.accum_color, 0u);
+      batch.fill_buffer(buffers.accum_direct, 0u);
+      batch.barrier();
       batch.begin_pass(sample_pass);
       const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(sampler, invocations);
       for (uint32_t k = 0; k < count; ++k) {
@@ -181,26 +186,26 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
       batch.end_pass();
       batch.submit_and_wait();
     }
+    add_sums(acc.color, buffers.accum_color.download<glm::vec4>(ctx, pixels));
+    add_sums(acc.direct, buffers.accum_direct.download<glm::vec4>(ctx, pixels));
+    const double batch_wall_ms = ms_since(t0);
     const double batch_gpu_ms = timings.total_ms() - gpu_before;
-    if (batches == 0) r.compile_ms += std::max(0.0, ms_since(t0) - batch_gpu_ms);
+    if (batches == 0) r.compile_ms += std::max(0.0, batch_wall_ms - batch_gpu_ms);
     ++batches;
     samples += count;
-    // Size the next batch from this one's GPU time per sample.
-    const double per_sample = std::max(batch_gpu_ms / count, 1e-3);
+    // Size the next batch from this one's GPU time per sample (wall time where the device has no
+    // timestamps; the first batch's includes compilation, so it errs small).
+    const double batch_ms = batch_gpu_ms > 0.0 ? batch_gpu_ms : batch_wall_ms;
+    const double per_sample = std::max(batch_ms / count, 1e-3);
     per_batch = std::clamp(static_cast<uint32_t>(k_batch_target_ms / per_sample), 1u, k_max_samples_per_batch);
     if (progress) {
-      // The rays so far are in the sums: a read of one buffer per batch (a copy on lavapipe).
-      const uint64_t rays = rays_traced(buffers.accum_color.download<glm::vec4>(ctx, pixels));
-      if (!progress(samples, rays) && samples < options.spp) {
+      if (!progress(samples, rays_traced(acc.color)) && samples < options.spp) {
         r.interrupted = true;
         break;
       }
     }
   }
 
-  RenderAccumulators acc;
-  acc.color = buffers.accum_color.download<glm::vec4>(ctx, pixels);
-  acc.direct = buffers.accum_direct.download<glm::vec4>(ctx, pixels);
   acc.position_depth = buffers.gbuffer[0].download<glm::vec4>(ctx, pixels);
   acc.normal_material = buffers.gbuffer[1].download<glm::vec4>(ctx, pixels);
   acc.geometry_cone = buffers.gbuffer[2].download<glm::vec4>(ctx, pixels);

@@ -12,6 +12,7 @@ layout(std430, binding = ICVK_BINDING_GBUFFER_NORMAL) readonly buffer G1 { vec4 
 layout(std430, binding = ICVK_BINDING_GBUFFER_GEOMETRY) readonly buffer G2 { vec4 g_geometry[]; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_ALBEDO) readonly buffer G3 { vec4 g_albedo[]; };
 layout(std430, binding = ICVK_BINDING_ACCUM_COLOR) buffer A0 { vec4 accum_color[]; };
+layout(std430, binding = ICVK_BINDING_ACCUM_DIRECT) buffer A1 { vec4 accum_direct[]; };
 
 void main() {
   uvec2 p = tiled_pixel(flat_invocation_index(), (frame.width + 7u) / 8u);
@@ -23,9 +24,12 @@ void main() {
   g.geometry_cone = g_geometry[i];
   g.albedo_emission = g_albedo[i];
   vec4 color = accum_color[i];
+  vec4 direct = accum_direct[i];
   for (uint k = 0u; k < pc.samples_per_dispatch; ++k) {
     PathSample s = direct_sample(frame, c_features, p.x, p.y, pc.sample_index + k, g);
     color += vec4(s.color, float(s.rays));
+    direct += vec4(s.direct, 0.0);
   }
   accum_color[i] = color;
+  accum_direct[i] = direct;
 }

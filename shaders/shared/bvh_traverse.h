@@ -164,7 +164,9 @@ INLINE bool trace_closest(PreparedRay r, float t_max, OUT(RayHit) hit) {
 
 // True when anything lies in (r.tmin, t_max): shadow rays.
 INLINE bool trace_any(PreparedRay r, float t_max) {
-  uint stack[k_bvh_stack_size];
+  // One spare entry: the four child writes are unconditional, and with c real children hit the
+  // write for an empty slot lands at depth + c, which the builder only bounds by the stack size.
+  uint stack[k_bvh_stack_size + 1u];
   stack[0] = 0u;
   uint sp = 1u;
   while (sp > 0u) {

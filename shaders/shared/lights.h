@@ -23,10 +23,12 @@ INLINE float light_solid_angle_pdf(float select_pdf, float area, float dist2, fl
 }
 
 // The power heuristic with beta = 2 (Veach 1997, sec. 9.2.4), for one sample of each strategy.
+// Written as 1 / (1 + (b / a)^2) so that huge densities (a tiny light seen edge-on) give 1, not
+// inf / inf.
 INLINE float power_heuristic(float pdf_a, float pdf_b) {
-  float a = pdf_a * pdf_a;
-  float b = pdf_b * pdf_b;
-  return a + b > 0.0f ? a / (a + b) : 0.0f;
+  if (!(pdf_a > 0.0f)) return 0.0f;
+  float ratio = pdf_b / pdf_a;
+  return 1.0f / (1.0f + ratio * ratio);
 }
 
 // The sky is sampled uniformly over the hemisphere about the surface normal.

@@ -47,9 +47,9 @@ INLINE void continue_path(FrameUniforms f, uint features, uint stream, uint samp
     add_contribution(ps, throughput * emission_found(features, s, m, dir, hit.t, bsdf_pdf), depth);
     if (depth >= f.max_depth) break;
 
-    vec4 u_light = rng_vec4(rng_hash(stream, 1u + 3u * depth, sample_index, f.seed));
+    uvec4 h_light = rng_hash(stream, 1u + 3u * depth, sample_index, f.seed);
     vec4 u_other = rng_vec4(rng_hash(stream, 2u + 3u * depth, sample_index, f.seed));
-    vec3 nee = next_event(f, features, s, m.albedo, u_light, vec2(u_other.x, u_other.y), ps.rays);
+    vec3 nee = next_event(f, features, s, m.albedo, h_light, vec2(u_other.x, u_other.y), ps.rays);
     add_contribution(ps, throughput * nee, depth + 1u);
 
     vec3 t;
@@ -148,9 +148,9 @@ INLINE PathSample direct_sample(FrameUniforms f, uint features, uint x, uint y, 
   FrameUniforms one_bounce = f;
   one_bounce.max_depth = 1u;
   one_bounce.rr_start_depth = 1000u;
-  vec4 u_light = rng_vec4(rng_hash(stream, 1u, sample_index, f.seed));
+  uvec4 h_light = rng_hash(stream, 1u, sample_index, f.seed);
   vec4 u_other = rng_vec4(rng_hash(stream, 2u, sample_index, f.seed));
-  add_contribution(ps, next_event(f, features, s, m.albedo, u_light, vec2(u_other.x, u_other.y), ps.rays), 1u);
+  add_contribution(ps, next_event(f, features, s, m.albedo, h_light, vec2(u_other.x, u_other.y), ps.rays), 1u);
   vec3 t;
   vec3 b;
   frame_from_normal(s.ns, t, b);

@@ -37,12 +37,17 @@ struct Surface {
   float area;
 };
 
-// Walker's alias method: O(1) choice of light i with probability select_pdf(i). u0 picks the slot,
-// u1 the coin. The includer defines GpuLight scene_light(uint i).
-INLINE uint choose_light(uint count, float u0, float u1) {
-  uint slot = min(uint(u0 * float(count)), count - 1u);
+// Walker's alias method: O(1) choice of light i with probability select_pdf(i), from two uniform
+// 32-bit words. Integer arithmetic throughout (slot = floor(u_slot * count / 2^32)), so the host
+// can compute the exact probabilities and store them as select_pdf: a float in [0, 1) with its 24
+// bits would pick lights with probabilities off by up to count / 2^24.
+// The includer defines GpuLight scene_light(uint i).
+INLINE uint choose_light(uint count, uint u_slot, uint u_coin) {
+  uint slot;
+  uint low;
+  umulExtended(u_slot, count, slot, low);
   GpuLight l = scene_light(slot);
-  return u1 < l.alias_prob ? slot : l.alias_index;
+  return u_coin < l.alias_threshold ? slot : l.alias_index;
 }
 
 INLINE vec3 texel_vec3(uvec4 t) { return vec3(uintBitsToFloat(t.x), uintBitsToFloat(t.y), uintBitsToFloat(t.z)); }
@@ -89,23 +94,25 @@ INLINE vec3 uniform_hemisphere(vec2 u) {
   return vec3(cs.x * r, cs.y * r, z);
 }
 
-// Next-event estimation at surface s (diffuse, albedo): one emissive-triangle sample (u_light) and
+// Next-event estimation at surface s (diffuse, albedo): one emissive-triangle sample (h_light: the
+// light choice from x, y, the point on it from z, w) and
 // one sky sample (u_sky), each MIS-weighted against cosine BSDF sampling. Counts shadow rays.
-INLINE vec3 next_event(FrameUniforms f, uint features, Surface s, vec3 albedo, vec4 u_light, vec2 u_sky,
+INLINE vec3 next_event(FrameUniforms f, uint features, Surface s, vec3 albedo, uvec4 h_light, vec2 u_sky,
                        INOUT(uint) rays) {
   vec3 sum = vec3(0.0f);
   vec3 brdf = albedo * k_inv_pi;
   vec3 origin = offset_ray_origin(s.position, s.ng);
   if ((features & k_feature_lights) != 0u && f.light_count > 0u) {
-    GpuLight l = scene_light(choose_light(f.light_count, u_light.x, u_light.y));
-    vec3 p = sample_triangle(l.v0, l.edge1, l.edge2, vec2(u_light.z, u_light.w));
+    GpuLight l = scene_light(choose_light(f.light_count, h_light.x, h_light.y));
+    vec3 p = sample_triangle(l.v0, l.edge1, l.edge2, vec2(rng_unit_float(h_light.z), rng_unit_float(h_light.w)));
     vec3 nl = normalize(cross(l.edge1, l.edge2));
     vec3 to = p - s.position;
     float dist2 = dot(to, to);
-    vec3 wi = to / sqrt(dist2);
+    // Vulkan does not promise that comparisons with NaN are false: no division by a zero distance.
+    vec3 wi = to / sqrt(max(dist2, 1e-30f));
     float cos_s = dot(s.ns, wi);
     float cos_l = -dot(nl, wi);
-    if (cos_s > 0.0f && dot(s.ng, wi) > 0.0f && cos_l > 0.0f && dist2 > 0.0f) {
+    if (dist2 > 0.0f && l.select_pdf > 0.0f && cos_s > 0.0f && dot(s.ng, wi) > 0.0f && cos_l > 0.0f) {
       // Both ends offset off their surfaces; the light lies past t = 1, so nothing at the light counts.
       vec3 target = offset_ray_origin(p, nl);
       rays += 1u;
@@ -135,9 +142,10 @@ INLINE vec3 next_event(FrameUniforms f, uint features, Surface s, vec3 albedo, v
 
 // Emission found at surface s by a unit-direction ray `dir` of length t from a BSDF sample of
 // density bsdf_pdf (0: a camera ray, which no light sampler could have produced, so weight 1).
+// A light next-event estimation never picks (select_pdf 0) gets the whole weight.
 INLINE vec3 emission_found(uint features, Surface s, GpuMaterial m, vec3 dir, float t, float bsdf_pdf) {
-  if ((features & k_feature_lights) == 0u || !s.front || s.select_pdf <= 0.0f) return vec3(0.0f);
-  if (bsdf_pdf <= 0.0f) return m.emission;
+  if ((features & k_feature_lights) == 0u || !s.front) return vec3(0.0f);
+  if (bsdf_pdf <= 0.0f || s.select_pdf <= 0.0f) return m.emission;
   float pdf_light = light_solid_angle_pdf(s.select_pdf, s.area, t * t, -dot(dir, s.ng));
   return m.emission * power_heuristic(bsdf_pdf, pdf_light);
 }

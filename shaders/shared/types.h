@@ -98,10 +98,11 @@ ICVK_STRUCT(FrameUniforms)
 ICVK_STRUCT(GpuMaterial)
 
 // An emissive triangle of the light list, with its alias-table entry (Walker's alias method:
-// slot i is taken with probability alias_prob, else slot alias_index).
+// slot i keeps its pick when a uniform 32-bit coin is below alias_threshold, else hands it to
+// alias_index). select_pdf is the exact probability the table picks this light.
 #define ICVK_FIELDS_GpuLight(F) \
   F(vec3, v0)                   \
-  F(float, alias_prob)          \
+  F(uint, alias_threshold)      \
   F(vec3, edge1)                \
   F(uint, alias_index)          \
   F(vec3, edge2)                \

@@ -42,8 +42,8 @@ RenderResult render_cpu(const Scene& scene, const RenderOptions& options, const 
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
 
   RenderAccumulators acc;
-  acc.color.assign(n, glm::vec4(0.0f));
-  acc.direct.assign(n, glm::vec4(0.0f));
+  acc.color.assign(n, glm::dvec4(0.0));
+  acc.direct.assign(n, glm::dvec4(0.0));
   acc.position_depth.resize(n);
   acc.normal_material.resize(n);
   acc.geometry_cone.resize(n);
@@ -70,8 +70,8 @@ RenderResult render_cpu(const Scene& scene, const RenderOptions& options, const 
       const gpu::PathSample s = options.method == RenderMethod::Direct
                                     ? gpu::direct_sample(frame, features, x, y, samples, g)
                                     : gpu::path_trace_sample(frame, features, x, y, samples);
-      acc.color[i] += glm::vec4(s.color, static_cast<float>(s.rays));
-      acc.direct[i] += glm::vec4(s.direct, 0.0f);
+      acc.color[i] += glm::dvec4(glm::dvec3(s.color), static_cast<double>(s.rays));
+      acc.direct[i] += glm::dvec4(glm::dvec3(s.direct), 0.0);
       pass_rays.fetch_add(s.rays, std::memory_order_relaxed);
     });
     rays += pass_rays.load();

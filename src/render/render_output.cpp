@@ -18,10 +18,14 @@ void put3(std::vector<float>& image, size_t i, glm::vec3 v) {
 
 }  // namespace
 
-uint64_t rays_traced(const std::vector<glm::vec4>& color_sums) {
+uint64_t rays_traced(const std::vector<glm::dvec4>& color_sums) {
   uint64_t rays = color_sums.size();
-  for (const glm::vec4& c : color_sums) rays += static_cast<uint64_t>(c.w);
+  for (const glm::dvec4& c : color_sums) rays += static_cast<uint64_t>(c.w);
   return rays;
+}
+
+void add_sums(std::vector<glm::dvec4>& sums, const std::vector<glm::vec4>& batch) {
+  for (size_t i = 0; i < sums.size(); ++i) sums[i] += glm::dvec4(batch[i]);
 }
 
 void finish_images(const RenderAccumulators& acc, uint32_t width, uint32_t height, uint32_t samples, RenderResult& r) {
@@ -31,10 +35,10 @@ void finish_images(const RenderAccumulators& acc, uint32_t width, uint32_t heigh
   r.samples_done = samples;
   for (std::vector<float>* image : {&r.color, &r.direct, &r.indirect, &r.albedo, &r.normal}) image->assign(3 * n, 0.0f);
   r.depth.assign(n, std::numeric_limits<float>::infinity());
-  const float scale = samples > 0 ? 1.0f / static_cast<float>(samples) : 0.0f;
+  const double scale = samples > 0 ? 1.0 / static_cast<double>(samples) : 0.0;
   for (size_t i = 0; i < n; ++i) {
-    const glm::vec3 color = glm::vec3(acc.color[i]) * scale;
-    const glm::vec3 direct = glm::vec3(acc.direct[i]) * scale;
+    const glm::vec3 color(glm::dvec3(acc.color[i]) * scale);
+    const glm::vec3 direct(glm::dvec3(acc.direct[i]) * scale);
     put3(r.color, i, color);
     put3(r.direct, i, direct);
     put3(r.indirect, i, color - direct);

@@ -21,29 +21,60 @@ glm::uvec4 float_texel(glm::vec3 v) {
 void build_alias_table(const std::vector<double>& weights, std::vector<gpu::GpuLight>& lights) {
   const size_t n = weights.size();
   double sum = 0.0;
-  for (double w : weights) sum += w;
-  if (n == 0 || !(sum > 0.0)) throw std::invalid_argument("alias table: weights must have a positive sum");
+  for (double w : weights) {
+    if (!(w >= 0.0) || !std::isfinite(w)) throw std::invalid_argument("alias table: weights must be finite and >= 0");
+    sum += w;
+  }
+  if (n == 0 || !(sum > 0.0) || !std::isfinite(sum) || n > 0xFFFFFFFFull) {
+    throw std::invalid_argument("alias table: weights must have a positive, finite sum");
+  }
   // Vose, "A linear algorithm for generating random numbers with a given distribution", 1991.
-  std::vector<double> scaled(n);
+  std::vector<double> scaled(n), keep(n, 1.0);
+  std::vector<uint32_t> alias(n);
   std::vector<size_t> small, large;
   for (size_t i = 0; i < n; ++i) {
     scaled[i] = weights[i] * static_cast<double>(n) / sum;
+    alias[i] = static_cast<uint32_t>(i);
     (scaled[i] < 1.0 ? small : large).push_back(i);
   }
   while (!small.empty() && !large.empty()) {
-    size_t s = small.back(), l = large.back();
+    const size_t s = small.back(), l = large.back();
     small.pop_back();
-    lights[s].alias_prob = static_cast<float>(scaled[s]);
-    lights[s].alias_index = static_cast<uint32_t>(l);
+    keep[s] = scaled[s];
+    alias[s] = static_cast<uint32_t>(l);
     scaled[l] -= 1.0 - scaled[s];
     if (scaled[l] < 1.0) {
       large.pop_back();
       small.push_back(l);
     }
   }
-  for (size_t i : large) lights[i].alias_prob = 1.0f, lights[i].alias_index = static_cast<uint32_t>(i);
-  for (size_t i : small) lights[i].alias_prob = 1.0f, lights[i].alias_index = static_cast<uint32_t>(i);
-  for (size_t i = 0; i < n; ++i) lights[i].select_pdf = static_cast<float>(weights[i] / sum);
+  // What is left keeps its slot (rounding leftovers on either list).
+
+  // The kernels draw slot floor(u * n / 2^32) and keep it when a 32-bit coin is below the
+  // threshold (shaders/shared/shading.h choose_light): the probabilities they realize differ from
+  // the ideal ones by up to n / 2^32 and 2^-32 per slot. select_pdf is the realized probability,
+  // computed exactly here, so next-event estimation stays unbiased.
+  constexpr double k_two32 = 4294967296.0;
+  std::vector<double> pick(n, 0.0);
+  for (size_t s = 0; s < n; ++s) {
+    // The words u with floor(u * n / 2^32) = s: ceil(s * 2^32 / n) <= u < ceil((s + 1) * 2^32 / n).
+    const auto first_word = [n](size_t slot) {
+      const uint64_t x = static_cast<uint64_t>(slot) << 32;  // slot <= n < 2^32: no overflow
+      return (x + n - 1) / n;
+    };
+    const double slot_p = static_cast<double>(first_word(s + 1) - first_word(s)) / k_two32;
+    uint64_t threshold = static_cast<uint64_t>(std::llround(keep[s] * k_two32));
+    if (threshold >= (uint64_t{1} << 32) || alias[s] == s) {
+      alias[s] = static_cast<uint32_t>(s);  // keeps the slot whatever the coin says
+      threshold = 0xFFFFFFFFull;
+    }
+    lights[s].alias_threshold = static_cast<uint32_t>(threshold);
+    lights[s].alias_index = alias[s];
+    const double kept = alias[s] == s ? 1.0 : static_cast<double>(threshold) / k_two32;
+    pick[s] += slot_p * kept;
+    pick[alias[s]] += slot_p * (1.0 - kept);
+  }
+  for (size_t i = 0; i < n; ++i) lights[i].select_pdf = static_cast<float>(pick[i]);
 }
 
 SceneTables build_scene_tables(const Scene& scene) {
@@ -69,7 +100,7 @@ SceneTables build_scene_tables(const Scene& scene) {
     glm::vec3 v0 = gpu::triangle_vertex(t.bvh.triangles[3 * size_t{i}]);
     glm::vec3 e1 = gpu::triangle_vertex(t.bvh.triangles[3 * size_t{i} + 1]) - v0;
     glm::vec3 e2 = gpu::triangle_vertex(t.bvh.triangles[3 * size_t{i} + 2]) - v0;
-    float area = 0.5f * glm::length(glm::cross(e1, e2));
+    const float area = 0.5f * glm::length(glm::cross(e1, e2));
     gpu::GpuLight l{};
     l.v0 = v0;
     l.edge1 = e1;
@@ -77,15 +108,17 @@ SceneTables build_scene_tables(const Scene& scene) {
     l.emission = e;
     l.area = area;
     t.lights.push_back(l);
-    power.push_back(static_cast<double>(gpu::k_pi * area * gpu::luminance(e)));
+    power.push_back(static_cast<double>(gpu::k_pi) * static_cast<double>(area) * static_cast<double>(gpu::luminance(e)));
     light_triangle.push_back(i);
   }
-  if (!t.lights.empty()) {
+  if (!light_triangle.empty()) {
     build_alias_table(power, t.lights);
+    double total = 0.0;
     for (size_t k = 0; k < t.lights.size(); ++k) {
       t.bvh.triangles[3 * size_t{light_triangle[k]} + 2].w = std::bit_cast<uint32_t>(t.lights[k].select_pdf);
-      t.total_light_power += static_cast<float>(power[k]);
+      total += power[k];
     }
+    t.total_light_power = static_cast<float>(total);
   } else {
     t.lights.push_back(gpu::GpuLight{});  // never read: the kernels are specialized without lights
   }
@@ -101,7 +134,7 @@ SceneTables build_scene_tables(const Scene& scene) {
   }
 
   t.feature_mask = (t.features.has_sky ? gpu::k_feature_sky : 0u) |
-                   (t.lights.size() > 0 && t.features.has_emissive_triangles ? gpu::k_feature_lights : 0u) |
+                   (light_triangle.empty() ? 0u : gpu::k_feature_lights) |
                    (scene.normals.empty() ? 0u : gpu::k_feature_normals);
   Aabb bounds;
   for (const glm::vec3& p : scene.positions) bounds.grow(p);

@@ -27,8 +27,9 @@ struct SceneTables {
 
 SceneTables build_scene_tables(const Scene& scene);
 
-// Walker/Vose alias table over `weights` (not all zero): fills alias_prob and alias_index of
-// lights[i] so that choose_light() picks i with probability weights[i] / sum.
+// Walker/Vose alias table over `weights` (finite, >= 0, positive sum): fills alias_threshold and
+// alias_index of lights[i] for choose_light() (shaders/shared/shading.h), and select_pdf with the
+// exact probability that choose_light() picks i (within 2^-32 of weights[i] / sum per slot).
 void build_alias_table(const std::vector<double>& weights, std::vector<gpu::GpuLight>& lights);
 
 }  // namespace icvk

@@ -95,12 +95,20 @@ TEST_F(Render, GpuMatchesCpuReferenceRenderer) {
     const RenderResult gpu = render(scene, o);
     const RenderResult cpu = render_cpu(scene, o);
     ASSERT_EQ(gpu.color.size(), cpu.color.size());
-    size_t differing = 0;
-    for (size_t i = 0; i < gpu.color.size(); ++i) {
-      const float tolerance = 1e-3f * std::max(1.0f, std::fabs(cpu.color[i]));
-      if (std::fabs(gpu.color[i] - cpu.color[i]) > tolerance) ++differing;
+    const auto differing = [](const std::vector<float>& a, const std::vector<float>& b) {
+      size_t count = 0;
+      for (size_t i = 0; i < a.size(); ++i) {
+        if (std::fabs(a[i] - b[i]) > 1e-3f * std::max(1.0f, std::fabs(b[i]))) ++count;
+      }
+      return count;
+    };
+    const size_t allowed = gpu.color.size() / 50;
+    EXPECT_LE(differing(gpu.color, cpu.color), allowed) << "colour differs between GPU and CPU";
+    EXPECT_LE(differing(gpu.direct, cpu.direct), allowed) << "direct layer differs between GPU and CPU";
+    EXPECT_LE(differing(gpu.indirect, cpu.indirect), allowed) << "indirect layer differs between GPU and CPU";
+    if (method == RenderMethod::Direct) {
+      EXPECT_EQ(gpu.color, gpu.direct) << "the direct method is all direct light";
     }
-    EXPECT_LE(differing, gpu.color.size() / 50) << "values differing between GPU and CPU";
     EXPECT_EQ(gpu.albedo, cpu.albedo);
     for (int c = 0; c < 3; ++c) {
       const MeanAndError g = channel_mean(gpu.color, c), k = channel_mean(cpu.color, c);
