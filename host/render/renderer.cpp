@@ -25,9 +25,11 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
-// A batch of sample dispatches should keep the GPU busy about this long between progress reports
-// and interrupt checks, and stay far below the fence timeout.
-constexpr double k_batch_target_ms = 500.0;
+// Samples per submission: about 2^20 pixel-samples (a second or two on lavapipe, far below the
+// fence timeout), at most 64. The GPU sums a submission's samples in float and the host adds the
+// sums in double, so the split into submissions changes the rounding: it depends only on the
+// image size, never on timing, or the same seed would not give the same image.
+constexpr uint64_t k_pixel_samples_per_batch = uint64_t{1} << 20;
 constexpr uint32_t k_max_samples_per_batch = 64;
 
 // Every render kernel binds the same twelve descriptors (shaders/shared/layout.h), whether it
@@ -164,7 +166,11 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
   RenderAccumulators acc;
   acc.color.assign(pixels, glm::dvec4(0.0));
   acc.direct.assign(pixels, glm::dvec4(0.0));
-  uint32_t samples = 0, per_batch = 1, batches = 0;
+  const uint32_t per_batch =
+      options.samples_per_submission > 0
+          ? std::min(options.samples_per_submission, k_max_samples_per_batch)
+          : static_cast<uint32_t>(std::clamp<uint64_t>(k_pixel_samples_per_batch / pixels, 1, k_max_samples_per_batch));
+  uint32_t samples = 0, batches = 0;
   while (samples < options.spp) {
     const uint32_t count = std::min(per_batch, options.spp - samples);
     const double gpu_before = timings.total_ms();
@@ -193,11 +199,6 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
     if (batches == 0) r.compile_ms += std::max(0.0, batch_wall_ms - batch_gpu_ms);
     ++batches;
     samples += count;
-    // Size the next batch from this one's GPU time per sample (wall time where the device has no
-    // timestamps; the first batch's includes compilation, so it errs small).
-    const double batch_ms = batch_gpu_ms > 0.0 ? batch_gpu_ms : batch_wall_ms;
-    const double per_sample = std::max(batch_ms / count, 1e-3);
-    per_batch = std::clamp(static_cast<uint32_t>(k_batch_target_ms / per_sample), 1u, k_max_samples_per_batch);
     if (progress) {
       if (!progress(samples, rays_traced(acc.color)) && samples < options.spp) {
         r.interrupted = true;

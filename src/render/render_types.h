@@ -23,6 +23,9 @@ struct RenderOptions {
   uint32_t seed = 0;
   uint32_t max_depth = 8;       // bounces: 1 = direct lighting only
   uint32_t rr_start_depth = 3;  // Russian roulette from this bounce on
+  // GPU: samples per submission (0: automatic, from the image size). Images are bit-identical for
+  // the same value; a different split rounds the running sums differently.
+  uint32_t samples_per_submission = 0;
 };
 
 // Options from the scene's own render settings and camera resolution.

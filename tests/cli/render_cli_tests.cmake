@@ -209,3 +209,9 @@ icvk_render_test(cli.render.more_pixels_than_one_dispatch_row ARGS sky-plane --r
 icvk_render_test(cli.render.resolution_beyond_device_buffers RC 1
                  REGEX "resolution 4096x4096 needs 256 MiB per image buffer, more than the 128 MiB"
                  ARGS furnace --resolution 4096x4096 --spp 1 -o out.exr)
+# The same seed twice gives the same file, byte for byte (the image and its header).
+add_test(NAME cli.render.same_seed_same_file
+         COMMAND bash -c "set -e; d='${icvk_render_dir}/cli.render.same_seed_same_file'; rm -rf \"$d\"; mkdir -p \"$d\"; cd \"$d\"
+                          for f in a b; do '$<TARGET_FILE:icvk>' -q render cornell-box --resolution 24x24 --spp 3 --seed 5 -o $f.exr; done
+                          cmp a.exr b.exr")
+set_tests_properties(cli.render.same_seed_same_file PROPERTIES LABELS gpu ENVIRONMENT "${ICVK_TEST_ENV}" TIMEOUT 300)

@@ -82,6 +82,14 @@ TEST_F(Render, SameSeedIsBitIdenticalAndAnotherSeedIsNot) {
   EXPECT_EQ(a.direct, b.direct);
   EXPECT_EQ(a.rays, b.rays);
   EXPECT_NE(a.color, c.color);
+  // One sample per submission: the host folds three float sums into doubles. Bit-identical again,
+  // and equal to the single-submission image up to the rounding of the sums.
+  RenderOptions split = small(scene, 24, 3, 7);
+  split.samples_per_submission = 1;
+  const RenderResult d = render(scene, split), e = render(scene, split);
+  EXPECT_EQ(d.color, e.color);
+  EXPECT_EQ(d.rays, a.rays);
+  for (size_t i = 0; i < a.color.size(); ++i) ASSERT_NEAR(d.color[i], a.color[i], 1e-5f * std::max(1.0f, a.color[i])) << i;
 }
 
 // The CPU reference renderer runs the same shared functions with the same random numbers: pixel
