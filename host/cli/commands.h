@@ -32,7 +32,7 @@ struct RenderCliOptions {
   std::string scene;   // name ("cornell-box") or .json/.obj path
   std::string output;  // .exr or .png; empty: "<scene name>.exr" in the current directory
   std::string method;  // "pt" or "direct"; empty: the scene's default
-  std::optional<uint32_t> spp, seed, max_depth;
+  std::optional<uint32_t> spp, seed, max_depth, rr_start_depth;
   std::string resolution;  // "WxH"; empty: the scene camera's
   std::string backend = "gpu";
   float exposure = 0.0f;  // EV, for PNG output

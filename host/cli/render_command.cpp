@@ -91,6 +91,7 @@ RenderOptions render_options(const Scene& scene, const RenderCliOptions& cli) {
   if (cli.spp) o.spp = *cli.spp;
   if (cli.seed) o.seed = *cli.seed;
   if (cli.max_depth) o.max_depth = *cli.max_depth;
+  if (cli.rr_start_depth) o.rr_start_depth = *cli.rr_start_depth;
   if (!cli.resolution.empty()) std::tie(o.width, o.height) = *parse_resolution(cli.resolution);
   return o;
 }
@@ -140,6 +141,7 @@ void write_image(const fs::path& path, OutputFormat format, const Scene& scene, 
                       {"icvk.spp", std::to_string(r.samples_done)},
                       {"icvk.seed", std::to_string(options.seed)},
                       {"icvk.max_depth", std::to_string(effective_max_depth(options))},
+                      {"icvk.rr_start_depth", std::to_string(options.rr_start_depth)},
                       {"icvk.device", r.device},
                       {"icvk.resolution", std::to_string(r.width) + "x" + std::to_string(r.height)}};
   write_exr(path, image);
@@ -193,7 +195,8 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
         {"width", r.width},
         {"height", r.height},
         {"seed", options.seed},
-        {"max_depth", effective_max_depth(options)}}},
+        {"max_depth", effective_max_depth(options)},
+        {"rr_start_depth", options.rr_start_depth}}},
       {"passes", passes},
       {"gpu_ms", gpu},
       {"compile_ms", r.compile_ms},
@@ -226,6 +229,9 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
   cmd->add_option("--seed", r.seed, "Random seed (any 32-bit unsigned value); default: the scene's");
   cmd->add_option("--max-depth", r.max_depth, "Bounces, 1 = direct lighting only; default: the scene's")
       ->check(CLI::Range(1u, 64u));
+  cmd->add_option("--rr-start-depth", r.rr_start_depth,
+                  "Russian roulette from this bounce on (above --max-depth: never); default: the scene's")
+      ->check(CLI::Range(1u, 64u));
   cmd->add_option("--backend", r.backend, "gpu (Vulkan) or cpu (the reference renderer, slow)")
       ->check(CLI::IsMember({"gpu", "cpu"}))
       ->capture_default_str();
@@ -247,12 +253,14 @@ int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
   check_writable(output);
   if (!cli.stats_json.empty()) check_writable(cli.stats_json);
 
-  const Scene scene = load_scene(scene_path);
+  Scene scene = load_scene(scene_path);
   if (scene.dropped_degenerate && !global.quiet) {
     std::cerr << scene.source.string() << ": dropped " << scene.dropped_degenerate << " degenerate triangle"
               << (scene.dropped_degenerate == 1 ? "" : "s") << "\n";
   }
   const RenderOptions options = render_options(scene, cli);
+  // An automatic camera frames the scene for the image shape actually rendered.
+  if (scene.camera_framed) scene.camera = framed_camera(scene, options.width, options.height);
   const RenderResult result = render(global, cli, scene, options);
 
   const bool wrote = result.samples_done > 0;  // an image of no samples holds nothing worth keeping

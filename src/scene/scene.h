@@ -47,6 +47,7 @@ struct Scene {
   std::vector<glm::vec3> normals;     // empty, or 3 per triangle (unit length)
   std::vector<uint32_t> material_ids; // 1 per triangle, < materials.size()
   glm::vec3 sky_radiance{0.0f};       // uniform environment radiance seen by rays that escape
+  bool camera_framed = false;         // the camera came from framed_camera(), not the file
   RenderSettings settings;
   size_t dropped_degenerate = 0;      // zero-area triangles dropped while loading
 

@@ -238,15 +238,6 @@ void check_result(const Scene& scene, const std::string& display, const char* li
   if (!f.has_sky && !f.has_emissive_triangles) throw InputError(display + ": no light: " + light_hint);
 }
 
-Camera framed(const Scene& scene, uint32_t width, uint32_t height) {
-  glm::vec3 lo(k_infinity), hi(-k_infinity);
-  for (const glm::vec3& p : scene.positions) {
-    lo = glm::min(lo, p);
-    hi = glm::max(hi, p);
-  }
-  return frame_camera(lo, hi, width, height);
-}
-
 Scene load_json_scene(const fs::path& path, const std::string& display) {
   const nlohmann::json doc = parse_json_file(path, display);
   const JsonValue root(doc, "", display);
@@ -272,7 +263,8 @@ Scene load_json_scene(const fs::path& path, const std::string& display) {
   check_result(scene, display,
                "no triangle's material emits and the sky is black (give a material an \"emission\", or add "
                "\"sky\": {\"radiance\": ...})");
-  scene.camera = camera ? *camera : framed(scene, 512, 512);
+  scene.camera = camera ? *camera : framed_camera(scene, 512, 512);
+  scene.camera_framed = !camera;
   return scene;
 }
 
@@ -288,11 +280,21 @@ Scene load_obj_scene(const fs::path& path, const std::string& display) {
   check_result(scene, display,
                "no material has an emission (Ke) and a bare OBJ has no sky (load it from a scene JSON with "
                "\"sky\": {\"radiance\": ...})");
-  scene.camera = framed(scene, 512, 512);
+  scene.camera = framed_camera(scene, 512, 512);
+  scene.camera_framed = true;
   return scene;
 }
 
 }  // namespace
+
+Camera framed_camera(const Scene& scene, uint32_t width, uint32_t height) {
+  glm::vec3 lo(k_infinity), hi(-k_infinity);
+  for (const glm::vec3& p : scene.positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  return frame_camera(lo, hi, width, height);
+}
 
 Camera frame_camera(glm::vec3 lo, glm::vec3 hi, uint32_t width, uint32_t height) {
   Camera cam;

@@ -25,5 +25,8 @@ Scene load_scene(const std::filesystem::path& path);
 
 // A camera looking at the box [lo, hi] from its front (+z side), the whole box in view.
 Camera frame_camera(glm::vec3 lo, glm::vec3 hi, uint32_t width, uint32_t height);
+// frame_camera over the scene's bounds: the camera of a bare OBJ or of a JSON scene without one,
+// framed again when a render asks for another image shape.
+Camera framed_camera(const Scene& scene, uint32_t width, uint32_t height);
 
 }  // namespace icvk

@@ -263,6 +263,12 @@ TEST_F(SceneLoader, BareObjGetsItsMaterialsAndAFramingCamera) {
   for (const glm::vec3& p : s.positions) EXPECT_TRUE(in_view(s.camera, p)) << p.x << " " << p.y << " " << p.z;
   EXPECT_EQ(s.settings.spp, icvk::RenderSettings{}.spp);
   EXPECT_EQ(s.sky_radiance, glm::vec3(0.0f));
+  EXPECT_TRUE(s.camera_framed);
+  // Framed again for a tall or a wide image (what `icvk render --resolution` does), it still sees all.
+  for (const auto& [w, h] : {std::pair(64u, 256u), std::pair(512u, 64u)}) {
+    const icvk::Camera cam = icvk::framed_camera(s, w, h);
+    for (const glm::vec3& p : s.positions) EXPECT_TRUE(in_view(cam, p)) << w << "x" << h << ": " << p.x << " " << p.y;
+  }
 }
 
 TEST(FrameCamera, FitsTheBoundingSphereInTheNarrowerFieldOfView) {
