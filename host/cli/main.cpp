@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <exception>
+#include <new>
 #include <iostream>
 #include <string>
 
@@ -44,6 +45,9 @@ int main(int argc, char** argv) {
     if (*render_cmd) return cli::run_render(options, render);
     std::cout << app.help();
     return 0;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "icvk: error: out of host memory (the scene, its BVH or the images do not fit)\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "icvk: error: " << e.what() << "\n";
     return 1;

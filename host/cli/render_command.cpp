@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -101,8 +102,9 @@ uint32_t effective_max_depth(const RenderOptions& o) { return o.method == Render
 
 double mrays_per_s(uint64_t rays, double ms) { return ms > 0.0 ? static_cast<double>(rays) / (ms * 1e3) : 0.0; }
 
-RenderResult render(const GlobalOptions& global, const RenderCliOptions& cli, const Scene& scene,
-                    const RenderOptions& options) {
+// Runs the render with a progress bar; `run` calls the renderer with the progress callback.
+RenderResult with_progress(const GlobalOptions& global, const RenderOptions& options,
+                           const std::function<RenderResult(const RenderProgress&)>& run) {
   Progress progress("render", options.spp, "spp", global.quiet);
   const auto start = std::chrono::steady_clock::now();
   const RenderProgress on_progress = [&](uint32_t samples_done, uint64_t rays) {
@@ -112,16 +114,21 @@ RenderResult render(const GlobalOptions& global, const RenderCliOptions& cli, co
     progress.update(samples_done, rate);
     return !interrupt_requested();
   };
-  RenderResult result;
-  if (cli.backend == "cpu") {
-    result = render_cpu(scene, options, on_progress);
-  } else {
-    vk::Context ctx(context_options(global));
-    vk::PipelineLibrary pipelines(ctx);
-    result = render_gpu(ctx, pipelines, scene, options, on_progress);
-  }
+  RenderResult result = run(on_progress);
   progress.finish();
   return result;
+}
+
+RenderResult render(const GlobalOptions& global, const RenderCliOptions& cli, const Scene& scene,
+                    const RenderOptions& options) {
+  if (cli.backend == "cpu") {
+    return with_progress(global, options, [&](const RenderProgress& p) { return render_cpu(scene, options, p); });
+  }
+  // The device first: a bad --device fails before a progress bar is drawn.
+  vk::Context ctx(context_options(global));
+  vk::PipelineLibrary pipelines(ctx);
+  return with_progress(global, options,
+                       [&](const RenderProgress& p) { return render_gpu(ctx, pipelines, scene, options, p); });
 }
 
 void write_image(const fs::path& path, OutputFormat format, const Scene& scene, const RenderOptions& options,
