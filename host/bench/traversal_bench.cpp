@@ -90,6 +90,28 @@ double cpu_trace_ms(const GpuBvh& bvh, const std::vector<RayDesc>& rays, bool an
   return ms;
 }
 
+// Nodes visited and triangles tested per ray, on (up to) 65536 rays spread evenly over the set
+// (camera rays come in image order: a prefix would be the top of the image only).
+void count_work(const GpuBvh& bvh, const std::vector<RayDesc>& rays, bool any_hit, TraversalBenchRow& row) {
+  const size_t stride = std::max<size_t>(1, rays.size() / 65536);
+  size_t n = 0;
+  CpuSceneBinding bind(bvh);
+  const CpuTexelCounts before = t_cpu_counts;
+  for (size_t i = 0; i < rays.size(); i += stride, ++n) {
+    gpu::PreparedRay r = gpu::prepare_ray(rays[i].origin, rays[i].dir, rays[i].tmin);
+    RayHit h;
+    if (any_hit) {
+      (void)gpu::trace_any(r, rays[i].tmax);
+    } else {
+      (void)gpu::trace_closest(r, rays[i].tmax, h);
+    }
+  }
+  const double nodes = static_cast<double>(t_cpu_counts.node_texels - before.node_texels);
+  const double triangles = static_cast<double>(t_cpu_counts.triangle_texels - before.triangle_texels);
+  row.nodes_per_ray = nodes / (gpu::k_bvh_node_texels * static_cast<double>(n));
+  row.triangles_per_ray = triangles / (gpu::k_bvh_triangle_texels * static_cast<double>(n));
+}
+
 }  // namespace
 
 std::vector<TraversalBenchRow> bench_traversal(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& scene,
@@ -131,6 +153,7 @@ std::vector<TraversalBenchRow> bench_traversal(vk::Context& ctx, vk::PipelineLib
         uint64_t cpu_hits = 0;
         row.cpu_ms = cpu_trace_ms(bvh, rays, any != 0, cpu_hits);
       }
+      count_work(bvh, rays, any != 0, row);
       if (!quiet)
         std::fprintf(stderr, "  %-10s %-7s %8llu rays: GPU %7.2f Mrays/s (%.1f ms)  CPU %6.2f Mrays/s\n",
                      row.rays_kind.c_str(), row.query.c_str(), static_cast<unsigned long long>(row.rays), row.gpu_mrays(),

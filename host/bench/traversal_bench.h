@@ -21,6 +21,8 @@ struct TraversalBenchRow {
   uint64_t hits = 0;
   double gpu_ms = 0.0;    // best of the timed repetitions, from GPU timestamps
   double cpu_ms = 0.0;    // wall time of the CPU traversal on all hardware threads
+  double nodes_per_ray = 0.0;      // work per ray, counted by the CPU traversal (same BVH, same
+  double triangles_per_ray = 0.0;  // code) on up to 65536 of the rays, spread over the set
   double gpu_mrays() const { return gpu_ms > 0.0 ? static_cast<double>(rays) / (gpu_ms * 1e3) : 0.0; }
   double cpu_mrays() const { return cpu_ms > 0.0 ? static_cast<double>(rays) / (cpu_ms * 1e3) : 0.0; }
 };

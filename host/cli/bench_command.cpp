@@ -30,14 +30,15 @@ int run_bench_traversal(const GlobalOptions& options, const BenchOptions& bench)
   out["device"] = ctx.info().name;
   out["driver"] = ctx.info().driver_name + " " + ctx.info().driver_info;
   out["rows"] = nlohmann::json::array();
-  std::printf("%-14s %9s %-10s %-7s %9s %12s %12s\n", "scene", "triangles", "rays", "query", "count", "GPU Mrays/s",
-              "CPU Mrays/s");
+  std::printf("%-14s %9s %-10s %-7s %9s %12s %12s %10s %10s\n", "scene", "triangles", "rays", "query", "count",
+              "GPU Mrays/s", "CPU Mrays/s", "nodes/ray", "tris/ray");
   for (const std::filesystem::path& path : scenes) {
     Scene scene = load_scene(path);
     for (const TraversalBenchRow& r : bench_traversal(ctx, pipelines, scene, settings, options.quiet)) {
-      std::printf("%-14s %9llu %-10s %-7s %9llu %12.2f %12.2f\n", r.scene.c_str(),
+      std::printf("%-14s %9llu %-10s %-7s %9llu %12.2f %12.2f %10.1f %10.1f\n", r.scene.c_str(),
                   static_cast<unsigned long long>(r.triangles), r.rays_kind.c_str(), r.query.c_str(),
-                  static_cast<unsigned long long>(r.rays), r.gpu_mrays(), r.cpu_mrays());
+                  static_cast<unsigned long long>(r.rays), r.gpu_mrays(), r.cpu_mrays(), r.nodes_per_ray,
+                  r.triangles_per_ray);
       out["rows"].push_back({{"scene", r.scene},
                              {"triangles", r.triangles},
                              {"rays_kind", r.rays_kind},
@@ -47,7 +48,9 @@ int run_bench_traversal(const GlobalOptions& options, const BenchOptions& bench)
                              {"gpu_ms", r.gpu_ms},
                              {"gpu_mrays_per_s", r.gpu_mrays()},
                              {"cpu_ms", r.cpu_ms},
-                             {"cpu_mrays_per_s", r.cpu_mrays()}});
+                             {"cpu_mrays_per_s", r.cpu_mrays()},
+                             {"nodes_per_ray", r.nodes_per_ray},
+                             {"triangles_per_ray", r.triangles_per_ray}});
     }
   }
   if (!bench.json.empty()) {

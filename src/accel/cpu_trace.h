@@ -18,6 +18,15 @@ struct CpuSceneTexels {
 
 inline thread_local CpuSceneTexels t_cpu_scene;
 
+// Texel reads of the shared traversal on this thread, counted always (an increment is cheaper
+// than a test): the work per ray (nodes visited, triangles tested) `icvk bench traversal` reports
+// is the difference of two snapshots.
+struct CpuTexelCounts {
+  uint64_t node_texels = 0;
+  uint64_t triangle_texels = 0;
+};
+inline thread_local CpuTexelCounts t_cpu_counts;
+
 // Binds `bvh` for the shared traversal functions on this thread while alive.
 class CpuSceneBinding {
  public:
@@ -35,8 +44,14 @@ class CpuSceneBinding {
 }  // namespace icvk
 
 namespace icvk::gpu {
-inline glm::uvec4 bvh_node_texel(glm::uint index) { return t_cpu_scene.nodes[index]; }
-inline glm::uvec4 bvh_triangle_texel(glm::uint index) { return t_cpu_scene.triangles[index]; }
+inline glm::uvec4 bvh_node_texel(glm::uint index) {
+  ++t_cpu_counts.node_texels;
+  return t_cpu_scene.nodes[index];
+}
+inline glm::uvec4 bvh_triangle_texel(glm::uint index) {
+  ++t_cpu_counts.triangle_texels;
+  return t_cpu_scene.triangles[index];
+}
 }  // namespace icvk::gpu
 
 #include "shared/bvh_traverse.h"
