@@ -11,9 +11,13 @@
 // (origin + q * 2^e with the product exact; the encoder rounds them outward), so with the
 // watertight triangle test (triangle.h) no ray slips between triangles or boxes.
 //
-// One loop iteration handles one stack entry: a node (its 4 children tested, hits pushed far to
-// near) or a leaf (up to 4 triangles). This keeps lavapipe's SIMD lanes in step, and a ray's loop
-// count (inner triangle loop included) well under gallivm's 65535-iteration cap per invocation.
+// Loops are while-while (Aila and Laine, "Understanding the Efficiency of Ray Traversal on GPUs",
+// HPG 2009): a ray visits nodes until it reaches a leaf, then tests leaves until the next entry is
+// a node. gallivm runs both sides of an `if` for the whole SIMD group even when no lane takes one,
+// but skips a loop no lane is in: with one node-or-leaf step per iteration every iteration paid
+// for both; this way the leaf code runs only while some lane is at a leaf (closest hit +16 %
+// coherent, any hit +25 %, on the 354k-triangle scene). A ray's loop count (triangle loops
+// included) stays well under gallivm's 65535-iteration cap per invocation.
 #ifndef ICVK_SHARED_BVH_TRAVERSE_H
 #define ICVK_SHARED_BVH_TRAVERSE_H
 #include "prelude.h"
@@ -102,11 +106,41 @@ INLINE bool trace_closest(PreparedRay r, float t_max, OUT(RayHit) hit) {
   hit.b2 = 0.0f;
   uint stack[k_bvh_stack_size];
   uint sp = 0u;
-  uint entry = 0u;  // the root; the nearest child found is kept here rather than pushed and popped
+  uint entry = 0u;
   bool more = true;
   while (more) {
-    bool pop = true;
-    if ((entry & k_bvh_entry_leaf) != 0u) {
+    // Nodes until this ray reaches a leaf or runs out; the nearest child is kept in `entry`.
+    while (more && (entry & k_bvh_entry_leaf) == 0u) {
+      NodeView n = load_node(entry, r);
+      uvec4 e;
+      vec4 t;
+      t.x = child_entry_distance(n, 0u, r, hit.t, e.x);
+      t.y = child_entry_distance(n, 1u, r, hit.t, e.y);
+      t.z = child_entry_distance(n, 2u, r, hit.t, e.z);
+      t.w = child_entry_distance(n, 3u, r, hit.t, e.w);
+      order_far_first(t.x, e.x, t.y, e.y);
+      order_far_first(t.z, e.z, t.w, e.w);
+      order_far_first(t.x, e.x, t.z, e.z);
+      order_far_first(t.y, e.y, t.w, e.w);
+      order_far_first(t.y, e.y, t.z, e.z);
+      stack[sp] = e.x;
+      sp += t.x < k_miss_distance ? 1u : 0u;
+      stack[sp] = e.y;
+      sp += t.y < k_miss_distance ? 1u : 0u;
+      stack[sp] = e.z;
+      sp += t.z < k_miss_distance ? 1u : 0u;
+      if (t.w < k_miss_distance) {
+        entry = e.w;
+      } else {
+        more = sp > 0u;
+        if (more) {
+          sp -= 1u;
+          entry = stack[sp];
+        }
+      }
+    }
+    // Then leaves, until the next entry is a node.
+    while (more && (entry & k_bvh_entry_leaf) != 0u) {
       uint first = leaf_first_triangle(entry);
       uint count = leaf_triangle_count(entry);
       for (uint i = 0u; i < count; ++i) {
@@ -125,33 +159,6 @@ INLINE bool trace_closest(PreparedRay r, float t_max, OUT(RayHit) hit) {
           hit.b2 = b2;
         }
       }
-    } else {
-      NodeView n = load_node(entry, r);
-      uvec4 e;
-      vec4 t;
-      t.x = child_entry_distance(n, 0u, r, hit.t, e.x);
-      t.y = child_entry_distance(n, 1u, r, hit.t, e.y);
-      t.z = child_entry_distance(n, 2u, r, hit.t, e.z);
-      t.w = child_entry_distance(n, 3u, r, hit.t, e.w);
-      // A sorting network, farthest first: misses (k_miss_distance) end up first, the nearest in w.
-      order_far_first(t.x, e.x, t.y, e.y);
-      order_far_first(t.z, e.z, t.w, e.w);
-      order_far_first(t.x, e.x, t.z, e.z);
-      order_far_first(t.y, e.y, t.w, e.w);
-      order_far_first(t.y, e.y, t.z, e.z);
-      // Branch-free pushes of the three farther children; a miss is written but not counted.
-      stack[sp] = e.x;
-      sp += t.x < k_miss_distance ? 1u : 0u;
-      stack[sp] = e.y;
-      sp += t.y < k_miss_distance ? 1u : 0u;
-      stack[sp] = e.z;
-      sp += t.z < k_miss_distance ? 1u : 0u;
-      if (t.w < k_miss_distance) {
-        entry = e.w;
-        pop = false;
-      }
-    }
-    if (pop) {
       more = sp > 0u;
       if (more) {
         sp -= 1u;
@@ -167,25 +174,11 @@ INLINE bool trace_any(PreparedRay r, float t_max) {
   // One spare entry: the four child writes are unconditional, and with c real children hit the
   // write for an empty slot lands at depth + c, which the builder only bounds by the stack size.
   uint stack[k_bvh_stack_size + 1u];
-  stack[0] = 0u;
-  uint sp = 1u;
-  while (sp > 0u) {
-    sp -= 1u;
-    uint entry = stack[sp];
-    if ((entry & k_bvh_entry_leaf) != 0u) {
-      uint first = leaf_first_triangle(entry);
-      uint count = leaf_triangle_count(entry);
-      for (uint i = 0u; i < count; ++i) {
-        uint base = k_bvh_triangle_texels * (first + i);
-        float t;
-        float b1;
-        float b2;
-        if (intersect_triangle(r, triangle_vertex(bvh_triangle_texel(base)), triangle_vertex(bvh_triangle_texel(base + 1u)),
-                               triangle_vertex(bvh_triangle_texel(base + 2u)), t_max, t, b1, b2) &&
-            t < t_max)
-          return true;
-      }
-    } else {
+  uint sp = 0u;
+  uint entry = 0u;
+  bool more = true;
+  while (more) {
+    while (more && (entry & k_bvh_entry_leaf) == 0u) {
       NodeView n = load_node(entry, r);
       uint e0;
       uint e1;
@@ -203,6 +196,30 @@ INLINE bool trace_any(PreparedRay r, float t_max) {
       sp += t2 < k_miss_distance ? 1u : 0u;
       stack[sp] = e3;
       sp += t3 < k_miss_distance ? 1u : 0u;
+      more = sp > 0u;
+      if (more) {
+        sp -= 1u;
+        entry = stack[sp];
+      }
+    }
+    while (more && (entry & k_bvh_entry_leaf) != 0u) {
+      uint first = leaf_first_triangle(entry);
+      uint count = leaf_triangle_count(entry);
+      for (uint i = 0u; i < count; ++i) {
+        uint base = k_bvh_triangle_texels * (first + i);
+        float t;
+        float b1;
+        float b2;
+        if (intersect_triangle(r, triangle_vertex(bvh_triangle_texel(base)), triangle_vertex(bvh_triangle_texel(base + 1u)),
+                               triangle_vertex(bvh_triangle_texel(base + 2u)), t_max, t, b1, b2) &&
+            t < t_max)
+          return true;
+      }
+      more = sp > 0u;
+      if (more) {
+        sp -= 1u;
+        entry = stack[sp];
+      }
     }
   }
   return false;
