@@ -34,10 +34,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The loader's limits for a camera resolution (src/scene/scene_loader.cpp), so that a size the
-// command line accepts is also one a scene file may give.
-constexpr uint32_t k_max_side = 16384;
-constexpr uint64_t k_max_pixels = uint64_t(1) << 26;
 constexpr double k_max_exposure = 64.0;
 
 const std::map<std::string, RenderMethod> k_methods = {{"pt", RenderMethod::PathTrace}, {"direct", RenderMethod::Direct}};
@@ -50,19 +46,19 @@ std::optional<std::pair<uint32_t, uint32_t>> parse_resolution(const std::string&
   auto side = [](const char* begin, const char* end) -> std::optional<uint32_t> {
     uint32_t v = 0;
     const auto [ptr, ec] = std::from_chars(begin, end, v);
-    if (ec != std::errc() || ptr != end || begin == end || v < 1 || v > k_max_side) return std::nullopt;
+    if (ec != std::errc() || ptr != end || begin == end || v < 1 || v > k_max_image_side) return std::nullopt;
     return v;
   };
   const std::optional<uint32_t> w = side(s.data(), s.data() + x), h = side(s.data() + x + 1, s.data() + s.size());
-  if (!w || !h || uint64_t(*w) * *h > k_max_pixels) return std::nullopt;
+  if (!w || !h || uint64_t(*w) * *h > k_max_image_pixels) return std::nullopt;
   return std::pair(*w, *h);
 }
 
 const CLI::Validator k_resolution_check(
     [](std::string& s) -> std::string {
       if (parse_resolution(s)) return {};
-      return "resolution '" + s + "' is not WxH with W and H in [1, " + std::to_string(k_max_side) +
-             "] and W*H at most " + std::to_string(k_max_pixels) + " pixels";
+      return "resolution '" + s + "' is not WxH with W and H in [1, " + std::to_string(k_max_image_side) +
+             "] and W*H at most " + std::to_string(k_max_image_pixels) + " pixels";
     },
     "WxH", "resolution");
 
@@ -96,9 +92,6 @@ RenderOptions render_options(const Scene& scene, const RenderCliOptions& cli) {
   if (!cli.resolution.empty()) std::tie(o.width, o.height) = *parse_resolution(cli.resolution);
   return o;
 }
-
-// The bounces a render follows: the direct method stops after one whatever --max-depth says.
-uint32_t effective_max_depth(const RenderOptions& o) { return o.method == RenderMethod::Direct ? 1u : o.max_depth; }
 
 double mrays_per_s(uint64_t rays, double ms) { return ms > 0.0 ? static_cast<double>(rays) / (ms * 1e3) : 0.0; }
 

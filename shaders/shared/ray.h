@@ -6,6 +6,10 @@
 ICVK_BEGIN
 
 // A ray prepared once for every box and triangle test of one traversal.
+// The "no limit" ray length: a closest hit past it (or none) has escaped to the sky, and the
+// G-buffer stores it as the depth of a miss.
+const float k_ray_far = 1e30f;
+
 struct PreparedRay {
   vec3 origin;
   vec3 dir;

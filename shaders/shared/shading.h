@@ -24,8 +24,6 @@
 ICVK_BEGIN
 
 
-// Distances past this are "escaped to the sky".
-const float k_ray_far = 1e30f;
 
 struct Surface {
   vec3 position;

@@ -64,7 +64,7 @@ ICVK_STRUCT(RayDesc)
 ICVK_STRUCT(RayHit)
 
 // Per-frame constants every render pass reads (one uniform buffer): the camera, the image, the
-// sky and the light list, and the path tracer's settings. Filled by host/render/frame_uniforms.cpp.
+// sky and the light list, and the path tracer's settings. Filled by src/render/frame_setup.cpp.
 #define ICVK_FIELDS_FrameUniforms(F) \
   F(vec3, cam_position)              \
   F(float, cam_tan_half_fov)         \

@@ -29,7 +29,7 @@ gpu::FrameUniforms frame_uniforms(const Scene& scene, const SceneTables& tables,
   gpu::FrameUniforms f = camera_uniforms(scene, options.width, options.height);
   f.sky_radiance = scene.sky_radiance;
   f.seed = options.seed;
-  f.max_depth = options.method == RenderMethod::Direct ? 1u : options.max_depth;
+  f.max_depth = effective_max_depth(options);
   f.rr_start_depth = options.rr_start_depth;
   const bool has_lights = (tables.feature_mask & gpu::k_feature_lights) != 0u;
   f.light_count = has_lights ? static_cast<uint32_t>(tables.lights.size()) : 0u;

@@ -4,11 +4,10 @@
 #include <limits>
 
 #include "shared/bvh_layout.h"
+#include "shared/ray.h"
 
 namespace icvk {
 namespace {
-
-constexpr float k_ray_far = 1e30f;  // shaders/shared/shading.h: a G-buffer miss
 
 void put3(std::vector<float>& image, size_t i, glm::vec3 v) {
   image[3 * i] = v.x;
@@ -46,7 +45,7 @@ void finish_images(const RenderAccumulators& acc, uint32_t width, uint32_t heigh
     put3(r.albedo, i, glm::vec3(acc.albedo_emission[i]));
     put3(r.normal, i, glm::vec3(acc.normal_material[i]));
     const float depth = acc.position_depth[i].w;
-    if (depth < k_ray_far) r.depth[i] = depth;
+    if (depth < gpu::k_ray_far) r.depth[i] = depth;
   }
   r.rays = rays_traced(acc.color);
 }

@@ -28,6 +28,11 @@ struct RenderOptions {
   uint32_t samples_per_submission = 0;
 };
 
+// The bounces a render follows: the direct method stops after one whatever max_depth says.
+inline uint32_t effective_max_depth(const RenderOptions& o) {
+  return o.method == RenderMethod::Direct ? 1u : o.max_depth;
+}
+
 // Options from the scene's own render settings and camera resolution.
 RenderOptions default_render_options(const Scene& scene);
 

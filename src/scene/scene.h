@@ -12,6 +12,10 @@
 
 namespace icvk {
 
+// The largest image a camera (scene file or `icvk render --resolution`) may ask for.
+constexpr uint32_t k_max_image_side = 16384;
+constexpr uint64_t k_max_image_pixels = uint64_t{1} << 26;
+
 struct Camera {
   glm::vec3 position{0.0f, 0.0f, 1.0f};
   glm::vec3 forward{0.0f, 0.0f, -1.0f};  // unit length

@@ -19,8 +19,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr float k_infinity = std::numeric_limits<float>::infinity();
-constexpr uint32_t k_max_side = 16384;
-constexpr uint64_t k_max_pixels = uint64_t(1) << 26;
 
 // One entry of "meshes" (or the bare OBJ), read but not yet placed: placing needs every MTL
 // material known first, since a quad may use a material an OBJ's MTL defines.
@@ -66,11 +64,11 @@ Camera read_camera(const JsonValue& value) {
   if (const auto fov = c.find("fov")) cam.vertical_fov_deg = fov->number_in(0.0, 180.0, true, true);
   if (const auto res = c.find("resolution")) {
     const std::vector<JsonValue> wh = res->array(2);
-    cam.width = wh[0].integer(1, k_max_side);
-    cam.height = wh[1].integer(1, k_max_side);
+    cam.width = wh[0].integer(1, k_max_image_side);
+    cam.height = wh[1].integer(1, k_max_image_side);
     const uint64_t pixels = uint64_t(cam.width) * cam.height;
-    if (pixels > k_max_pixels) {
-      res->fail("has " + std::to_string(pixels) + " pixels, at most " + std::to_string(k_max_pixels));
+    if (pixels > k_max_image_pixels) {
+      res->fail("has " + std::to_string(pixels) + " pixels, at most " + std::to_string(k_max_image_pixels));
     }
   }
   return cam;

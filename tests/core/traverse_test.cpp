@@ -9,6 +9,7 @@
 #include "accel/aabb.h"
 #include "accel/cpu_trace.h"
 #include "accel/gpu_bvh.h"
+#include "support/traversal_scenes.h"
 #include "shared/frame.h"
 #include "shared/sampling.h"
 
@@ -17,25 +18,8 @@ namespace {
 
 using namespace icvk::gpu;
 
-struct Soup {
-  std::vector<glm::vec3> positions;
-  std::vector<uint32_t> materials;
-};
-
-// Small random triangles in a box, plus a few large ones, scaled and offset.
-Soup random_soup(uint32_t count, float scale, glm::vec3 offset, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  Soup s;
-  for (uint32_t t = 0; t < count; ++t) {
-    glm::vec3 c(u(rng), u(rng), u(rng));
-    float size = (t % 97 == 0) ? 0.5f : 0.03f;
-    for (int v = 0; v < 3; ++v)
-      s.positions.push_back(offset + scale * (c + size * glm::vec3(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f)));
-    s.materials.push_back(t % 5);
-  }
-  return s;
-}
+using Soup = test::TriangleSoup;
+using test::random_soup;
 
 // A closed, finely tessellated grid of shared-edge triangles: rays must never pass between them.
 Soup tessellated_square(uint32_t n) {
