@@ -13,7 +13,10 @@ set(ICVK_PASS_SHADERS
   passes/trace_rays.comp
   passes/primary.comp
   passes/direct.comp
-  passes/pathtrace.comp)
+  passes/pathtrace.comp
+  passes/cache_sample.comp
+  passes/cache_splat.comp
+  passes/cache_resolve.comp)
 
 # Kernels used only by tests: embedded into the test binaries, never into icvk.
 set(ICVK_TEST_SHADERS

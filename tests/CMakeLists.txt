@@ -24,6 +24,7 @@ add_executable(icvk_core_tests
   core/bvh_build_test.cpp
   core/traverse_test.cpp
   core/light_table_test.cpp
+  core/ic_gradient_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main)
@@ -57,7 +58,8 @@ add_executable(icvk_gpu_tests
   gpu/sync_validation_test.cpp
   gpu/pipeline_cache_test.cpp
   gpu/traverse_dispatch_test.cpp
-  gpu/render_test.cpp)
+  gpu/render_test.cpp
+  gpu/ic_test.cpp)
 target_include_directories(icvk_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_gpu_tests PRIVATE icvk_host icvk_test_shaders GTest::gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(icvk_gpu_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ICVK_BENCH_SCENE="${CMAKE_BINARY_DIR}/assets/bench-large.json")

@@ -33,11 +33,24 @@
 #define ICVK_BINDING_ACCUM_COLOR (ICVK_BINDING_PASS0 + 4)
 #define ICVK_BINDING_ACCUM_DIRECT (ICVK_BINDING_PASS0 + 5)
 
+// The irradiance-cache kernels (cache_sample, cache_splat, cache_resolve) bind the render bindings
+// 0..9 (scene and G-buffer) and these; each reads or writes the ones it needs.
+#define ICVK_BINDING_IC_SITES (ICVK_BINDING_PASS0 + 4)        // uvec2 per record: site pixel, rays traced
+#define ICVK_BINDING_IC_RECORDS (ICVK_BINDING_PASS0 + 5)      // IcRecord[]
+#define ICVK_BINDING_IC_TILE_RANGES (ICVK_BINDING_PASS0 + 6)  // uint per tile + 1: CSR offsets
+#define ICVK_BINDING_IC_TILE_ENTRIES (ICVK_BINDING_PASS0 + 7) // uint record indices
+#define ICVK_BINDING_IC_RESULT (ICVK_BINDING_PASS0 + 8)       // vec4 per pixel: E (xyz), sum of weights (w)
+#define ICVK_BINDING_IC_DIRECT (ICVK_BINDING_PASS0 + 9)       // vec4 per pixel: direct-pass colour sums
+#define ICVK_BINDING_IC_IMAGE (ICVK_BINDING_PASS0 + 10)       // vec4 per pixel: the resolved image
+#define ICVK_IC_BINDING_COUNT (ICVK_BINDING_PASS0 + 11)
+
 // Specialization constants of the render passes: the scene's features (SceneFeatures), so code a
 // scene does not need is folded away when the pipeline is created.
 #define ICVK_SPEC_HAS_SKY 2
 #define ICVK_SPEC_HAS_LIGHTS 3
 #define ICVK_SPEC_HAS_NORMALS 4
+// cache_splat.comp: 0 sums weights only (coverage), 1 interpolates irradiance too.
+#define ICVK_SPEC_IC_SPLAT_VALUE 5
 
 // Default 1D workgroup size the host specializes kernels with.
 #define ICVK_DEFAULT_LOCAL_SIZE_X 64

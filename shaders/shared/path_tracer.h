@@ -12,15 +12,28 @@
 #define ICVK_SHARED_PATH_TRACER_H
 #include "prelude.h"
 #include "camera.h"
+#include "pixel_tiles.h"
 #include "shading.h"
 
 ICVK_BEGIN
 
 struct PathSample {
   vec3 color;
-  vec3 direct;
+  vec3 direct;        // the part of color after at most one bounce
+  vec3 indirect;      // the rest (kept apart so the irradiance cache need not subtract)
+  float first_hit_t;  // length of the path's first segment (k_ray_far when it escaped)
   uint rays;
 };
+
+INLINE PathSample empty_path_sample() {
+  PathSample ps;
+  ps.color = vec3(0.0f);
+  ps.direct = vec3(0.0f);
+  ps.indirect = vec3(0.0f);
+  ps.first_hit_t = k_ray_far;
+  ps.rays = 0u;
+  return ps;
+}
 
 INLINE vec4 rng_vec4(uvec4 h) {
   return vec4(rng_unit_float(h.x), rng_unit_float(h.y), rng_unit_float(h.z), rng_unit_float(h.w));
@@ -28,7 +41,10 @@ INLINE vec4 rng_vec4(uvec4 h) {
 
 INLINE void add_contribution(INOUT(PathSample) ps, vec3 c, uint bounces) {
   ps.color += c;
-  if (bounces <= 1u) ps.direct += c;
+  if (bounces <= 1u)
+    ps.direct += c;
+  else
+    ps.indirect += c;
 }
 
 // Follows a path from `origin` along unit `dir`. bsdf_pdf is the density the first ray was
@@ -38,7 +54,9 @@ INLINE void continue_path(FrameUniforms f, uint features, uint stream, uint samp
   for (uint depth = first_bounce;; ++depth) {
     RayHit hit;
     ps.rays += 1u;
-    if (!trace_closest(prepare_ray(origin, dir, 0.0f), k_ray_far, hit)) {
+    bool found = trace_closest(prepare_ray(origin, dir, 0.0f), k_ray_far, hit);
+    if (depth == first_bounce && found) ps.first_hit_t = hit.t;
+    if (!found) {
       add_contribution(ps, throughput * sky_found(f, features, bsdf_pdf), depth);
       break;
     }
@@ -78,21 +96,11 @@ INLINE PathSample path_trace_sample(FrameUniforms f, uint features, uint x, uint
   uint stream = y * f.width + x;
   vec4 u = rng_vec4(rng_hash(stream, 0u, sample_index, f.seed));
   vec3 dir = camera_direction(f, float(x) + u.x, float(y) + u.y);
-  PathSample ps;
-  ps.color = vec3(0.0f);
-  ps.direct = vec3(0.0f);
-  ps.rays = 0u;
+  PathSample ps = empty_path_sample();
   continue_path(f, features, stream, sample_index, f.cam_position, dir, vec3(1.0f), 0.0f, 0u, ps);
   return ps;
 }
 
-// Pixels are visited in 8x8 tiles (one 64-invocation workgroup each) so neighbouring rays run
-// together; `tiles_x` = ceil(width / 8).
-INLINE uvec2 tiled_pixel(uint invocation, uint tiles_x) {
-  uint tile = invocation / 64u;
-  uint within = invocation % 64u;
-  return uvec2((tile % tiles_x) * 8u + within % 8u, (tile / tiles_x) * 8u + within / 8u);
-}
 
 // The G-buffer of pixel (x, y): the surface through the pixel centre.
 struct GBufferTexel {
@@ -125,10 +133,7 @@ INLINE GBufferTexel primary_gbuffer(FrameUniforms f, uint features, uint x, uint
 // One sample of direct lighting at the G-buffer surface of pixel (x, y): emission seen, plus
 // next-event estimation and one BSDF-sampled ray, MIS-combined (the light after one bounce).
 INLINE PathSample direct_sample(FrameUniforms f, uint features, uint x, uint y, uint sample_index, GBufferTexel g) {
-  PathSample ps;
-  ps.color = vec3(0.0f);
-  ps.direct = vec3(0.0f);
-  ps.rays = 0u;
+  PathSample ps = empty_path_sample();
   uint material = floatBitsToUint(g.normal_material.w);
   if (material == k_no_hit) {
     add_contribution(ps, sky_found(f, features, 0.0f), 0u);

@@ -119,6 +119,59 @@ ICVK_STRUCT(GpuLight)
   F(uint, reserved1)
 ICVK_STRUCT(SamplePush)
 
+// An irradiance-cache record (Ward, Rubinstein, Clear 1988; gradients of Ward & Heckbert 1992):
+// written by shaders/passes/cache_sample.comp, read by the splat. E is the irradiance the
+// record caches (indirect only, or total when the cache holds direct light too); each gradient is
+// one world-space vector per colour channel. Radii (world units) are the split-sphere R_i:
+//   radius            R_i the weights use, after every fix-up (neighbour clamping included)
+//   radius_unclamped  R_i after the gradient limit, before the min/max clamps: the value
+//                     neighbour clamping works on (Krivanek et al. 2006)
+//   radius_min/max    this record's clamp bounds (world and screen-space limits combined)
+// pixel_width is the world size of one pixel at the record (primary ray cone), site the pixel the
+// record was made at, level_flags the coarse-to-fine level (low 8 bits) and k_ic_record_* flags.
+// Room for later issues: anisotropic records replace the scalar radius by two radii and a tangent.
+#define ICVK_FIELDS_IcRecord(F) \
+  F(vec3, position)              \
+  F(float, radius)               \
+  F(vec3, normal)                \
+  F(float, harmonic_distance)    \
+  F(vec3, irradiance)            \
+  F(float, min_distance)         \
+  F(vec3, rot_grad_r)            \
+  F(float, radius_unclamped)     \
+  F(vec3, rot_grad_g)            \
+  F(float, radius_min)           \
+  F(vec3, rot_grad_b)            \
+  F(float, radius_max)           \
+  F(vec3, trans_grad_r)          \
+  F(float, pixel_width)          \
+  F(vec3, trans_grad_g)          \
+  F(uint, site)                  \
+  F(vec3, trans_grad_b)          \
+  F(uint, level_flags)
+ICVK_STRUCT(IcRecord)
+
+// Push constants of the cache kernels (cache_sample, cache_splat, cache_resolve).
+#define ICVK_FIELDS_IcPush(F) \
+  F(uint, first)              \
+  F(uint, count)              \
+  F(uint, strata_m)           \
+  F(uint, strata_n)           \
+  F(uint, flags)              \
+  F(uint, metric)             \
+  F(uint, tiles_x)            \
+  F(uint, level)              \
+  F(float, accuracy)          \
+  F(float, world_min_radius)  \
+  F(float, world_max_radius)  \
+  F(float, min_px)            \
+  F(float, max_px)            \
+  F(float, cos_normal_limit)  \
+  F(float, direct_scale)      \
+  F(uint, bounces)            \
+  F(vec4, fallback)
+ICVK_STRUCT(IcPush)
+
 ICVK_END
 
 // X(Name, index, is_push_constant) for every shared struct. index counts up from 0 in order: the
@@ -133,6 +186,8 @@ ICVK_END
   X(FrameUniforms, 6, 0)           \
   X(GpuMaterial, 7, 0)             \
   X(GpuLight, 8, 0)                \
-  X(SamplePush, 9, 0)
+  X(SamplePush, 9, 0)             \
+  X(IcRecord, 10, 0)               \
+  X(IcPush, 11, 0)
 
 #endif

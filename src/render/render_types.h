@@ -6,13 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "ic/ic_settings.h"
 #include "scene/scene.h"
+#include "shared/types.h"
 
 namespace icvk {
 
 enum class RenderMethod {
   PathTrace,  // "pt": the reference path tracer
   Direct,     // "direct": emission + direct lighting only (the direct pass, NEE + BSDF sampling, MIS)
+  IrradianceCache,  // "ic": the direct pass per pixel + indirect light from the irradiance cache
 };
 
 struct RenderOptions {
@@ -26,6 +29,7 @@ struct RenderOptions {
   // GPU: samples per submission (0: automatic, from the image size). Images are bit-identical for
   // the same value; a different split rounds the running sums differently.
   uint32_t samples_per_submission = 0;
+  IcSettings ic;  // method ic: the cache (spp is then the direct pass's samples per pixel)
 };
 
 // The bounces a render follows: the direct method stops after one whatever max_depth says.
@@ -60,10 +64,23 @@ struct RenderResult {
   double compile_ms = 0.0;      // first dispatches (pipeline compilation) when measurable
   std::vector<PassTime> passes;
   std::string device;           // "llvmpipe (LLVM 15...)" or "cpu (2 threads)"
+
+  // Method ic only. Per pixel: the interpolated irradiance E the cache gives (RGB; indirect unless
+  // the cache holds direct light too), the sum of record weights (1 channel), and the record
+  // overlay (RGB: the image with record centres and footprint circles drawn over it).
+  std::vector<float> ic_irradiance, ic_coverage, ic_overlay;
+  std::vector<gpu::IcRecord> ic_records;
+  IcStats ic;
+  std::vector<PassTime> host_passes;  // CPU-side steps of the cache build (ms of wall time)
 };
 
 // Called after every sample pass with the samples done so far and rays traced; returning false
 // stops the render early (the result then holds the samples done).
 using RenderProgress = std::function<bool(uint32_t samples_done, uint64_t rays)>;
+
+// Called as the irradiance cache is built: `level` levels of `levels` done, `records` made so far
+// and the rays they traced; returning false stops the build (the render then finishes with the
+// records made).
+using CacheProgress = std::function<bool(uint32_t level, uint32_t levels, uint32_t records, uint64_t rays)>;
 
 }  // namespace icvk

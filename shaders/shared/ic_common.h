@@ -1,0 +1,59 @@
+// ic_common.h: the switches and constants of the irradiance cache, shared by the kernels
+// (shaders/passes/cache_*.comp), the host's cache build (host/ic/) and the CPU reference (src/ic/).
+#ifndef ICVK_SHARED_IC_COMMON_H
+#define ICVK_SHARED_IC_COMMON_H
+#include "prelude.h"
+
+ICVK_BEGIN
+
+// Error metrics (IcPush::metric).
+const uint k_ic_metric_ward = 0u;  // split sphere, w = 1/eps - 1/a (Ward 1988; Krivanek & Gautron 2009)
+const uint k_ic_metric_tl = 1u;    // Tabellion & Lamorlette 2004, w = 1 - max(eps_p, eps_n)
+
+// IcPush::flags: each fix-up of REFERENCE.md a.3/a.4 can be switched off on its own.
+const uint k_ic_gradients = 1u;         // extrapolate with the rotational and translational gradients
+const uint k_ic_behind_test = 2u;       // reject records in front of the query (Ward 1988)
+const uint k_ic_normal_limit = 4u;      // reject records whose normal differs by more than the limit
+const uint k_ic_gradient_limit = 8u;    // R_i <= E_i / |grad_t E_i| per channel (Krivanek et al. 2006)
+const uint k_ic_gradient_cap = 16u;     // first-order change over the footprint a R_i at most E_i
+const uint k_ic_world_clamp = 32u;      // R_i within world-space [min, max] relative to scene size
+const uint k_ic_screen_clamp = 64u;     // footprint a R_i within [min_px, max_px] pixels (ray cone)
+const uint k_ic_neighbor_clamp = 128u;  // R_i <= R_j + |x_i - x_j| (host, src/ic/neighbor_clamp.cpp)
+const uint k_ic_cache_direct = 256u;    // records hold total irradiance (no per-pixel direct pass)
+
+// IcRecord::level_flags: the level in the low 8 bits, and what the fix-ups did to the record.
+const uint k_ic_level_mask = 255u;
+const uint k_ic_record_gradient_limited = 256u;  // the gradient limit shortened R
+const uint k_ic_record_gradient_capped = 512u;   // the translational gradient was scaled down
+const uint k_ic_record_min_clamped = 1024u;      // R raised to its minimum
+const uint k_ic_record_max_clamped = 2048u;      // R lowered to its maximum
+const uint k_ic_record_neighbor_clamped = 4096u; // neighbour clamping shortened R
+
+// Gather rays whose direction is more than 10 degrees above the horizon (cos theta > 0.173) give
+// the record's minimum distance (Mitsuba irrcache.cpp: grazing hits say little about the scale of
+// the surroundings).
+const float k_ic_min_distance_cos = 0.173648f;
+
+// T&L's normal term: sqrt(1 - n.n_i) / sqrt(1 - cos 10 deg).
+const float k_ic_tl_normal_scale = 0.1232568f;
+
+// The behind test accepts (x - x_i).(n + n_i)/2 down to -k_ic_behind_tolerance * a * R_i, so that
+// points on the record's own plane, off by rounding, are never rejected.
+const float k_ic_behind_tolerance = 0.05f;
+
+// Extrapolated irradiance stays within [0.05, 20] times the record's own (Radiance ambient.c).
+const float k_ic_extrapolation_min = 0.05f;
+const float k_ic_extrapolation_max = 20.0f;
+
+// Screen tiles the splat bins records into (pixels per side).
+const uint k_ic_tile_size = 16u;
+
+// Largest M x N stratification a record kernel holds in shared memory (vec4 per stratum, 25.6 KB
+// of lavapipe's 32 KB; Vulkan guarantees only 16 KB, so devices with less get a clear error).
+const uint k_ic_max_strata = 1600u;
+
+// Lanes of the record kernel: one workgroup per record, each lane traces every 64th stratum.
+const uint k_ic_record_lanes = 64u;
+
+ICVK_END
+#endif

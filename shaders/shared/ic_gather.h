@@ -1,0 +1,62 @@
+// ic_gather.h: the radiance one gather ray of a cache record brings back, the same code in the
+// record kernel (cache_sample.comp) and the CPU reference (src/ic/cpu_records.cpp).
+//
+// The ray leaves the record's surface in stratum (j, k) and continues as a path (path_tracer.h,
+// with its next-event estimation and MIS): with K bounces it follows up to K more diffuse
+// vertices, so max_depth = 1 + K counted from the record. What it returns is the light that has
+// bounced at least once on the way (the path's "indirect" part): the per-pixel direct pass adds
+// emission and one-bounce light, so the cache must not hold them again. With k_ic_cache_direct
+// the records hold total irradiance instead (emission and sky the ray sees, unweighted, included)
+// and the resolve adds no direct pass.
+//
+// Random numbers: rng_hash(site pixel, dimension, stratum, seed ^ k_ic_seed_salt): dimension 0
+// the jitter in the cell, the path's own dimensions (3d + 1 .. 3d + 3 at vertex d >= 1) after.
+// The salt keeps the record rays independent of the direct pass at the same pixel.
+#ifndef ICVK_SHARED_IC_GATHER_H
+#define ICVK_SHARED_IC_GATHER_H
+#include "prelude.h"
+#include "ic_common.h"
+#include "path_tracer.h"
+
+ICVK_BEGIN
+
+const uint k_ic_seed_salt = 0x5bd1e995u;
+
+struct IcGatherSample {
+  vec3 local_dir;  // in the record's frame, z along its normal
+  vec3 radiance;
+  float distance;  // first hit (k_ray_far: escaped)
+  uint rays;
+};
+
+// f.max_depth must already be 1 + bounces (ic_gather_frame).
+INLINE FrameUniforms ic_gather_frame(FrameUniforms f, uint bounces) {
+  FrameUniforms g = f;
+  g.max_depth = 1u + bounces;
+  g.seed = f.seed ^ k_ic_seed_salt;
+  return g;
+}
+
+INLINE IcGatherSample ic_gather(FrameUniforms g, uint features, uint flags, uint site, uint j, uint k, uint m, uint n,
+                                vec3 position, vec3 ng, vec3 t, vec3 b, vec3 ns) {
+  uint stratum = j * n + k;
+  vec2 xi = rng_2d(site, 0u, stratum, g.seed);
+  IcGatherSample s;
+  s.local_dir = sample_cosine_stratum(j, k, m, n, xi);
+  s.radiance = vec3(0.0f);
+  s.distance = k_ray_far;
+  s.rays = 0u;
+  vec3 wi = frame_to_world(s.local_dir, t, b, ns);
+  // Below the geometric surface (shading normals): no light, no distance.
+  if (dot(wi, ng) <= 0.0f) return s;
+  PathSample ps = empty_path_sample();
+  // bsdf_pdf 0: nothing at the record samples lights, so whatever the ray sees counts whole.
+  continue_path(g, features, site, stratum, offset_ray_origin(position, ng), wi, vec3(1.0f), 0.0f, 1u, ps);
+  s.radiance = (flags & k_ic_cache_direct) != 0u ? ps.color : ps.indirect;
+  s.distance = ps.first_hit_t;
+  s.rays = ps.rays;
+  return s;
+}
+
+ICVK_END
+#endif

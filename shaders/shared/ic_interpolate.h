@@ -1,0 +1,84 @@
+// ic_interpolate.h: weights, gradient extrapolation and the per-pixel sum of the splat pass
+// (cache_splat.comp), and the same on the CPU (src/ic/cpu_splat.cpp). REFERENCE.md a.1, a.2, a.5.
+//
+// The includer defines
+//   IcRecord ic_record(uint i);        // record i
+//   uint ic_tile_entry(uint i);         // record indices of every tile, tile after tile
+//   uvec2 ic_tile_range(uint tile);     // [begin, end) of a tile's entries
+#ifndef ICVK_SHARED_IC_INTERPOLATE_H
+#define ICVK_SHARED_IC_INTERPOLATE_H
+#include "prelude.h"
+#include "ic_common.h"
+#include "ray.h"
+#include "types.h"
+
+ICVK_BEGIN
+
+// The weight of record r at point x with unit normal n (0: the record does not apply).
+//   Ward:  eps = |x - x_i| / R_i + sqrt(1 - n.n_i),  w = a / eps - 1  (the K&G form 1/eps - 1/a,
+//          times a: it reaches 0 at the validity boundary eps = a and 1 at eps = a/2).
+//   T&L:   eps_p = |x - x_i| / (a R_i), eps_n = sqrt(1 - n.n_i) / sqrt(1 - cos 10 deg),
+//          w = 1 - max(eps_p, eps_n). Their kappa is 1 / (2a) here, so that both metrics reach as
+//          far, a R_i, and `a` is the one quality knob.
+// The behind test and the normal limit come first when switched on.
+INLINE float ic_weight(IcRecord r, vec3 x, vec3 n, IcPush p) {
+  vec3 d = x - r.position;
+  float dist = length(d);
+  float ndot = dot(n, r.normal);
+  if ((p.flags & k_ic_normal_limit) != 0u && ndot < p.cos_normal_limit) return 0.0f;
+  if ((p.flags & k_ic_behind_test) != 0u &&
+      0.5f * dot(d, n + r.normal) < -k_ic_behind_tolerance * p.accuracy * r.radius)
+    return 0.0f;
+  float normal_term = sqrt(max(0.0f, 1.0f - ndot));
+  if (p.metric == k_ic_metric_tl) {
+    float eps = max(dist / (p.accuracy * r.radius), normal_term / k_ic_tl_normal_scale);
+    return max(0.0f, 1.0f - eps);
+  }
+  // Weights stay finite at the record itself: at most 10^6.
+  float eps = max(dist / r.radius + normal_term, p.accuracy * 1e-6f);
+  return max(0.0f, p.accuracy / eps - 1.0f);
+}
+
+// E_i + (n_i x n).grad_r + (x - x_i).grad_t per channel (Ward & Heckbert 1992, eq. 12), kept
+// within [0.05, 20] E_i.
+INLINE vec3 ic_extrapolate(IcRecord r, vec3 x, vec3 n, uint flags) {
+  vec3 e = r.irradiance;
+  if ((flags & k_ic_gradients) == 0u) return e;
+  vec3 axis = cross(r.normal, n);
+  vec3 d = x - r.position;
+  vec3 delta = vec3(dot(axis, r.rot_grad_r) + dot(d, r.trans_grad_r), dot(axis, r.rot_grad_g) + dot(d, r.trans_grad_g),
+                    dot(axis, r.rot_grad_b) + dot(d, r.trans_grad_b));
+  return clamp(e + delta, e * k_ic_extrapolation_min, e * k_ic_extrapolation_max);
+}
+
+// The interpolation at one surface point: xyz sum w_i E_i(x, n), w sum w_i over the records of
+// `tile`, in their stored order (so the float sums are the same on every run). With with_value
+// false only the weights are summed (the coverage pass). `nearest` returns the record closest in
+// |x - x_i| / R_i among those the tests accept at any distance, for the fallback (k_no_record).
+const uint k_ic_no_record = 0xffffffffu;
+
+INLINE vec4 ic_interpolate(vec3 x, vec3 n, uint tile, IcPush p, bool with_value, OUT(uint) nearest) {
+  uvec2 range = ic_tile_range(tile);
+  vec3 sum = vec3(0.0f);
+  float weights = 0.0f;
+  float best = k_ray_far;
+  nearest = k_ic_no_record;
+  for (uint e = range.x; e < range.y; ++e) {
+    uint i = ic_tile_entry(e);
+    IcRecord r = ic_record(i);
+    float w = ic_weight(r, x, n, p);
+    if (with_value) {
+      float rel = length(x - r.position) / r.radius + (1.0f - dot(n, r.normal));
+      if (rel < best && dot(n, r.normal) > 0.0f) {
+        best = rel;
+        nearest = i;
+      }
+      if (w > 0.0f) sum += w * ic_extrapolate(r, x, n, p.flags);
+    }
+    weights += w;
+  }
+  return vec4(sum, weights);
+}
+
+ICVK_END
+#endif

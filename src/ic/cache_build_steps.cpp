@@ -1,0 +1,107 @@
+#include "ic/cache_build_steps.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "shared/bvh_layout.h"
+#include "shared/ic_common.h"
+#include "shared/ic_footprint.h"
+
+namespace icvk {
+
+std::vector<uint32_t> select_sites(uint32_t width, uint32_t height, uint32_t spacing, float threshold,
+                                   const std::vector<glm::vec4>& coverage, const std::vector<glm::vec4>& normal_material,
+                                   const std::vector<glm::vec4>& albedo_emission, uint32_t& candidates) {
+  std::vector<uint32_t> sites;
+  candidates = 0;
+  for (uint32_t y = spacing / 2; y < height; y += spacing) {
+    for (uint32_t x = spacing / 2; x < width; x += spacing) {
+      const uint32_t i = y * width + x;
+      if (glm::floatBitsToUint(normal_material[i].w) == gpu::k_no_hit) continue;
+      const glm::vec4 a = albedo_emission[i];
+      if (a.x <= 0.0f && a.y <= 0.0f && a.z <= 0.0f) continue;  // nothing reflects: E is never used
+      ++candidates;
+      if (coverage[i].w < threshold) sites.push_back(i);
+    }
+  }
+  return sites;
+}
+
+TileBins bin_records(const gpu::FrameUniforms& frame, float accuracy, const std::vector<gpu::IcRecord>& records) {
+  TileBins b;
+  const uint32_t ts = gpu::k_ic_tile_size;
+  b.tiles_x = (frame.width + ts - 1) / ts;
+  b.tiles_y = (frame.height + ts - 1) / ts;
+  const size_t tiles = size_t{b.tiles_x} * b.tiles_y;
+  // Two passes: count, then fill in record order (a counting sort, so entries stay ordered).
+  std::vector<glm::uvec4> rects(records.size());
+  std::vector<uint32_t> counts(tiles + 1, 0);
+  for (size_t r = 0; r < records.size(); ++r) {
+    const glm::vec4 px = gpu::ic_screen_bounds(frame, records[r].position, accuracy * records[r].radius);
+    const glm::uvec4 t(static_cast<uint32_t>(px.x) / ts, static_cast<uint32_t>(px.y) / ts,
+                       std::min(b.tiles_x - 1, static_cast<uint32_t>(std::ceil(px.z)) / ts),
+                       std::min(b.tiles_y - 1, static_cast<uint32_t>(std::ceil(px.w)) / ts));
+    rects[r] = t;
+    if (px.z <= px.x || px.w <= px.y) {
+      rects[r] = glm::uvec4(1, 1, 0, 0);  // off screen: in no tile
+      continue;
+    }
+    for (uint32_t ty = t.y; ty <= t.w; ++ty)
+      for (uint32_t tx = t.x; tx <= t.z; ++tx) ++counts[size_t{ty} * b.tiles_x + tx + 1];
+  }
+  for (size_t t = 0; t < tiles; ++t) counts[t + 1] += counts[t];
+  b.offsets = counts;
+  b.entries.resize(counts[tiles]);
+  std::vector<uint32_t> fill(counts.begin(), counts.end() - 1);
+  for (size_t r = 0; r < records.size(); ++r) {
+    const glm::uvec4 t = rects[r];
+    for (uint32_t ty = t.y; ty <= t.w; ++ty)
+      for (uint32_t tx = t.x; tx <= t.z; ++tx) b.entries[fill[size_t{ty} * b.tiles_x + tx]++] = static_cast<uint32_t>(r);
+  }
+  return b;
+}
+
+namespace {
+struct CellKey {
+  int64_t operator()(const glm::ivec3& c) const {
+    return (int64_t(c.x) * 73856093) ^ (int64_t(c.y) * 19349663) ^ (int64_t(c.z) * 83492791);
+  }
+};
+}  // namespace
+
+uint32_t neighbor_clamp(std::vector<gpu::IcRecord>& records, float max_reach) {
+  if (records.empty() || !(max_reach > 0.0f)) return 0;
+  std::vector<float> original(records.size());
+  for (size_t i = 0; i < records.size(); ++i) original[i] = std::min(records[i].radius_unclamped, max_reach);
+  // Uniform grid of cell size max_reach: a neighbour that can shorten R_i lies closer than R_i <= max_reach.
+  const float cell = max_reach;
+  auto cell_of = [&](const glm::vec3& p) { return glm::ivec3(glm::floor(p / cell)); };
+  std::unordered_map<glm::ivec3, std::vector<uint32_t>, CellKey> grid;
+  for (size_t i = 0; i < records.size(); ++i) grid[cell_of(records[i].position)].push_back(static_cast<uint32_t>(i));
+  uint32_t shortened = 0;
+  for (size_t i = 0; i < records.size(); ++i) {
+    gpu::IcRecord& r = records[i];
+    float ri = original[i];
+    const glm::ivec3 c = cell_of(r.position);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = grid.find(c + glm::ivec3(dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (uint32_t j : it->second) {
+            if (j == i) continue;
+            ri = std::min(ri, original[j] + glm::length(r.position - records[j].position));
+          }
+        }
+    const float clamped = std::clamp(ri, r.radius_min, r.radius_max);
+    if (clamped < r.radius) {
+      r.radius = clamped;
+      r.level_flags |= gpu::k_ic_record_neighbor_clamped;
+      ++shortened;
+    }
+  }
+  return shortened;
+}
+
+}  // namespace icvk

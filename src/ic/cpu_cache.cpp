@@ -1,0 +1,159 @@
+#include "ic/cpu_cache.h"
+
+#include <algorithm>
+#include <atomic>
+#include <optional>
+#include <thread>
+
+#include "render/cpu_shading.h"
+
+namespace icvk {
+namespace {
+
+// The strata of the record being made on this thread (the kernel's shared memory).
+struct StrataView {
+  const glm::vec4* strata = nullptr;
+  uint32_t n = 0;
+};
+thread_local StrataView t_strata;
+
+// The records and tiles being splatted on this thread (the kernel's buffers).
+struct SplatView {
+  const gpu::IcRecord* records = nullptr;
+  const uint32_t* offsets = nullptr;
+  const uint32_t* entries = nullptr;
+};
+thread_local SplatView t_splat;
+
+}  // namespace
+}  // namespace icvk
+
+namespace icvk::gpu {
+inline vec4 ic_stratum(uint j, uint k) { return t_strata.strata[j * t_strata.n + k]; }
+inline IcRecord ic_record(uint i) { return t_splat.records[i]; }
+inline uint ic_tile_entry(uint i) { return t_splat.entries[i]; }
+inline uvec2 ic_tile_range(uint tile) { return uvec2(t_splat.offsets[tile], t_splat.offsets[tile + 1]); }
+}  // namespace icvk::gpu
+
+#include "shared/ic_gather.h"
+#include "shared/ic_gradients.h"
+#include "shared/ic_interpolate.h"
+#include "shared/pixel_tiles.h"
+
+namespace icvk {
+namespace {
+
+template <class Body>
+void parallel_for(size_t count, const SceneTables* tables, Body body) {
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  std::atomic<size_t> next{0};
+  std::vector<std::thread> pool;
+  for (unsigned w = 0; w < threads; ++w) {
+    pool.emplace_back([&] {
+      std::optional<CpuShadingBinding> bind;
+      if (tables) bind.emplace(*tables);
+      for (size_t i; (i = next.fetch_add(1)) < count;) body(i);
+    });
+  }
+  for (std::thread& t : pool) t.join();
+}
+
+// The kernel's reduction: lane l sums strata l, l + lanes, ...; the lanes are merged in order.
+gpu::IcRecord finish_like_kernel(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs,
+                                 const std::vector<uint32_t>& rays, uint32_t m, uint32_t n, const glm::vec3& position,
+                                 const glm::vec3& ns, const glm::vec3& t, const glm::vec3& b, float pixel_width,
+                                 uint32_t site, const gpu::IcPush& push, uint32_t* total_rays) {
+  const uint32_t lanes = gpu::k_ic_record_lanes;
+  std::vector<gpu::IcSums> lane_sums(lanes, gpu::ic_empty_sums());
+  for (uint32_t s = 0; s < m * n; ++s) {
+    gpu::IcSums& ls = lane_sums[s % lanes];
+    gpu::ic_add_sample(ls, dirs[s], glm::vec3(strata[s]), strata[s].w, gpu::ic_rotation_min_cos(m));
+    ls.rays += rays[s];
+  }
+  t_strata = {strata.data(), n};
+  for (uint32_t s = 0; s < m * n; ++s) gpu::ic_add_walls(lane_sums[s % lanes], s / n, s % n, m, n);
+  gpu::IcSums total = lane_sums[0];
+  for (uint32_t l = 1; l < lanes; ++l) gpu::ic_merge_sums(total, lane_sums[l]);
+  if (total_rays) *total_rays = total.rays;
+  return gpu::ic_finish_record(total, m, n, position, ns, t, b, pixel_width, site, push);
+}
+
+}  // namespace
+
+std::vector<gpu::IcRecord> cpu_records(const SceneTables& tables, const gpu::FrameUniforms& frame, const gpu::IcPush& push,
+                                       const GBufferView& g, const std::vector<uint32_t>& sites, uint32_t level,
+                                       std::vector<uint32_t>* rays) {
+  std::vector<gpu::IcRecord> out(sites.size());
+  if (rays) rays->assign(sites.size(), 0);
+  gpu::IcPush p = push;
+  p.level = level;
+  const gpu::FrameUniforms gf = gpu::ic_gather_frame(frame, p.bounces);
+  const uint32_t m = p.strata_m, n = p.strata_n;
+  parallel_for(sites.size(), &tables, [&](size_t r) {
+    const uint32_t site = sites[r];
+    const glm::vec3 position((*g.position_depth)[site]);
+    const glm::vec3 ns((*g.normal_material)[site]);
+    const glm::vec4 geo = (*g.geometry_cone)[site];
+    const glm::vec3 ng(geo);
+    glm::vec3 t, b;
+    gpu::frame_from_normal(ns, t, b);
+    std::vector<glm::vec4> strata(m * n);
+    std::vector<glm::vec3> dirs(m * n);
+    std::vector<uint32_t> ray_counts(m * n);
+    for (uint32_t s = 0; s < m * n; ++s) {
+      const gpu::IcGatherSample gs =
+          gpu::ic_gather(gf, tables.feature_mask, p.flags, site, s / n, s % n, m, n, position, ng, t, b, ns);
+      strata[s] = glm::vec4(gs.radiance, gs.distance);
+      dirs[s] = gs.local_dir;
+      ray_counts[s] = gs.rays;
+    }
+    uint32_t total = 0;
+    out[r] = finish_like_kernel(strata, dirs, ray_counts, m, n, position, ns, t, b, geo.w, site, p, &total);
+    if (rays) (*rays)[r] = total;
+  });
+  return out;
+}
+
+gpu::IcRecord cpu_record_from(const std::function<glm::vec4(const glm::vec3& local_dir)>& radiance, uint32_t m, uint32_t n,
+                              const glm::vec3& position, const glm::vec3& normal, uint32_t site, uint32_t seed,
+                              const gpu::IcPush& push) {
+  glm::vec3 t, b;
+  gpu::frame_from_normal(normal, t, b);
+  std::vector<glm::vec4> strata(m * n);
+  std::vector<glm::vec3> dirs(m * n);
+  std::vector<uint32_t> rays(m * n, 1u);
+  for (uint32_t s = 0; s < m * n; ++s) {
+    const glm::vec2 xi = gpu::rng_2d(site, 0u, s, seed ^ gpu::k_ic_seed_salt);
+    dirs[s] = gpu::sample_cosine_stratum(s / n, s % n, m, n, xi);
+    strata[s] = radiance(dirs[s]);
+  }
+  return finish_like_kernel(strata, dirs, rays, m, n, position, normal, t, b, 0.0f, site, push, nullptr);
+}
+
+std::vector<glm::vec4> cpu_splat(const gpu::FrameUniforms& frame, const gpu::IcPush& push, const GBufferView& g,
+                                 const std::vector<gpu::IcRecord>& records, const TileBins& bins, bool with_value) {
+  const uint32_t w = frame.width, h = frame.height;
+  std::vector<glm::vec4> out(size_t{w} * h, glm::vec4(0.0f));
+  gpu::IcPush p = push;
+  p.tiles_x = bins.tiles_x;
+  parallel_for(h, nullptr, [&](size_t y) {
+    t_splat = {records.data(), bins.offsets.data(), bins.entries.data()};
+    for (uint32_t x = 0; x < w; ++x) {
+      const size_t i = y * w + x;
+      const glm::vec4 nm = (*g.normal_material)[i];
+      if (glm::floatBitsToUint(nm.w) == gpu::k_no_hit) continue;
+      const uint32_t tile = static_cast<uint32_t>(y / gpu::k_ic_tile_size) * bins.tiles_x + x / gpu::k_ic_tile_size;
+      uint32_t nearest = 0;
+      const glm::vec4 s = gpu::ic_interpolate(glm::vec3((*g.position_depth)[i]), glm::vec3(nm), tile, p, with_value, nearest);
+      if (!with_value)
+        out[i] = glm::vec4(0.0f, 0.0f, 0.0f, s.w);
+      else if (s.w > 0.0f)
+        out[i] = glm::vec4(glm::vec3(s) / s.w, s.w);
+      else
+        out[i] = glm::vec4(nearest != gpu::k_ic_no_record ? records[nearest].irradiance : glm::vec3(p.fallback), 0.0f);
+    }
+  });
+  return out;
+}
+
+}  // namespace icvk

@@ -1,0 +1,41 @@
+// cpu_cache.h: the CPU reference of the cache kernels, on the same shared code
+// (shared/ic_gather.h, ic_gradients.h, ic_interpolate.h): records made the way cache_sample.comp
+// makes them (the same strata, the same lane split and order of sums), and the splat's per-pixel
+// interpolation for given records.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "ic/cache_build_steps.h"
+#include "render/scene_tables.h"
+#include "shared/types.h"
+
+namespace icvk {
+
+// The G-buffer the cache reads, per pixel (shared/path_tracer.h GBufferTexel fields).
+struct GBufferView {
+  const std::vector<glm::vec4>* position_depth = nullptr;
+  const std::vector<glm::vec4>* normal_material = nullptr;
+  const std::vector<glm::vec4>* geometry_cone = nullptr;
+};
+
+// Records for `sites` (pixel indices), as cache_sample.comp computes them; rays[i] gets record i's ray count.
+std::vector<gpu::IcRecord> cpu_records(const SceneTables& tables, const gpu::FrameUniforms& frame, const gpu::IcPush& push,
+                                       const GBufferView& g, const std::vector<uint32_t>& sites, uint32_t level,
+                                       std::vector<uint32_t>* rays = nullptr);
+
+// One record from radiance and distance supplied per stratum by `radiance(local direction) ->
+// vec4(L, distance)`, with jitter from the same random numbers as the kernels: the gradient
+// formulas alone, for tests against analytic irradiance. `t`, `b`, `normal` is the frame.
+gpu::IcRecord cpu_record_from(const std::function<glm::vec4(const glm::vec3& local_dir)>& radiance, uint32_t m, uint32_t n,
+                              const glm::vec3& position, const glm::vec3& normal, uint32_t site, uint32_t seed,
+                              const gpu::IcPush& push);
+
+// The splat at every pixel: xyz E (or the fallback), w the weight sum, as cache_splat.comp.
+std::vector<glm::vec4> cpu_splat(const gpu::FrameUniforms& frame, const gpu::IcPush& push, const GBufferView& g,
+                                 const std::vector<gpu::IcRecord>& records, const TileBins& bins, bool with_value);
+
+}  // namespace icvk

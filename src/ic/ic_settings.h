@@ -1,0 +1,78 @@
+// ic_settings.h: what an irradiance-cache render is asked for (the `--ic-*` options), with the
+// defaults of REFERENCE.md e.6 tuned on the Cornell box (docs/irradiance-cache.md), and what the
+// build reports.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "shared/types.h"
+
+namespace icvk {
+
+enum class IcMetric { Ward, TabellionLamorlette };
+
+struct IcSettings {
+  float accuracy = 0.25f;  // Ward's a: the footprint is a R_i; smaller is more records and less error
+  uint32_t rays = 1024;    // gather rays per record, as M x N strata (ic_strata)
+  IcMetric metric = IcMetric::Ward;
+  uint32_t bounces = 0;    // gather-path bounces (0: the render's max depth - 1)
+  bool gradients = true;   // extrapolate with gradients when interpolating
+  bool neighbor_clamp = true;
+  bool behind_test = true;
+  bool normal_limit = true;
+  bool gradient_limit = true;
+  bool gradient_cap = true;
+  bool world_clamp = true;
+  bool screen_clamp = true;
+  bool cache_direct = false;     // records hold total irradiance; no per-pixel direct pass
+  float min_px = 3.0f;             // footprint radius a R_i at least this many pixels
+  float max_px = 48.0f;          // and at most this many
+  float world_min_fraction = 1.0f / 256.0f;  // R_i >= scene size / 256 (Radiance minarad = S / ar)
+  float world_max_fraction = 0.2f;           // R_i <= 0.2 scene size (Radiance maxarad)
+  uint32_t coarse_spacing = 0;   // pixels between sites of the first level (0: ~1/16 of the image, a power of 2)
+  uint32_t fine_spacing = 1;     // of the last level
+  float coverage_threshold = 0;  // a site becomes a record below this weight sum (0: per metric)
+  uint32_t max_records = 1u << 19;
+};
+
+// The M x N stratification for about `rays` rays: N = pi M roughly (Radiance: cells about square
+// in solid angle), M >= 2, N >= 3, M N <= k_ic_max_strata.
+struct IcStrata {
+  uint32_t m = 0, n = 0;
+};
+IcStrata ic_strata(uint32_t rays);
+
+// Throws std::invalid_argument naming the setting for values that make no sense (accuracy not in
+// (0, 1], min_px > max_px, rays outside [6, k_ic_max_strata], ...).
+void validate(const IcSettings& s);
+
+float coverage_threshold(const IcSettings& s);
+uint32_t ic_flags(const IcSettings& s);
+const char* metric_name(IcMetric m);
+
+// The push constants every cache kernel gets, for a scene of size `scene_size` (bounding-sphere
+// diameter) and a render of `max_depth` bounces.
+gpu::IcPush ic_push(const IcSettings& s, float scene_size, uint32_t max_depth);
+
+// The coarse-to-fine levels: site spacings from the first level's down to fine_spacing, halving.
+std::vector<uint32_t> level_spacings(const IcSettings& s, uint32_t width, uint32_t height);
+
+struct IcLevelStats {
+  uint32_t spacing = 0;
+  uint32_t candidates = 0;  // surface pixels on the level's grid
+  uint32_t records = 0;     // new records made there
+};
+
+struct IcStats {
+  std::vector<IcLevelStats> levels;
+  uint32_t records = 0;
+  uint64_t gather_rays = 0;      // rays traced by the records (gather paths and their shadow rays)
+  uint32_t fallback_pixels = 0;  // surface pixels no record reached
+  uint32_t surface_pixels = 0;
+  uint32_t neighbor_clamped = 0;
+  bool record_limit_reached = false;
+  IcStrata strata;
+};
+
+}  // namespace icvk
