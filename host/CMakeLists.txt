@@ -11,8 +11,12 @@ add_library(icvk_host STATIC
   vk/timing.cpp
   render/gpu_bvh_buffers.cpp
   render/ray_tracer.cpp
+  render/render_passes.cpp
   render/renderer.cpp
-  bench/traversal_bench.cpp)
+  ic/cache_builder.cpp
+  ic/ic_render.cpp
+  bench/traversal_bench.cpp
+  bench/ic_bench.cpp)
 target_include_directories(icvk_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_host PUBLIC icvk_core icvk_pass_shaders Vulkan::Vulkan)
 icvk_warnings(icvk_host)

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "bench/ic_bench.h"
 #include "bench/traversal_bench.h"
 #include "commands.h"
 #include "scene/scene_loader.h"
@@ -54,6 +55,73 @@ int run_bench_traversal(const GlobalOptions& options, const BenchOptions& bench)
     }
   }
   if (!bench.json.empty()) {
+    std::ofstream f(bench.json);
+    if (!(f << out.dump(2) << "\n")) throw std::runtime_error(bench.json + ": cannot write");
+  }
+  return 0;
+}
+
+int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
+  const Scene scene = load_scene(resolve_scene_path(bench.scene));
+  vk::Context ctx(context_options(options));
+  vk::PipelineLibrary pipelines(ctx);
+  IcBenchSettings s;
+  if (!bench.accuracies.empty()) s.accuracies = bench.accuracies;
+  s.width = s.height = bench.size;
+  if (bench.rays) s.cache.rays = *bench.rays;
+  s.cache.gradients = !bench.no_gradients;
+  s.cache.neighbor_clamp = !bench.no_neighbor_clamp;
+  if (bench.min_px) s.cache.min_px = *bench.min_px;
+  if (bench.max_px) s.cache.max_px = *bench.max_px;
+  if (bench.coverage) s.cache.coverage_threshold = *bench.coverage;
+  s.quiet = options.quiet;
+  validate(s.cache);
+  const IcBenchResult r = bench_ic(ctx, pipelines, scene, s);
+
+  std::printf("scene %s at %ux%u on %s\n", scene.name.c_str(), s.width, s.height, r.device.c_str());
+  std::printf("reference: %u sites (every %u px), %u x %u-ray records each, mean E %.4f, own noise %.2f %%\n",
+              r.reference_sites, s.reference_spacing, s.reference_seeds, s.reference_rays, r.reference_mean,
+              100.0 * r.reference_rel_noise);
+  std::printf("path tracer: %.1f ms per spp, relative RMSE %.1f %% at 1 spp\n", r.pt_ms_per_spp, 100.0 * r.pt_rel_rmse_1spp);
+  std::printf("%8s %8s %9s %9s %9s %9s %9s %10s %10s %9s %9s %8s\n", "a", "records", "rays/rec", "gbuf ms", "cover ms",
+              "record ms", "splat ms", "host ms", "cache ms", "rel RMSE", "PT ms", "speedup");
+  nlohmann::json rows = nlohmann::json::array();
+  for (const IcBenchRow& row : r.rows) {
+    auto gpu = [&](const char* name) {
+      for (const PassTime& p : row.passes)
+        if (p.name == name) return p.ms;
+      return 0.0;
+    };
+    double host = 0;
+    for (const PassTime& p : row.host_passes) host += p.ms;
+    const double speedup = row.cache_ms > 0 ? row.pt_ms / row.cache_ms : 0.0;
+    std::printf("%8.3f %8u %9.0f %9.1f %9.1f %9.1f %9.1f %10.1f %10.1f %8.2f%% %9.0f %7.1fx\n", double(row.accuracy),
+                row.records, row.rays_per_record, gpu("primary"), gpu("ic coverage"), gpu("ic records"),
+                gpu("ic splat") + gpu("ic resolve"), host, row.cache_ms, 100.0 * row.rel_rmse, row.pt_ms, speedup);
+    nlohmann::json passes = nlohmann::json::object();
+    for (const PassTime& p : row.passes) passes[p.name] = p.ms;
+    for (const PassTime& p : row.host_passes) passes["host " + p.name] = p.ms;
+    rows.push_back({{"accuracy", row.accuracy},
+                    {"records", row.records},
+                    {"rays_per_record", row.rays_per_record},
+                    {"pass_ms", passes},
+                    {"cache_ms", row.cache_ms},
+                    {"wall_ms", row.wall_ms},
+                    {"rel_rmse", row.rel_rmse},
+                    {"pt_ms_same_error", row.pt_ms},
+                    {"speedup", speedup},
+                    {"fallback_pixels", row.fallback_pixels}});
+  }
+  std::printf("cache ms = G-buffer + coverage + records + splat + resolve (GPU) + host steps; the direct pass is\n"
+              "left out of both sides (the error is of the indirect irradiance). PT ms = spp needed x ms per spp.\n");
+  if (!bench.json.empty()) {
+    const nlohmann::json out = {{"scene", scene.name},
+                                {"device", r.device},
+                                {"size", s.width},
+                                {"reference", {{"sites", r.reference_sites}, {"mean", r.reference_mean},
+                                               {"rel_noise", r.reference_rel_noise}}},
+                                {"pt", {{"ms_per_spp", r.pt_ms_per_spp}, {"rel_rmse_1spp", r.pt_rel_rmse_1spp}}},
+                                {"rows", rows}};
     std::ofstream f(bench.json);
     if (!(f << out.dump(2) << "\n")) throw std::runtime_error(bench.json + ": cannot write");
   }

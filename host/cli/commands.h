@@ -27,6 +27,16 @@ struct BenchOptions {
   std::string json;
 };
 
+struct BenchIcOptions {
+  std::string scene = "cornell-box";
+  std::vector<float> accuracies;  // empty: the bench's defaults
+  uint32_t size = 512;
+  std::optional<uint32_t> rays;
+  bool no_gradients = false, no_neighbor_clamp = false;
+  std::optional<float> min_px, max_px, coverage;
+  std::string json;
+};
+
 // `icvk render`: what was given on the command line; unset values keep the scene's own settings.
 struct RenderCliOptions {
   std::string scene;   // name ("cornell-box") or .json/.obj path
@@ -38,12 +48,20 @@ struct RenderCliOptions {
   float exposure = 0.0f;  // EV, for PNG output
   bool stats = false;
   std::string stats_json;
+  // --method ic
+  std::optional<float> ic_accuracy, ic_min_px, ic_max_px, ic_coverage;
+  std::optional<uint32_t> ic_rays, bounces, ic_max_records;
+  std::string ic_metric;
+  bool no_gradients = false, no_neighbor_clamp = false, no_behind_test = false, no_normal_limit = false,
+       no_gradient_limit = false, no_gradient_cap = false, no_world_clamp = false, no_screen_clamp = false,
+       ic_cache_direct = false;
 };
 
 vk::ContextOptions context_options(const GlobalOptions& options);
 
 int run_devices(const GlobalOptions& options);
 int run_bench_traversal(const GlobalOptions& options, const BenchOptions& bench);
+int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench);
 // Adds the `render` subcommand and its options (validated while parsing) to `app`.
 CLI::App* add_render_command(CLI::App& app, RenderCliOptions& render);
 int run_render(const GlobalOptions& options, const RenderCliOptions& render);

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -36,9 +37,39 @@ namespace fs = std::filesystem;
 
 constexpr double k_max_exposure = 64.0;
 
-const std::map<std::string, RenderMethod> k_methods = {{"pt", RenderMethod::PathTrace}, {"direct", RenderMethod::Direct}};
+const std::map<std::string, RenderMethod> k_methods = {
+    {"pt", RenderMethod::PathTrace}, {"direct", RenderMethod::Direct}, {"ic", RenderMethod::IrradianceCache}};
 
-const char* method_name(RenderMethod m) { return m == RenderMethod::Direct ? "direct" : "pt"; }
+const char* method_name(RenderMethod m) {
+  return m == RenderMethod::Direct ? "direct" : m == RenderMethod::IrradianceCache ? "ic" : "pt";
+}
+
+// The irradiance cache's direct pass takes at most this many samples per pixel unless --spp says
+// otherwise: the scene's spp is sized for the path tracer, and the cache's point is its speed.
+constexpr uint32_t k_ic_default_direct_spp = 16;
+
+IcSettings ic_settings(const RenderCliOptions& cli) {
+  IcSettings s;
+  if (cli.ic_accuracy) s.accuracy = *cli.ic_accuracy;
+  if (cli.ic_rays) s.rays = *cli.ic_rays;
+  if (cli.ic_min_px) s.min_px = *cli.ic_min_px;
+  if (cli.ic_max_px) s.max_px = *cli.ic_max_px;
+  if (cli.bounces) s.bounces = *cli.bounces;
+  if (cli.ic_coverage) s.coverage_threshold = *cli.ic_coverage;
+  if (cli.ic_max_records) s.max_records = *cli.ic_max_records;
+  if (cli.ic_metric == "tl") s.metric = IcMetric::TabellionLamorlette;
+  s.gradients = !cli.no_gradients;
+  s.neighbor_clamp = !cli.no_neighbor_clamp;
+  s.behind_test = !cli.no_behind_test;
+  s.normal_limit = !cli.no_normal_limit;
+  s.gradient_limit = !cli.no_gradient_limit;
+  s.gradient_cap = !cli.no_gradient_cap;
+  s.world_clamp = !cli.no_world_clamp;
+  s.screen_clamp = !cli.no_screen_clamp;
+  s.cache_direct = cli.ic_cache_direct;
+  validate(s);
+  return s;
+}
 
 std::optional<std::pair<uint32_t, uint32_t>> parse_resolution(const std::string& s) {
   const size_t x = s.find_first_of("xX");
@@ -90,6 +121,10 @@ RenderOptions render_options(const Scene& scene, const RenderCliOptions& cli) {
   if (cli.max_depth) o.max_depth = *cli.max_depth;
   if (cli.rr_start_depth) o.rr_start_depth = *cli.rr_start_depth;
   if (!cli.resolution.empty()) std::tie(o.width, o.height) = *parse_resolution(cli.resolution);
+  if (o.method == RenderMethod::IrradianceCache) {
+    if (!cli.spp) o.spp = std::min(o.spp, k_ic_default_direct_spp);
+    o.ic = ic_settings(cli);
+  }
   return o;
 }
 
@@ -115,13 +150,32 @@ RenderResult with_progress(const GlobalOptions& global, const RenderOptions& opt
 RenderResult render(const GlobalOptions& global, const RenderCliOptions& cli, const Scene& scene,
                     const RenderOptions& options) {
   if (cli.backend == "cpu") {
+    if (options.method == RenderMethod::IrradianceCache)
+      throw std::runtime_error("--method ic runs on the GPU only (--backend cpu renders pt and direct)");
     return with_progress(global, options, [&](const RenderProgress& p) { return render_cpu(scene, options, p); });
   }
   // The device first: a bad --device fails before a progress bar is drawn.
   vk::Context ctx(context_options(global));
   vk::PipelineLibrary pipelines(ctx);
-  return with_progress(global, options,
-                       [&](const RenderProgress& p) { return render_gpu(ctx, pipelines, scene, options, p); });
+  if (options.method != RenderMethod::IrradianceCache)
+    return with_progress(global, options,
+                         [&](const RenderProgress& p) { return render_gpu(ctx, pipelines, scene, options, p); });
+  // The cache: the direct pass's bar, then one for the record build, level by level.
+  std::unique_ptr<Progress> build;
+  const auto start = std::chrono::steady_clock::now();
+  const CacheProgress on_build = [&](uint32_t level, uint32_t levels, uint32_t records, uint64_t rays) {
+    if (!build) build = std::make_unique<Progress>("ic records", levels, "levels", global.quiet);
+    const std::chrono::duration<double, std::milli> elapsed = std::chrono::steady_clock::now() - start;
+    char text[80];
+    std::snprintf(text, sizeof text, "%u records  %.2f Mrays/s", records, mrays_per_s(rays, elapsed.count()));
+    build->update(level, text);
+    return !interrupt_requested();
+  };
+  RenderResult r = with_progress(global, options, [&](const RenderProgress& p) {
+    return render_gpu(ctx, pipelines, scene, options, p, on_build);
+  });
+  if (build) build->finish();
+  return r;
 }
 
 void write_image(const fs::path& path, OutputFormat format, const Scene& scene, const RenderOptions& options,
@@ -135,6 +189,11 @@ void write_image(const fs::path& path, OutputFormat format, const Scene& scene, 
   image.height = r.height;
   image.layers = {{"", 3, r.color},         {"albedo", 3, r.albedo}, {"normal", 3, r.normal},
                   {"depth", 1, r.depth},    {"direct", 3, r.direct}, {"indirect", 3, r.indirect}};
+  if (options.method == RenderMethod::IrradianceCache) {
+    image.layers.push_back({"irradiance", 3, r.ic_irradiance});
+    image.layers.push_back({"coverage", 1, r.ic_coverage});
+    image.layers.push_back({"records", 3, r.ic_overlay});
+  }
   image.attributes = {{"icvk.version", std::string(version())},
                       {"icvk.scene", scene.source.string()},
                       {"icvk.method", method_name(options.method)},
@@ -144,6 +203,15 @@ void write_image(const fs::path& path, OutputFormat format, const Scene& scene, 
                       {"icvk.rr_start_depth", std::to_string(options.rr_start_depth)},
                       {"icvk.device", r.device},
                       {"icvk.resolution", std::to_string(r.width) + "x" + std::to_string(r.height)}};
+  if (options.method == RenderMethod::IrradianceCache) {
+    const IcSettings& s = options.ic;
+    image.attributes["icvk.ic.accuracy"] = std::to_string(s.accuracy);
+    image.attributes["icvk.ic.metric"] = metric_name(s.metric);
+    image.attributes["icvk.ic.rays"] = std::to_string(r.ic.strata.m) + "x" + std::to_string(r.ic.strata.n);
+    image.attributes["icvk.ic.records"] = std::to_string(r.ic.records);
+    image.attributes["icvk.ic.gradients"] = s.gradients ? "on" : "off";
+    image.attributes["icvk.ic.screen_px"] = std::to_string(s.min_px) + ".." + std::to_string(s.max_px);
+  }
   write_exr(path, image);
 }
 
@@ -151,6 +219,22 @@ double gpu_ms(const RenderResult& r) {
   double ms = 0.0;
   for (const PassTime& p : r.passes) ms += p.ms;
   return ms;
+}
+
+void print_ic_stats(const RenderOptions& options, const RenderResult& r) {
+  const IcSettings& s = options.ic;
+  const IcStats& st = r.ic;
+  std::printf("cache        %s metric, a = %g, %ux%u strata, %s, footprint %g..%g px\n", metric_name(s.metric),
+              double(s.accuracy), st.strata.m, st.strata.n, s.gradients ? "gradients" : "no gradients", double(s.min_px),
+              double(s.max_px));
+  std::printf("%-24s %10s %11s %10s\n", "cache level", "spacing", "candidates", "records");
+  for (size_t l = 0; l < st.levels.size(); ++l)
+    std::printf("  %-22zu %10u %11u %10u\n", l, st.levels[l].spacing, st.levels[l].candidates, st.levels[l].records);
+  std::printf("records      %u (%u neighbour-clamped%s)\n", st.records, st.neighbor_clamped,
+              st.record_limit_reached ? ", record limit reached" : "");
+  std::printf("rays/record  %.1f\n", st.records ? double(st.gather_rays) / st.records : 0.0);
+  std::printf("fallback     %u of %u surface pixels\n", st.fallback_pixels, st.surface_pixels);
+  for (const PassTime& p : r.host_passes) std::printf("  host %-17s %10.3f ms (%u times)\n", p.name.c_str(), p.ms, p.dispatches);
 }
 
 void print_stats(const Scene& scene, const RenderOptions& options, const RenderResult& r) {
@@ -170,6 +254,7 @@ void print_stats(const Scene& scene, const RenderOptions& options, const RenderR
       std::printf("  %-22s %10.3f %11u %12.4f\n", p.name.c_str(), p.ms, p.dispatches, per);
     }
   }
+  if (options.method == RenderMethod::IrradianceCache) print_ic_stats(options, r);
   const double gpu = gpu_ms(r);
   std::printf("GPU time     %.3f ms\n", gpu);
   if (r.compile_ms > 0.0) std::printf("compile      %.3f ms (first dispatches)\n", r.compile_ms);
@@ -183,7 +268,7 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
   nlohmann::json passes = nlohmann::json::array();
   for (const PassTime& p : r.passes) passes.push_back({{"name", p.name}, {"ms", p.ms}, {"dispatches", p.dispatches}});
   const double gpu = gpu_ms(r);
-  const nlohmann::json out = {
+  nlohmann::json out = {
       {"scene", scene.name},
       {"scene_path", scene.source.string()},
       {"triangles", scene.triangle_count()},
@@ -206,6 +291,26 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
       {"gpu_mrays_per_s", mrays_per_s(r.rays, gpu)},
       {"samples_done", r.samples_done},
       {"interrupted", r.interrupted}};
+  nlohmann::json& o = out;
+  if (options.method == RenderMethod::IrradianceCache) {
+    nlohmann::json levels = nlohmann::json::array();
+    for (const IcLevelStats& l : r.ic.levels)
+      levels.push_back({{"spacing", l.spacing}, {"candidates", l.candidates}, {"records", l.records}});
+    nlohmann::json host = nlohmann::json::array();
+    for (const PassTime& p : r.host_passes) host.push_back({{"name", p.name}, {"ms", p.ms}, {"count", p.dispatches}});
+    o["ic"] = {{"accuracy", options.ic.accuracy},
+               {"metric", metric_name(options.ic.metric)},
+               {"strata", {r.ic.strata.m, r.ic.strata.n}},
+               {"gradients", options.ic.gradients},
+               {"records", r.ic.records},
+               {"levels", levels},
+               {"gather_rays", r.ic.gather_rays},
+               {"rays_per_record", r.ic.records ? double(r.ic.gather_rays) / r.ic.records : 0.0},
+               {"fallback_pixels", r.ic.fallback_pixels},
+               {"surface_pixels", r.ic.surface_pixels},
+               {"neighbor_clamped", r.ic.neighbor_clamped},
+               {"host_passes", host}};
+  }
   const std::string text = out.dump(2) + "\n";
   AtomicFile file(path);
   file.write(text.data(), text.size());
@@ -221,8 +326,9 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
   cmd->footer("Global options --device, --validation and -q/--quiet may be given before or after `render`.");
   cmd->add_option("SCENE", r.scene, "Scene name (e.g. cornell-box) or a .json/.obj file")->required();
   cmd->add_option("-o,--output", r.output, "Output .exr (float, AOV layers) or .png (tone-mapped sRGB); default: <scene name>.exr");
-  cmd->add_option("--method", r.method, "pt (path tracer) or direct (direct lighting only); default: pt")
-      ->check(CLI::IsMember({"pt", "direct"}));
+  cmd->add_option("--method", r.method,
+                  "pt (path tracer), direct (direct lighting only) or ic (irradiance cache); default: pt")
+      ->check(CLI::IsMember({"pt", "direct", "ic"}));
   cmd->add_option("--spp", r.spp, "Samples per pixel; default: the scene's")->check(CLI::Range(1u, 1000000u));
   cmd->add_option("--resolution", r.resolution, "Image size WxH, e.g. 640x480; default: the scene camera's")
       ->check(k_resolution_check);
@@ -238,6 +344,34 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
   cmd->add_option("--exposure", r.exposure, "Exposure in stops applied before tone mapping (PNG only)")
       ->check(k_exposure_check)
       ->capture_default_str();
+  const char* ic = "Irradiance cache (--method ic)";
+  cmd->add_option("--ic-accuracy", r.ic_accuracy, "Error threshold a in (0, 1]: smaller means more records; default 0.25")
+      ->group(ic);
+  cmd->add_option("--ic-rays", r.ic_rays, "Gather rays per record (M x N strata); default 1024")->group(ic);
+  cmd->add_option("--ic-metric", r.ic_metric, "ward (split sphere) or tl (Tabellion-Lamorlette); default ward")
+      ->check(CLI::IsMember({"ward", "tl"}))
+      ->group(ic);
+  cmd->add_flag("--no-gradients", r.no_gradients, "Interpolate without the irradiance gradients")->group(ic);
+  cmd->add_option("--ic-min-px", r.ic_min_px, "Smallest record footprint radius in pixels; default 3")->group(ic);
+  cmd->add_option("--ic-max-px", r.ic_max_px, "Largest record footprint radius in pixels; default 48")->group(ic);
+  cmd->add_option("--ic-coverage", r.ic_coverage,
+                  "Weight sum below which a site gets a record (ward: 1 = one record at half its reach)")
+      ->group(ic);
+  cmd->add_flag("--no-neighbor-clamp", r.no_neighbor_clamp, "Do not clamp radii by their neighbours'")->group(ic);
+  cmd->add_option("--bounces", r.bounces, "Bounces of the gather paths (1 = one bounce); default: --max-depth - 1")
+      ->check(CLI::Range(1u, 64u))
+      ->group(ic);
+  cmd->add_option("--ic-max-records", r.ic_max_records, "Stop adding records past this many; default 524288")
+      ->check(CLI::Range(1u, 1u << 24))
+      ->group(ic);
+  cmd->add_flag("--ic-cache-direct", r.ic_cache_direct, "Records hold direct light too (no per-pixel direct pass)")
+      ->group(ic);
+  cmd->add_flag("--no-behind-test", r.no_behind_test, "Fix-up switch: no behind test")->group(ic);
+  cmd->add_flag("--no-normal-limit", r.no_normal_limit, "Fix-up switch: no normal-angle limit")->group(ic);
+  cmd->add_flag("--no-gradient-limit", r.no_gradient_limit, "Fix-up switch: no R <= E/|grad E| limit")->group(ic);
+  cmd->add_flag("--no-gradient-cap", r.no_gradient_cap, "Fix-up switch: no cap on the gradient's change")->group(ic);
+  cmd->add_flag("--no-world-clamp", r.no_world_clamp, "Fix-up switch: no world-space radius limits")->group(ic);
+  cmd->add_flag("--no-screen-clamp", r.no_screen_clamp, "Fix-up switch: no screen-space radius limits")->group(ic);
   cmd->add_flag("--stats", r.stats, "Print scene, device, GPU time per pass and Mrays/s after the render");
   cmd->add_option("--stats-json", r.stats_json, "Also write the statistics as JSON to this file");
   return cmd;
@@ -263,7 +397,7 @@ int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
   if (scene.camera_framed) scene.camera = framed_camera(scene, options.width, options.height);
   const RenderResult result = render(global, cli, scene, options);
 
-  const bool wrote = result.samples_done > 0;  // an image of no samples holds nothing worth keeping
+  const bool wrote = result.samples_done > 0 || (options.method == RenderMethod::IrradianceCache && !result.color.empty());  // an image of no samples holds nothing worth keeping
   if (wrote) write_image(output, format, scene, options, result, cli.exposure);
   if (cli.stats) print_stats(scene, options, result);
   if (!cli.stats_json.empty()) write_stats_json(cli.stats_json, scene, options, result);

@@ -10,6 +10,6 @@
 namespace icvk {
 
 RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& scene, const RenderOptions& options,
-                        const RenderProgress& progress = {});
+                        const RenderProgress& progress = {}, const CacheProgress& cache_progress = {});
 
 }  // namespace icvk

@@ -215,3 +215,24 @@ add_test(NAME cli.render.same_seed_same_file
                           for f in a b; do '$<TARGET_FILE:icvk>' -q render cornell-box --resolution 24x24 --spp 3 --seed 5 -o $f.exr; done
                           cmp a.exr b.exr")
 set_tests_properties(cli.render.same_seed_same_file PROPERTIES LABELS gpu ENVIRONMENT "${ICVK_TEST_ENV}" TIMEOUT 300)
+
+# --- The irradiance cache (--method ic) ---------------------------------------------------------
+set(icvk_ic cornell-box --method ic --resolution 24x24 --spp 1 --ic-rays 64)
+icvk_render_test(cli.render.ic_stats ARGS ${icvk_ic} -o out.exr --stats FILES out.exr
+                 STDOUT_REGEX "method +ic.*ic records .*cache +ward metric, a = 0.25, 5x13 strata, gradients.*cache level.*records +[1-9][0-9]* .*rays/record.*fallback +[0-9]+ of [0-9]+ surface pixels")
+icvk_render_test(cli.render.ic_stats_json ARGS ${icvk_ic} --ic-metric tl --no-gradients -o out.exr --stats-json s.json
+                 FILES out.exr s.json JSON s.json
+                 JSON_CHECKS settings.method=ic ic.metric=tl ic.gradients=OFF ic.records:NUMBER ic.levels:ARRAY
+                             ic.gather_rays:NUMBER ic.fallback_pixels:NUMBER ic.host_passes:ARRAY)
+icvk_render_test(cli.render.ic_every_switch ARGS ${icvk_ic} --no-neighbor-clamp --no-behind-test --no-normal-limit
+                 --no-gradient-limit --no-gradient-cap --no-world-clamp --no-screen-clamp --ic-min-px 2 --ic-max-px 8
+                 --bounces 2 --ic-accuracy 0.5 -o out.exr FILES out.exr)
+icvk_render_test(cli.render.ic_cache_direct ARGS ${icvk_ic} --ic-cache-direct -o out.png FILES out.png)
+icvk_render_rejects(cli.render.ic_accuracy_zero "--ic-accuracy 0.000000 is not in \\(0, 1\\]" ${icvk_ic} --ic-accuracy 0 -o out.exr)
+icvk_render_rejects(cli.render.ic_accuracy_nan "--ic-accuracy nan is not in \\(0, 1\\]" ${icvk_ic} --ic-accuracy nan -o out.exr)
+icvk_render_rejects(cli.render.ic_rays_too_many "--ic-rays 5000 is not in \\[6, 1600\\]" cornell-box --method ic ${icvk_tiny} --ic-rays 5000 -o out.exr)
+icvk_render_rejects(cli.render.ic_min_above_max "--ic-min-px 10.000000 is larger than --ic-max-px 5.000000"
+                    ${icvk_ic} --ic-min-px 10 --ic-max-px 5 -o out.exr)
+icvk_render_rejects(cli.render.ic_cpu_backend "--method ic runs on the GPU only" ${icvk_ic} --backend cpu -o out.exr)
+icvk_render_usage_error(cli.render.ic_metric_unknown "--ic-metric: bogus not in .ward,tl." ${icvk_ic} --ic-metric bogus)
+icvk_render_usage_error(cli.render.ic_bounces_zero "--bounces: Value 0 not in range 1 to 64" ${icvk_ic} --bounces 0)

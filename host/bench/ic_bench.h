@@ -1,0 +1,52 @@
+// ic_bench.h: `icvk bench ic`: what the irradiance cache's accuracy costs in time. For a few
+// accuracies: records, time per pass, total time, and the relative RMSE of the indirect
+// irradiance against a converged reference; and the path tracer's time to reach the same error.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "render/render_types.h"
+#include "scene/scene.h"
+#include "vk/context.h"
+#include "vk/pipeline.h"
+
+namespace icvk {
+
+struct IcBenchSettings {
+  std::vector<float> accuracies = {0.5f, 0.35f, 0.25f, 0.15f};
+  uint32_t width = 512, height = 512;
+  IcSettings cache;            // everything but the accuracy
+  uint32_t reference_spacing = 8;   // the reference is computed at every 8th pixel in x and y
+  uint32_t reference_seeds = 6;     // independent records per reference site, averaged
+  uint32_t reference_rays = 1600;   // strata per reference record (the most a record holds)
+  uint32_t pt_spp = 16;             // per run; the path tracer's variance comes from two runs
+  bool quiet = false;
+};
+
+struct IcBenchRow {
+  float accuracy = 0;
+  uint32_t records = 0;
+  double rays_per_record = 0;
+  std::vector<PassTime> passes;       // GPU ms
+  std::vector<PassTime> host_passes;  // CPU ms
+  double cache_ms = 0;   // G-buffer + every cache pass (GPU) + the host steps: the indirect light's cost
+  double wall_ms = 0;    // the whole render call, direct pass (1 spp) and transfers included
+  double rel_rmse = 0;   // of the indirect irradiance (luminance), reference noise removed
+  double pt_ms = 0;      // the path tracer's time to the same relative RMSE
+  uint32_t fallback_pixels = 0;
+};
+
+struct IcBenchResult {
+  std::string device;
+  double reference_mean = 0;       // mean indirect irradiance (luminance) at the reference sites
+  double reference_rel_noise = 0;  // the reference's own relative RMSE
+  uint32_t reference_sites = 0;
+  double pt_ms_per_spp = 0;
+  double pt_rel_rmse_1spp = 0;     // relative RMSE of one path-traced sample per pixel
+  std::vector<IcBenchRow> rows;
+};
+
+IcBenchResult bench_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& scene, const IcBenchSettings& s);
+
+}  // namespace icvk

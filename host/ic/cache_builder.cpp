@@ -1,0 +1,218 @@
+#include "ic/cache_builder.h"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "shared/ic_common.h"
+#include "shared/layout.h"
+
+namespace icvk {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// Records per submission: about a second of lavapipe work at 1024 rays each, so progress moves
+// and no submission comes near the fence timeout.
+constexpr uint32_t k_records_per_submission = 512;
+
+vk::Buffer storage(vk::Context& ctx, size_t bytes, const char* name) {
+  return vk::Buffer(ctx, std::max<size_t>(bytes, 16), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                    vk::MemoryUse::DeviceLocal, name);
+}
+
+void add_host_time(std::vector<PassTime>& passes, const std::string& name, double ms) {
+  for (PassTime& p : passes) {
+    if (p.name == name) {
+      p.ms += ms;
+      ++p.dispatches;
+      return;
+    }
+  }
+  passes.push_back({name, ms, 1});
+}
+
+}  // namespace
+
+const std::vector<VkDescriptorType>& CacheBuilder::binding_types() {
+  static const std::vector<VkDescriptorType> types = [] {
+    std::vector<VkDescriptorType> t(k_render_bindings.begin(), k_render_bindings.begin() + ICVK_BINDING_IC_SITES);
+    t.resize(ICVK_IC_BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    return t;
+  }();
+  return types;
+}
+
+CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables,
+                           const gpu::FrameUniforms& frame, const RenderBuffers& buffers, const IcSettings& settings,
+                           const gpu::IcPush& push, vk::TimingTable& timings)
+    : ctx_(ctx),
+      pipelines_(pipelines),
+      tables_(tables),
+      frame_(frame),
+      buffers_(buffers),
+      settings_(settings),
+      push_(push),
+      timings_(timings),
+      pixels_(size_t{frame.width} * frame.height),
+      // A pixel is a site at most once, so the image bounds the record count.
+      capacity_(static_cast<uint32_t>(std::min<size_t>(settings.max_records, pixels_))),
+      sites_(storage(ctx, size_t{capacity_} * sizeof(glm::uvec2), "ic sites")),
+      records_gpu_(storage(ctx, size_t{capacity_} * sizeof(gpu::IcRecord), "ic records")),
+      tile_ranges_(storage(ctx, 16, "ic tile ranges")),
+      tile_entries_(storage(ctx, 16, "ic tile entries")),
+      result_(image_buffer(ctx, pixels_, "ic result")),
+      direct_(image_buffer(ctx, pixels_, "ic direct")),
+      image_(image_buffer(ctx, pixels_, "ic image")) {
+  const uint64_t record_bytes = uint64_t{capacity_} * sizeof(gpu::IcRecord);
+  if (record_bytes > ctx.info().max_storage_buffer_range)
+    throw std::runtime_error("the irradiance cache's " + std::to_string(capacity_) + " records need " +
+                             std::to_string(record_bytes >> 20) + " MiB, more than a storage buffer may span on " +
+                             ctx.info().name);
+  set_records({});
+}
+
+std::vector<vk::Binding> CacheBuilder::bindings() const {
+  std::vector<vk::Binding> b = buffers_.bindings();
+  b.resize(ICVK_BINDING_IC_SITES);
+  b.push_back(vk::Binding::storage(sites_));
+  b.push_back(vk::Binding::storage(records_gpu_));
+  b.push_back(vk::Binding::storage(tile_ranges_));
+  b.push_back(vk::Binding::storage(tile_entries_));
+  b.push_back(vk::Binding::storage(result_));
+  b.push_back(vk::Binding::storage(direct_));
+  b.push_back(vk::Binding::storage(image_));
+  return b;
+}
+
+void CacheBuilder::set_records(const std::vector<gpu::IcRecord>& records) {
+  if (records.size() > capacity_) throw std::invalid_argument("more records than the cache holds");
+  records_ = records;
+  upload_records();
+}
+
+void CacheBuilder::upload_records() {
+  if (!records_.empty()) records_gpu_.upload(ctx_, std::span<const gpu::IcRecord>(records_));
+  bins_ = bin_records(frame_, push_.accuracy, records_);
+  push_.tiles_x = bins_.tiles_x;
+  const size_t range_bytes = bins_.offsets.size() * sizeof(uint32_t);
+  if (tile_ranges_.size() < range_bytes) tile_ranges_ = storage(ctx_, range_bytes, "ic tile ranges");
+  tile_ranges_.upload(ctx_, bins_.offsets.data(), range_bytes);
+  const size_t entry_bytes = bins_.entries.size() * sizeof(uint32_t);
+  if (tile_entries_.size() < entry_bytes) tile_entries_ = storage(ctx_, entry_bytes + entry_bytes / 2, "ic tile entries");
+  if (entry_bytes > 0) tile_entries_.upload(ctx_, bins_.entries.data(), entry_bytes);
+}
+
+void CacheBuilder::splat(bool with_value, const glm::vec3& fallback) {
+  const vk::ComputePipeline& pipeline = render_pipeline(pipelines_, "passes/cache_splat", tables_.feature_mask,
+                                                        binding_types(), sizeof(gpu::IcPush),
+                                                        {{ICVK_SPEC_IC_SPLAT_VALUE, with_value ? 1u : 0u}});
+  gpu::IcPush p = push_;
+  p.fallback = glm::vec4(fallback, 0.0f);
+  const std::vector<vk::Binding> b = bindings();
+  const uint64_t invocations = uint64_t{(frame_.width + 7) / 8} * ((frame_.height + 7) / 8) * 64;
+  vk::CommandBatch batch(ctx_, with_value ? "ic splat" : "ic coverage", &timings_);
+  batch.begin_pass(with_value ? "ic splat" : "ic coverage");
+  const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(pipeline, invocations);
+  batch.dispatch(pipeline, std::span<const vk::Binding>(b), p, grid.x, grid.y);
+  batch.end_pass();
+  batch.submit_and_wait();
+}
+
+std::vector<gpu::IcRecord> CacheBuilder::compute_records(const std::vector<uint32_t>& sites, uint32_t level,
+                                                         uint64_t* rays) {
+  if (records_.size() + sites.size() > capacity_) throw std::invalid_argument("more sites than the cache holds");
+  uint64_t traced = 0;
+  std::vector<gpu::IcRecord> out = sample_records(sites, level, traced, {}, 0, 1);
+  if (rays) *rays = traced;
+  return out;
+}
+
+std::vector<gpu::IcRecord> CacheBuilder::sample_records(const std::vector<uint32_t>& sites, uint32_t level, uint64_t& rays,
+                                                        const CacheProgress& progress, uint32_t level_index,
+                                                        uint32_t levels) {
+  const vk::ComputePipeline& pipeline =
+      render_pipeline(pipelines_, "passes/cache_sample", tables_.feature_mask, binding_types(), sizeof(gpu::IcPush), {},
+                      gpu::k_ic_record_lanes);
+  const uint32_t first = static_cast<uint32_t>(records_.size());
+  std::vector<glm::uvec2> site_pairs(sites.size());
+  for (size_t i = 0; i < sites.size(); ++i) site_pairs[i] = glm::uvec2(sites[i], 0u);
+  sites_.upload(ctx_, std::span<const glm::uvec2>(site_pairs), size_t{first} * sizeof(glm::uvec2));
+  const std::vector<vk::Binding> b = bindings();
+  uint32_t done = 0;
+  while (done < sites.size()) {
+    const uint32_t count = std::min<uint32_t>(k_records_per_submission, static_cast<uint32_t>(sites.size()) - done);
+    gpu::IcPush p = push_;
+    p.first = first + done;
+    p.count = count;
+    p.level = level;
+    vk::CommandBatch batch(ctx_, "ic records", &timings_);
+    batch.begin_pass("ic records");
+    const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(pipeline, uint64_t{count} * gpu::k_ic_record_lanes);
+    batch.dispatch(pipeline, std::span<const vk::Binding>(b), p, grid.x, grid.y);
+    batch.end_pass();
+    batch.submit_and_wait();
+    done += count;
+    const std::vector<glm::uvec2> traced = sites_.download<glm::uvec2>(ctx_, count, size_t{p.first} * sizeof(glm::uvec2));
+    for (const glm::uvec2& r : traced) rays += r.y;
+    if (progress && !progress(level_index, levels, first + done, rays)) break;
+  }
+  return records_gpu_.download<gpu::IcRecord>(ctx_, done, size_t{first} * sizeof(gpu::IcRecord));
+}
+
+bool CacheBuilder::build(const RenderAccumulators& g, IcStats& stats, std::vector<PassTime>& host_passes,
+                         const CacheProgress& progress) {
+  const std::vector<uint32_t> spacings = level_spacings(settings_, frame_.width, frame_.height);
+  const float threshold = coverage_threshold(settings_);
+  const uint32_t levels = static_cast<uint32_t>(spacings.size());
+  std::vector<glm::vec4> coverage(pixels_, glm::vec4(0.0f));
+  stats.strata = ic_strata(settings_.rays);
+  for (uint32_t level = 0; level < levels; ++level) {
+    IcLevelStats ls;
+    ls.spacing = spacings[level];
+    if (!records_.empty()) {
+      splat(false, glm::vec3(0.0f));
+      coverage = result_.download<glm::vec4>(ctx_, pixels_);
+    }
+    Clock::time_point t0 = Clock::now();
+    std::vector<uint32_t> sites =
+        select_sites(frame_.width, frame_.height, ls.spacing, threshold, coverage, g.normal_material, g.albedo_emission,
+                     ls.candidates);
+    const size_t room = capacity_ - records_.size();
+    if (sites.size() > room) {
+      sites.resize(room);
+      stats.record_limit_reached = true;
+    }
+    add_host_time(host_passes, "ic select", ms_since(t0));
+    bool stopped = false;
+    if (!sites.empty()) {
+      const std::vector<gpu::IcRecord> made = sample_records(sites, level, stats.gather_rays, progress, level, levels);
+      records_.insert(records_.end(), made.begin(), made.end());
+      ls.records = static_cast<uint32_t>(made.size());
+      stopped = ls.records < sites.size();
+      t0 = Clock::now();
+      if (settings_.neighbor_clamp) {
+        // The search reach: the largest radius bound, but never past the scene.
+        float reach = 0.0f;
+        for (const gpu::IcRecord& r : records_) reach = std::max(reach, r.radius_max);
+        neighbor_clamp(records_, std::min(reach, push_.world_max_radius / settings_.world_max_fraction));
+      }
+      add_host_time(host_passes, "ic neighbour clamp", ms_since(t0));
+      t0 = Clock::now();
+      upload_records();
+      add_host_time(host_passes, "ic bin", ms_since(t0));
+    }
+    stats.levels.push_back(ls);
+    stats.records = static_cast<uint32_t>(records_.size());
+    if (stopped || (progress && !progress(level + 1, levels, static_cast<uint32_t>(records_.size()), stats.gather_rays)))
+      return false;
+    if (stats.record_limit_reached) break;
+  }
+  stats.neighbor_clamped = 0;
+  for (const gpu::IcRecord& r : records_)
+    if (r.level_flags & gpu::k_ic_record_neighbor_clamped) ++stats.neighbor_clamped;
+  return true;
+}
+
+}  // namespace icvk

@@ -1,0 +1,111 @@
+#include "ic/ic_render.h"
+
+#include <algorithm>
+#include <bit>
+#include <limits>
+
+#include "ic/cache_builder.h"
+#include "ic/record_overlay.h"
+#include "shared/bvh_layout.h"
+#include "shared/ic_common.h"
+#include "shared/layout.h"
+
+namespace icvk {
+namespace {
+
+// The fallback for pixels no record reaches and whose tile holds none: the records' mean
+// irradiance (0 with no records at all). It is counted (IcStats::fallback_pixels), never hidden.
+glm::vec3 mean_irradiance(const std::vector<gpu::IcRecord>& records) {
+  glm::dvec3 sum(0.0);
+  for (const gpu::IcRecord& r : records) sum += glm::dvec3(r.irradiance);
+  return records.empty() ? glm::vec3(0.0f) : glm::vec3(sum / double(records.size()));
+}
+
+}  // namespace
+
+void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables, const gpu::FrameUniforms& frame,
+               RenderBuffers& buffers, const RenderOptions& options, uint64_t invocations, vk::TimingTable& timings,
+               RenderAccumulators& acc, RenderResult& r, const RenderProgress& progress,
+               const CacheProgress& cache_progress) {
+  const IcSettings& s = options.ic;
+  validate(s);
+  const uint32_t w = options.width, h = options.height;
+  const size_t pixels = size_t{w} * h;
+  gpu::IcPush push = ic_push(s, 2.0f * tables.scene_radius, effective_max_depth(options));
+  download_gbuffer(ctx, buffers, pixels, acc);
+
+  // The direct pass (emission seen, one-bounce light) per pixel, unless the records hold it.
+  const std::vector<vk::Binding> render_bindings = buffers.bindings();
+  uint32_t samples = 0;
+  if (!s.cache_direct) {
+    const vk::ComputePipeline& direct = render_pipeline(pipelines, "passes/direct", tables.feature_mask);
+    samples = accumulate_samples(ctx, direct, "direct", buffers, render_bindings, options, invocations, timings, acc, r,
+                                 progress);
+    add_pass_time(r.passes, timings, "direct", samples);
+  } else {
+    acc.color.assign(pixels, glm::dvec4(0.0));
+    acc.direct.assign(pixels, glm::dvec4(0.0));
+  }
+  finish_images(acc, w, h, samples, r);  // colour and direct = the direct pass's mean, the AOVs
+  if (r.interrupted) return;
+
+  CacheBuilder builder(ctx, pipelines, tables, frame, buffers, s, push, timings);
+  if (!builder.build(acc, r.ic, r.host_passes, cache_progress)) r.interrupted = true;
+  builder.splat(true, mean_irradiance(builder.records()));
+
+  // Resolve: direct + albedo / pi * E.
+  std::vector<glm::vec4> direct_mean(pixels);
+  for (size_t i = 0; i < pixels; ++i)
+    direct_mean[i] = glm::vec4(r.direct[3 * i], r.direct[3 * i + 1], r.direct[3 * i + 2], 0.0f);
+  builder.direct().upload(ctx, std::span<const glm::vec4>(direct_mean));
+  {
+    const vk::ComputePipeline& resolve = render_pipeline(pipelines, "passes/cache_resolve", tables.feature_mask,
+                                                         CacheBuilder::binding_types(), sizeof(gpu::IcPush));
+    gpu::IcPush p = builder.push();
+    p.direct_scale = 1.0f;
+    const std::vector<vk::Binding> b = builder.bindings();
+    vk::CommandBatch batch(ctx, "ic resolve", &timings);
+    batch.begin_pass("ic resolve");
+    const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(resolve, pixels);
+    batch.dispatch(resolve, std::span<const vk::Binding>(b), p, grid.x, grid.y);
+    batch.end_pass();
+    batch.submit_and_wait();
+  }
+  const std::vector<glm::vec4> image = builder.image().download<glm::vec4>(ctx, pixels);
+  const std::vector<glm::vec4> result = builder.result().download<glm::vec4>(ctx, pixels);
+
+  r.ic_irradiance.assign(3 * pixels, 0.0f);
+  r.ic_coverage.assign(pixels, 0.0f);
+  r.ic.surface_pixels = 0;
+  r.ic.fallback_pixels = 0;
+  for (size_t i = 0; i < pixels; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      r.color[3 * i + c] = image[i][c];
+      r.indirect[3 * i + c] = image[i][c] - r.direct[3 * i + c];
+    }
+    if (std::bit_cast<uint32_t>(acc.normal_material[i].w) == gpu::k_no_hit) continue;
+    ++r.ic.surface_pixels;
+    for (int c = 0; c < 3; ++c) r.ic_irradiance[3 * i + c] = result[i][c];
+    r.ic_coverage[i] = result[i].w;
+    if (!(result[i].w > 0.0f)) ++r.ic.fallback_pixels;
+  }
+  if (s.cache_direct) {
+    // No direct pass: "direct" is what the pixel sees itself (emission or sky), the rest the cache's.
+    for (size_t i = 0; i < pixels; ++i)
+      for (int c = 0; c < 3; ++c) {
+        const float cached = r.albedo[3 * i + c] * gpu::k_inv_pi * r.ic_irradiance[3 * i + c];
+        r.direct[3 * i + c] = r.color[3 * i + c] - cached;
+        r.indirect[3 * i + c] = cached;
+      }
+  }
+  r.ic_records = builder.records();
+  r.ic_overlay = record_overlay(r.color, w, h, s.accuracy, r.ic_records);
+  r.rays += r.ic.gather_rays;
+  for (const char* pass : {"ic coverage", "ic records", "ic splat", "ic resolve"}) {
+    const vk::PassTiming* t = timings.find(pass);
+    add_pass_time(r.passes, timings, pass, t ? t->count : 0);
+  }
+  r.samples_done = samples;
+}
+
+}  // namespace icvk

@@ -1,0 +1,13 @@
+// ic_render.h: the irradiance-cache render (method ic) after the primary pass: the direct pass,
+// the two-pass cache build (host/ic/cache_builder.h), the final splat and the resolve.
+#pragma once
+#include "render/render_passes.h"
+
+namespace icvk {
+
+void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables, const gpu::FrameUniforms& frame,
+               RenderBuffers& buffers, const RenderOptions& options, uint64_t invocations, vk::TimingTable& timings,
+               RenderAccumulators& acc, RenderResult& r, const RenderProgress& progress,
+               const CacheProgress& cache_progress);
+
+}  // namespace icvk

@@ -1,0 +1,70 @@
+// render_passes.h: the pieces every GPU render is made of, shared by the path tracer and direct
+// renders (renderer.cpp) and the irradiance-cache render (host/ic/ic_render.cpp): the scene and
+// per-pixel buffers, the feature-specialized pipelines, and the progressive sample loop.
+#pragma once
+#include <span>
+#include <string>
+#include <vector>
+
+#include "render/gpu_bvh_buffers.h"
+#include "render/render_output.h"
+#include "render/render_types.h"
+#include "render/scene_tables.h"
+#include "vk/buffer.h"
+#include "vk/context.h"
+#include "vk/commands.h"
+#include "vk/pipeline.h"
+#include "vk/timing.h"
+
+namespace icvk {
+
+// Every render kernel binds the same twelve descriptors (shaders/shared/layout.h), whether it
+// reads them or not: one binding list serves the primary, path-tracing and direct passes.
+extern const std::vector<VkDescriptorType> k_render_bindings;
+
+// The scene and per-render buffers on the GPU.
+struct RenderBuffers {
+  GpuBvhBuffers bvh;
+  vk::TexelBuffer normals;
+  vk::Buffer materials, lights, frame;
+  vk::Buffer gbuffer[4];  // position_depth, normal_material, geometry_cone, albedo_emission
+  vk::Buffer accum_color, accum_direct;
+
+  RenderBuffers(vk::Context& ctx, const SceneTables& t, const gpu::FrameUniforms& f, size_t pixels);
+  std::vector<vk::Binding> bindings() const;
+};
+
+// A pixel-sized vec4 storage buffer.
+vk::Buffer image_buffer(vk::Context& ctx, size_t pixels, const char* name);
+
+// Throws a clear error when a per-pixel vec4 buffer of this image would exceed the device's
+// storage-buffer range.
+void check_image_fits(const vk::Context& ctx, uint32_t width, uint32_t height);
+
+// The kernel `shader` specialized for the scene's features (k_feature_* mask) plus `extra` constants.
+const vk::ComputePipeline& render_pipeline(vk::PipelineLibrary& pipelines, const char* shader, uint32_t features,
+                                           const std::vector<VkDescriptorType>& bindings = k_render_bindings,
+                                           uint32_t push_size = sizeof(gpu::SamplePush),
+                                           const std::vector<vk::SpecConstant>& extra = {},
+                                           uint32_t local_size_x = ICVK_DEFAULT_LOCAL_SIZE_X);
+
+// Appends the timing table's total for `name` to `passes`.
+void add_pass_time(std::vector<PassTime>& passes, const vk::TimingTable& timings, const std::string& name,
+                   uint32_t dispatches);
+
+// The primary pass: fills the G-buffer. Returns the wall time spent beyond the GPU time (pipeline
+// compilation at the first dispatch, on lavapipe).
+double run_primary_pass(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables,
+                        std::span<const vk::Binding> bindings, uint64_t invocations, vk::TimingTable& timings);
+
+// Adds options.spp samples of `pass` (kernel `shader`) into acc.color/acc.direct, a submission of
+// several one-sample dispatches at a time. Returns the samples done (fewer when progress said stop).
+uint32_t accumulate_samples(vk::Context& ctx, const vk::ComputePipeline& sampler, const char* pass, RenderBuffers& buffers,
+                            std::span<const vk::Binding> bindings, const RenderOptions& options, uint64_t invocations,
+                            vk::TimingTable& timings, RenderAccumulators& acc, RenderResult& r,
+                            const RenderProgress& progress);
+
+// Downloads the G-buffer into acc.
+void download_gbuffer(vk::Context& ctx, const RenderBuffers& buffers, size_t pixels, RenderAccumulators& acc);
+
+}  // namespace icvk

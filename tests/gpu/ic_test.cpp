@@ -1,0 +1,253 @@
+// The irradiance cache on the GPU: analytic scenes (furnace, sky-plane), the CPU reference of the
+// records and of the splat (same shared code), determinism, the Cornell box against the path
+// tracer, and finite results in corners and at grazing angles.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <vector>
+
+#include "ic/cache_builder.h"
+#include "ic/cpu_cache.h"
+#include "render/frame_setup.h"
+#include "render/renderer.h"
+#include "scene/scene_loader.h"
+#include "shared/bvh_layout.h"
+#include "shared/ic_common.h"
+#include "support/gpu_env.h"
+#include "support/image_stats.h"
+#include "util/asset_paths.h"
+
+namespace icvk::test {
+namespace {
+
+Scene builtin(const char* name) { return load_scene(resolve_scene_path(name)); }
+
+RenderOptions ic_options(const Scene& scene, uint32_t size, uint32_t seed = 1) {
+  RenderOptions o = default_render_options(scene);
+  o.method = RenderMethod::IrradianceCache;
+  o.width = o.height = size;
+  o.spp = 4;
+  o.seed = seed;
+  o.ic.rays = 256;
+  return o;
+}
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+void expect_finite_records(const std::vector<gpu::IcRecord>& records) {
+  for (const gpu::IcRecord& r : records) {
+    ASSERT_TRUE(finite(r.irradiance) && finite(r.rot_grad_r) && finite(r.rot_grad_g) && finite(r.rot_grad_b) &&
+                finite(r.trans_grad_r) && finite(r.trans_grad_g) && finite(r.trans_grad_b))
+        << "record at pixel " << r.site;
+    ASSERT_TRUE(std::isfinite(r.radius) && r.radius > 0.0f) << "record at pixel " << r.site << " radius " << r.radius;
+    ASSERT_GE(r.irradiance.x, 0.0f);
+  }
+}
+
+class Cache : public GpuTest {
+ protected:
+  RenderResult render(const Scene& scene, const RenderOptions& o) { return render_gpu(ctx(), pipelines(), scene, o); }
+};
+
+// The cache build outside the renderer, for comparing its GPU passes with the CPU reference.
+struct Build {
+  SceneTables tables;
+  gpu::FrameUniforms frame;
+  RenderBuffers buffers;
+  RenderAccumulators g;
+  vk::TimingTable timings;
+  CacheBuilder builder;
+  Build(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& scene, const RenderOptions& o)
+      : tables(build_scene_tables(scene)),
+        frame(frame_uniforms(scene, tables, o)),
+        buffers(ctx, tables, frame, size_t{o.width} * o.height),
+        builder((run_primary(ctx, pipelines, o), ctx), pipelines, tables, frame, buffers, o.ic,
+                ic_push(o.ic, 2.0f * tables.scene_radius, o.max_depth), timings) {}
+  int run_primary(vk::Context& ctx, vk::PipelineLibrary& pipelines, const RenderOptions& o) {
+    const uint64_t invocations = uint64_t{(o.width + 7) / 8} * ((o.height + 7) / 8) * 64;
+    run_primary_pass(ctx, pipelines, tables, buffers.bindings(), invocations, timings);
+    download_gbuffer(ctx, buffers, size_t{o.width} * o.height, g);
+    return 0;
+  }
+  GBufferView view() const { return {&g.position_depth, &g.normal_material, &g.geometry_cone}; }
+};
+
+TEST_F(Cache, FurnaceReproducesOneOverOneMinusAlbedoWithFlatGradients) {
+  const Scene scene = builtin("furnace");  // a = 0.5, e = 1: L = 2; the indirect part of the incoming light is 1
+  RenderOptions o = ic_options(scene, 32);
+  o.max_depth = 40;
+  o.spp = 16;
+  const RenderResult r = render(scene, o);
+  ASSERT_GT(r.ic.records, 0u);
+  expect_finite_records(r.ic_records);
+  double sum = 0, rot = 0;
+  for (const gpu::IcRecord& rec : r.ic_records) {
+    sum += rec.irradiance.x;
+    // No direction is brighter than another: the gradients are noise, small against E over the
+    // footprint (the rotational one is the noisier: its tan theta weight grows toward the horizon).
+    const float reach = o.ic.accuracy * rec.radius;
+    EXPECT_LT(glm::length(rec.trans_grad_r) * reach, 0.1f * rec.irradiance.x) << "record at " << rec.site;
+    EXPECT_LT(glm::length(rec.rot_grad_r), 0.4f * rec.irradiance.x) << "record at " << rec.site;
+    rot += glm::length(rec.rot_grad_r) / rec.irradiance.x;
+  }
+  EXPECT_LT(rot / double(r.ic_records.size()), 0.12) << "mean |grad_r| / E at 256 rays";
+  const double mean_e = sum / double(r.ic_records.size());
+  EXPECT_NEAR(mean_e, 3.14159265, 0.01 * 3.14159265) << "E_indirect = pi * (L_in - e)";
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(channel_mean(r.color, c).mean, 2.0, 0.02) << "channel " << c;
+  EXPECT_EQ(r.ic.fallback_pixels, 0u);
+}
+
+TEST_F(Cache, SkyPlaneCachedIrradianceIsPiTimesSkyRadiance) {
+  const Scene scene = builtin("sky-plane");  // E = pi L, L_out = a E / pi = 0.5
+  RenderOptions o = ic_options(scene, 32);
+  o.ic.cache_direct = true;  // the records hold the sky's (direct) light
+  const RenderResult r = render(scene, o);
+  ASSERT_GT(r.ic.records, 0u);
+  for (const gpu::IcRecord& rec : r.ic_records) {
+    EXPECT_NEAR(rec.irradiance.x, 3.14159265f, 1e-4f);
+    EXPECT_EQ(glm::length(rec.trans_grad_r), 0.0f) << "uniform radiance: every wall term is 0";
+  }
+  for (float v : r.color) ASSERT_NEAR(v, 0.5f, 1e-4f);
+  // Per-pixel direct light instead: nothing is left for the cache (there is no second bounce).
+  const RenderResult d = render(scene, ic_options(scene, 32));
+  for (float v : d.ic_irradiance) ASSERT_EQ(v, 0.0f);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(channel_mean(d.color, c).mean, 0.5, 0.01);
+}
+
+TEST_F(Cache, GpuRecordsMatchTheCpuReference) {
+  const Scene scene = builtin("cornell-box");
+  RenderOptions o = ic_options(scene, 40);
+  Build b(ctx(), pipelines(), scene, o);
+  std::vector<uint32_t> sites;
+  for (uint32_t i = 0; i < 40u * 40u; i += 97)
+    if (std::bit_cast<uint32_t>(b.g.normal_material[i].w) != gpu::k_no_hit) sites.push_back(i);
+  const std::vector<gpu::IcRecord> gpu_records = b.builder.compute_records(sites, 2);
+  gpu::IcPush p = ic_push(o.ic, 2.0f * b.tables.scene_radius, o.max_depth);
+  const std::vector<gpu::IcRecord> cpu = cpu_records(b.tables, b.frame, p, b.view(), sites, 2);
+  ASSERT_EQ(gpu_records.size(), cpu.size());
+  auto close = [](const glm::vec3& a, const glm::vec3& c, float scale) { return glm::length(a - c) <= 1e-3f * scale + 1e-6f; };
+  size_t mismatched = 0;
+  for (size_t i = 0; i < cpu.size(); ++i) {
+    const gpu::IcRecord &g = gpu_records[i], &c = cpu[i];
+    const float e = glm::length(c.irradiance);
+    const float gt = std::max(glm::length(c.trans_grad_r), e);
+    const bool same = close(g.irradiance, c.irradiance, e) && close(g.rot_grad_g, c.rot_grad_g, std::max(e, glm::length(c.rot_grad_g))) &&
+                      close(g.trans_grad_g, c.trans_grad_g, gt) && std::fabs(g.radius - c.radius) <= 1e-3f * c.radius &&
+                      g.level_flags == c.level_flags && g.site == c.site;
+    // A path that grazes an edge may go another way on the GPU (fused multiply-adds): allow one in 20.
+    if (!same) ++mismatched;
+  }
+  EXPECT_LE(mismatched, cpu.size() / 20) << "of " << cpu.size();
+}
+
+TEST_F(Cache, GpuSplatMatchesCpuInterpolationOfTheSameRecords) {
+  const Scene scene = builtin("cornell-box");
+  RenderOptions o = ic_options(scene, 48);
+  Build b(ctx(), pipelines(), scene, o);
+  IcStats stats;
+  std::vector<PassTime> host;
+  ASSERT_TRUE(b.builder.build(b.g, stats, host, {}));
+  ASSERT_GT(stats.records, 10u);
+  for (bool with_value : {false, true}) {
+    b.builder.splat(with_value, glm::vec3(0.25f));
+    const std::vector<glm::vec4> gpu_result = b.builder.result().download<glm::vec4>(ctx(), 48 * 48);
+    const std::vector<glm::vec4> cpu =
+        cpu_splat(b.frame, b.builder.push(), b.view(), b.builder.records(), b.builder.bins(), with_value);
+    for (size_t i = 0; i < cpu.size(); ++i) {
+      for (int c = 0; c < 4; ++c) {
+        const float want = cpu[i][c], got = gpu_result[i][c];
+        ASSERT_NEAR(got, want, 1e-5f * std::max(1.0f, std::fabs(want))) << "pixel " << i << " channel " << c;
+      }
+    }
+  }
+}
+
+TEST_F(Cache, SameSeedGivesTheSameBitsAndAnotherSeedDoesNot) {
+  const Scene scene = builtin("cornell-box");
+  const RenderResult a = render(scene, ic_options(scene, 32, 5));
+  const RenderResult b = render(scene, ic_options(scene, 32, 5));
+  const RenderResult c = render(scene, ic_options(scene, 32, 6));
+  EXPECT_EQ(a.color, b.color);
+  EXPECT_EQ(a.ic_irradiance, b.ic_irradiance);
+  EXPECT_EQ(a.ic_coverage, b.ic_coverage);
+  ASSERT_EQ(a.ic_records.size(), b.ic_records.size());
+  EXPECT_NE(a.ic_irradiance, c.ic_irradiance);
+}
+
+// The indirect light of the cache against the path tracer's on the Cornell box: the image means
+// agree within the bias bound below, and gradients lower the error of the same records.
+TEST_F(Cache, CornellIndirectIsWithinTheBiasBoundAndGradientsHelp) {
+  const Scene scene = builtin("cornell-box");
+  const uint32_t size = 48;
+  RenderOptions pt = ic_options(scene, size);
+  pt.method = RenderMethod::PathTrace;
+  pt.spp = 512;
+  const RenderResult ref = render(scene, pt);
+  RenderOptions o = ic_options(scene, size);
+  o.ic.rays = 1024;
+  const RenderResult r = render(scene, o);
+  // Bias bound: 4 % of the mean indirect radiance (the cache's interpolation and record noise;
+  // the path tracer's mean is known to 0.3 % here).
+  for (int c = 0; c < 3; ++c) {
+    const double want = channel_mean(ref.indirect, c).mean, got = channel_mean(r.indirect, c).mean;
+    EXPECT_NEAR(got, want, 0.04 * want) << "channel " << c;
+  }
+  EXPECT_LE(r.ic.fallback_pixels, r.ic.surface_pixels / 200);
+
+  // The same records splatted with and without gradients, against a per-pixel reference of the
+  // irradiance (records of 1600 rays at every pixel, 2 seeds): gradients must lower the error.
+  RenderOptions big = o;
+  big.ic.accuracy = 0.6f;
+  Build b(ctx(), pipelines(), scene, big);
+  IcStats stats;
+  std::vector<PassTime> host;
+  ASSERT_TRUE(b.builder.build(b.g, stats, host, {}));
+  std::vector<uint32_t> all;
+  for (uint32_t i = 0; i < size * size; ++i)
+    if (std::bit_cast<uint32_t>(b.g.normal_material[i].w) != gpu::k_no_hit) all.push_back(i);
+  IcSettings raw;
+  raw.rays = 1600;
+  Build rb(ctx(), pipelines(), scene, [&] { RenderOptions x = big; x.ic = raw; return x; }());
+  const std::vector<gpu::IcRecord> truth = rb.builder.compute_records(all, 0);
+  auto error = [&](bool gradients) {
+    const std::vector<gpu::IcRecord> records = b.builder.records();
+    gpu::IcPush p = b.builder.push();
+    if (!gradients) p.flags &= ~gpu::k_ic_gradients;
+    const std::vector<glm::vec4> e = cpu_splat(b.frame, p, b.view(), records, b.builder.bins(), true);
+    double se = 0;
+    for (size_t k = 0; k < all.size(); ++k) {
+      const double d = double(e[all[k]].y) - double(truth[k].irradiance.y);
+      se += d * d;
+    }
+    return std::sqrt(se / double(all.size()));
+  };
+  const double with = error(true), without = error(false);
+  RecordProperty("rmse_with_gradients", std::to_string(with));
+  RecordProperty("rmse_without_gradients", std::to_string(without));
+  EXPECT_LT(with, without) << "gradients should lower the error at the same " << stats.records << " records";
+}
+
+TEST_F(Cache, RecordsAndPixelsStayFiniteInCornersAndAtGrazingAngles) {
+  Scene scene = builtin("cornell-box");
+  RenderOptions o = ic_options(scene, 48);
+  o.ic.min_px = 0.5f;  // let records crowd into the corners
+  o.ic.accuracy = 0.15f;
+  const RenderResult r = render(scene, o);
+  expect_finite_records(r.ic_records);
+  for (float v : r.color) ASSERT_TRUE(std::isfinite(v));
+  for (float v : r.ic_irradiance) ASSERT_TRUE(std::isfinite(v) && v >= 0.0f);
+  // A camera just above the floor looking along it: every surface is seen at a grazing angle.
+  scene.camera.position = glm::vec3(0.0f, 0.02f, 1.4f);
+  scene.camera.forward = glm::vec3(0.0f, -0.01f, -1.0f);
+  scene.camera.up = glm::vec3(0.0f, 1.0f, 0.0f);
+  scene.camera_framed = false;
+  const RenderResult g = render(scene, ic_options(scene, 40));
+  expect_finite_records(g.ic_records);
+  for (float v : g.color) ASSERT_TRUE(std::isfinite(v));
+  for (float v : g.ic_coverage) ASSERT_TRUE(std::isfinite(v) && v >= 0.0f);
+}
+
+}  // namespace
+}  // namespace icvk::test
