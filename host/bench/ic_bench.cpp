@@ -70,8 +70,11 @@ void save_reference(const std::filesystem::path& path, const Reference& ref) {
   if (f) std::filesystem::rename(tmp, path, ec);
 }
 
-Reference compute_reference(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& scene, const RenderOptions& o,
-                            const IcBenchSettings& s) {
+// `seeds` records of `rays` strata (1: a single cosine-sampled path, which is what a path tracer
+// that sampled the pixel centre would trace) at every `spacing`-th pixel, or at `given` sites.
+Reference sample_sites(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& scene, const RenderOptions& o,
+                       uint32_t spacing, uint32_t seeds, uint32_t rays, const std::vector<uint32_t>* given, bool quiet,
+                       const char* label) {
   const SceneTables tables = build_scene_tables(scene);
   gpu::FrameUniforms frame = frame_uniforms(scene, tables, o);
   const size_t pixels = size_t{o.width} * o.height;
@@ -82,17 +85,18 @@ Reference compute_reference(vk::Context& ctx, vk::PipelineLibrary& pipelines, co
   RenderAccumulators g;
   download_gbuffer(ctx, buffers, pixels, g);
   IcSettings raw;
-  raw.rays = s.reference_rays;
+  raw.rays = std::max<uint32_t>(rays, 6);
   raw.gradient_limit = raw.gradient_cap = raw.world_clamp = raw.screen_clamp = raw.neighbor_clamp = false;
-  const gpu::IcPush push = ic_push(raw, 2.0f * tables.scene_radius, o.max_depth);
+  gpu::IcPush push = ic_push(raw, 2.0f * tables.scene_radius, o.max_depth);
+  if (rays == 1) push.strata_m = push.strata_n = 1;
   Reference ref;
   const std::vector<glm::vec4> none(pixels, glm::vec4(0.0f));
   uint32_t candidates = 0;
-  ref.sites = select_sites(o.width, o.height, s.reference_spacing, 1.0f, none, g.normal_material, g.albedo_emission,
-                           candidates);
-  std::vector<std::vector<double>> values(s.reference_seeds);
-  Progress progress("ic reference", s.reference_seeds, "seeds", s.quiet);
-  for (uint32_t k = 0; k < s.reference_seeds; ++k) {
+  ref.sites = given ? *given
+                    : select_sites(o.width, o.height, spacing, 1.0f, none, g.normal_material, g.albedo_emission, candidates);
+  std::vector<std::vector<double>> values(seeds);
+  Progress progress(label, seeds, "seeds", quiet);
+  for (uint32_t k = 0; k < seeds; ++k) {
     frame.seed = 0x9e3779b9u * (k + 1);
     buffers.frame.upload(ctx, &frame, sizeof frame);
     CacheBuilder builder(ctx, pipelines, tables, frame, buffers, raw, push, timings);
@@ -103,15 +107,15 @@ Reference compute_reference(vk::Context& ctx, vk::PipelineLibrary& pipelines, co
   const size_t n = ref.sites.size();
   ref.mean.assign(n, 0.0);
   ref.variance.assign(n, 0.0);
-  const double seeds = s.reference_seeds;
+  const double count = seeds;
   for (size_t i = 0; i < n; ++i) {
     double sum = 0, sum2 = 0;
-    for (uint32_t k = 0; k < s.reference_seeds; ++k) {
+    for (uint32_t k = 0; k < seeds; ++k) {
       sum += values[k][i];
       sum2 += values[k][i] * values[k][i];
     }
-    ref.mean[i] = sum / seeds;
-    ref.variance[i] = seeds > 1 ? std::max(0.0, (sum2 - sum * sum / seeds) / (seeds - 1)) / seeds : 0.0;
+    ref.mean[i] = sum / count;
+    ref.variance[i] = count > 1 ? std::max(0.0, (sum2 - sum * sum / count) / (count - 1)) / count : 0.0;
   }
   return ref;
 }
@@ -153,7 +157,8 @@ IcBenchResult bench_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const S
   const std::filesystem::path file = reference_file(scene, o, s);
   Reference ref;
   if (!load_reference(file, ref)) {
-    ref = compute_reference(ctx, pipelines, scene, o, s);
+    ref = sample_sites(ctx, pipelines, scene, o, s.reference_spacing, s.reference_seeds, s.reference_rays, nullptr, s.quiet,
+                       "ic reference");
     save_reference(file, ref);
   }
   out.reference_sites = static_cast<uint32_t>(ref.sites.size());
@@ -174,8 +179,14 @@ IcBenchResult bench_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const S
     const double d = irradiance_from_radiance(a, site) - irradiance_from_radiance(b, site);
     diff2 += d * d;
   }
-  const double var_1spp = diff2 / (2.0 * double(ref.sites.size())) * s.pt_spp;
-  out.pt_rel_rmse_1spp = std::sqrt(var_1spp) / out.reference_mean;
+  out.pt_rel_rmse_1spp = std::sqrt(diff2 / (2.0 * double(ref.sites.size())) * s.pt_spp) / out.reference_mean;
+  // That variance includes the pixel jitter (edges, other materials) and the 1/albedo of turning
+  // radiance into irradiance. The fairer comparison is a path tracer that samples E at the same
+  // G-buffer point: one cosine-sampled gather path, `centre_seeds` times per site.
+  const Reference centre =
+      sample_sites(ctx, pipelines, scene, o, 0, s.centre_seeds, 1, &ref.sites, s.quiet, "path-traced E at pixel centres");
+  const double var_1spp = mean_of(centre.variance) * s.centre_seeds;
+  out.pt_centre_rel_rmse_1spp = std::sqrt(var_1spp) / out.reference_mean;
   out.pt_ms_per_spp = (pass_ms(a.passes, "pathtrace") + pass_ms(b.passes, "pathtrace")) / (2.0 * s.pt_spp);
 
   RenderOptions ic = o;
@@ -208,6 +219,19 @@ IcBenchResult bench_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const S
       const uint32_t p = ref.sites[i];
       const double e = lum(glm::dvec3(r.ic_irradiance[3 * p], r.ic_irradiance[3 * p + 1], r.ic_irradiance[3 * p + 2]));
       err2 += (e - ref.mean[i]) * (e - ref.mean[i]);
+    }
+    {
+      // How concentrated the error is: the share of the squared error in the worst 1 % of sites.
+      std::vector<double> errs;
+      for (size_t i = 0; i < ref.sites.size(); ++i) {
+        const uint32_t p = ref.sites[i];
+        const double e = lum(glm::dvec3(r.ic_irradiance[3 * p], r.ic_irradiance[3 * p + 1], r.ic_irradiance[3 * p + 2]));
+        errs.push_back((e - ref.mean[i]) * (e - ref.mean[i]));
+      }
+      std::sort(errs.rbegin(), errs.rend());
+      double top = 0;
+      for (size_t i = 0; i < errs.size() / 100; ++i) top += errs[i];
+      row.worst_share = err2 > 0 ? top / err2 : 0.0;
     }
     const double mse = std::max(0.0, err2 / double(ref.sites.size()) - mean_of(ref.variance));
     row.rel_rmse = std::sqrt(mse) / out.reference_mean;

@@ -14,13 +14,14 @@
 namespace icvk {
 
 struct IcBenchSettings {
-  std::vector<float> accuracies = {0.5f, 0.35f, 0.25f, 0.15f};
+  std::vector<float> accuracies = {0.6f, 0.5f, 0.4f, 0.3f};
   uint32_t width = 512, height = 512;
   IcSettings cache;            // everything but the accuracy
   uint32_t reference_spacing = 8;   // the reference is computed at every 8th pixel in x and y
   uint32_t reference_seeds = 6;     // independent records per reference site, averaged
   uint32_t reference_rays = 1600;   // strata per reference record (the most a record holds)
   uint32_t pt_spp = 16;             // per run; the path tracer's variance comes from two runs
+  uint32_t centre_seeds = 32;       // single gather paths per site for the pixel-centre path tracer
   bool quiet = false;
 };
 
@@ -35,6 +36,7 @@ struct IcBenchRow {
   double rel_rmse = 0;   // of the indirect irradiance (luminance), reference noise removed
   double pt_ms = 0;      // the path tracer's time to the same relative RMSE
   uint32_t fallback_pixels = 0;
+  double worst_share = 0;  // share of the squared error in the worst 1 % of sites
 };
 
 struct IcBenchResult {
@@ -43,7 +45,9 @@ struct IcBenchResult {
   double reference_rel_noise = 0;  // the reference's own relative RMSE
   uint32_t reference_sites = 0;
   double pt_ms_per_spp = 0;
-  double pt_rel_rmse_1spp = 0;     // relative RMSE of one path-traced sample per pixel
+  double pt_rel_rmse_1spp = 0;     // relative RMSE of one path-traced sample per pixel (the render's)
+  double pt_centre_rel_rmse_1spp = 0;  // the same for one path from the pixel's G-buffer point: the PT
+                                       // time to an error (PT ms) is computed from this, the smaller
   std::vector<IcBenchRow> rows;
 };
 

@@ -70,10 +70,11 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
   s.width = s.height = bench.size;
   if (bench.rays) s.cache.rays = *bench.rays;
   s.cache.gradients = !bench.no_gradients;
-  s.cache.neighbor_clamp = !bench.no_neighbor_clamp;
+  s.cache.neighbor_clamp = bench.neighbor_clamp;
   if (bench.min_px) s.cache.min_px = *bench.min_px;
   if (bench.max_px) s.cache.max_px = *bench.max_px;
   if (bench.coverage) s.cache.coverage_threshold = *bench.coverage;
+  if (bench.metric == "tl") s.cache.metric = IcMetric::TabellionLamorlette;
   s.quiet = options.quiet;
   validate(s.cache);
   const IcBenchResult r = bench_ic(ctx, pipelines, scene, s);
@@ -82,7 +83,9 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
   std::printf("reference: %u sites (every %u px), %u x %u-ray records each, mean E %.4f, own noise %.2f %%\n",
               r.reference_sites, s.reference_spacing, s.reference_seeds, s.reference_rays, r.reference_mean,
               100.0 * r.reference_rel_noise);
-  std::printf("path tracer: %.1f ms per spp, relative RMSE %.1f %% at 1 spp\n", r.pt_ms_per_spp, 100.0 * r.pt_rel_rmse_1spp);
+  std::printf("path tracer: %.1f ms per spp; relative RMSE of E at 1 spp %.1f %% (rendered pixels), %.1f %% (pixel centres,\n"
+              "  used for PT ms below)\n",
+              r.pt_ms_per_spp, 100.0 * r.pt_rel_rmse_1spp, 100.0 * r.pt_centre_rel_rmse_1spp);
   std::printf("%8s %8s %9s %9s %9s %9s %9s %10s %10s %9s %9s %8s\n", "a", "records", "rays/rec", "gbuf ms", "cover ms",
               "record ms", "splat ms", "host ms", "cache ms", "rel RMSE", "PT ms", "speedup");
   nlohmann::json rows = nlohmann::json::array();
@@ -110,7 +113,10 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
                     {"rel_rmse", row.rel_rmse},
                     {"pt_ms_same_error", row.pt_ms},
                     {"speedup", speedup},
-                    {"fallback_pixels", row.fallback_pixels}});
+                    {"fallback_pixels", row.fallback_pixels},
+                    {"worst_1pct_error_share", row.worst_share}});
+    std::printf("         fallback pixels %u; the worst 1 %% of sites hold %.0f %% of the squared error\n",
+                row.fallback_pixels, 100.0 * row.worst_share);
   }
   std::printf("cache ms = G-buffer + coverage + records + splat + resolve (GPU) + host steps; the direct pass is\n"
               "left out of both sides (the error is of the indirect irradiance). PT ms = spp needed x ms per spp.\n");
@@ -120,7 +126,8 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
                                 {"size", s.width},
                                 {"reference", {{"sites", r.reference_sites}, {"mean", r.reference_mean},
                                                {"rel_noise", r.reference_rel_noise}}},
-                                {"pt", {{"ms_per_spp", r.pt_ms_per_spp}, {"rel_rmse_1spp", r.pt_rel_rmse_1spp}}},
+                                {"pt", {{"ms_per_spp", r.pt_ms_per_spp}, {"rel_rmse_1spp", r.pt_rel_rmse_1spp},
+                                        {"centre_rel_rmse_1spp", r.pt_centre_rel_rmse_1spp}}},
                                 {"rows", rows}};
     std::ofstream f(bench.json);
     if (!(f << out.dump(2) << "\n")) throw std::runtime_error(bench.json + ": cannot write");

@@ -32,8 +32,9 @@ struct BenchIcOptions {
   std::vector<float> accuracies;  // empty: the bench's defaults
   uint32_t size = 512;
   std::optional<uint32_t> rays;
-  bool no_gradients = false, no_neighbor_clamp = false;
+  bool no_gradients = false, neighbor_clamp = false;
   std::optional<float> min_px, max_px, coverage;
+  std::string metric;
   std::string json;
 };
 
@@ -52,7 +53,7 @@ struct RenderCliOptions {
   std::optional<float> ic_accuracy, ic_min_px, ic_max_px, ic_coverage;
   std::optional<uint32_t> ic_rays, bounces, ic_max_records;
   std::string ic_metric;
-  bool no_gradients = false, no_neighbor_clamp = false, no_behind_test = false, no_normal_limit = false,
+  bool no_gradients = false, neighbor_clamp = false, no_behind_test = false, no_normal_limit = false,
        no_gradient_limit = false, no_gradient_cap = false, no_world_clamp = false, no_screen_clamp = false,
        ic_cache_direct = false;
 };

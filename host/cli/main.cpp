@@ -32,17 +32,18 @@ int main(int argc, char** argv) {
   CLI::App* bench_ic_cmd = bench_cmd->add_subcommand(
       "ic", "Irradiance cache vs path tracer: records, time per pass and error at a few accuracies");
   bench_ic_cmd->add_option("--scene", bench_ic.scene, "Scene name or file")->capture_default_str();
-  bench_ic_cmd->add_option("--accuracy", bench_ic.accuracies, "Accuracies a to measure (default: 0.5 0.35 0.25 0.15)")
+  bench_ic_cmd->add_option("--accuracy", bench_ic.accuracies, "Accuracies a to measure (default: 0.6 0.5 0.4 0.3)")
       ->check(CLI::Range(0.001f, 1.0f));
   bench_ic_cmd->add_option("--size", bench_ic.size, "Image width and height in pixels")
       ->check(CLI::Range(16u, 2048u))
       ->capture_default_str();
   bench_ic_cmd->add_option("--ic-rays", bench_ic.rays, "Gather rays per record")->check(CLI::Range(6u, 1600u));
   bench_ic_cmd->add_flag("--no-gradients", bench_ic.no_gradients, "Interpolate without gradients");
-  bench_ic_cmd->add_flag("--no-neighbor-clamp", bench_ic.no_neighbor_clamp, "No neighbour clamping of radii");
+  bench_ic_cmd->add_flag("--neighbor-clamp,!--no-neighbor-clamp", bench_ic.neighbor_clamp, "Neighbour clamping of radii");
   bench_ic_cmd->add_option("--ic-min-px", bench_ic.min_px, "Smallest footprint radius in pixels");
   bench_ic_cmd->add_option("--ic-max-px", bench_ic.max_px, "Largest footprint radius in pixels");
   bench_ic_cmd->add_option("--ic-coverage", bench_ic.coverage, "Coverage threshold of the record selection");
+  bench_ic_cmd->add_option("--ic-metric", bench_ic.metric, "ward or tl")->check(CLI::IsMember({"ward", "tl"}));
   bench_ic_cmd->add_option("--json", bench_ic.json, "Also write the figures as JSON");
   bench_cmd->require_subcommand(1);
   cli::RenderCliOptions render;

@@ -59,7 +59,7 @@ IcSettings ic_settings(const RenderCliOptions& cli) {
   if (cli.ic_max_records) s.max_records = *cli.ic_max_records;
   if (cli.ic_metric == "tl") s.metric = IcMetric::TabellionLamorlette;
   s.gradients = !cli.no_gradients;
-  s.neighbor_clamp = !cli.no_neighbor_clamp;
+  s.neighbor_clamp = cli.neighbor_clamp;
   s.behind_test = !cli.no_behind_test;
   s.normal_limit = !cli.no_normal_limit;
   s.gradient_limit = !cli.no_gradient_limit;
@@ -345,19 +345,21 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
       ->check(k_exposure_check)
       ->capture_default_str();
   const char* ic = "Irradiance cache (--method ic)";
-  cmd->add_option("--ic-accuracy", r.ic_accuracy, "Error threshold a in (0, 1]: smaller means more records; default 0.25")
+  cmd->add_option("--ic-accuracy", r.ic_accuracy, "Error threshold a in (0, 1]: smaller means more records; default 0.4")
       ->group(ic);
   cmd->add_option("--ic-rays", r.ic_rays, "Gather rays per record (M x N strata); default 1024")->group(ic);
   cmd->add_option("--ic-metric", r.ic_metric, "ward (split sphere) or tl (Tabellion-Lamorlette); default ward")
       ->check(CLI::IsMember({"ward", "tl"}))
       ->group(ic);
   cmd->add_flag("--no-gradients", r.no_gradients, "Interpolate without the irradiance gradients")->group(ic);
-  cmd->add_option("--ic-min-px", r.ic_min_px, "Smallest record footprint radius in pixels; default 3")->group(ic);
+  cmd->add_option("--ic-min-px", r.ic_min_px, "Smallest record footprint radius in pixels; default 6")->group(ic);
   cmd->add_option("--ic-max-px", r.ic_max_px, "Largest record footprint radius in pixels; default 48")->group(ic);
   cmd->add_option("--ic-coverage", r.ic_coverage,
-                  "Weight sum below which a site gets a record (ward: 1 = one record at half its reach)")
+                  "Weight sum below which a site gets a record (ward: 2 = two records at half their reach; default per metric)")
       ->group(ic);
-  cmd->add_flag("--no-neighbor-clamp", r.no_neighbor_clamp, "Do not clamp radii by their neighbours'")->group(ic);
+  cmd->add_flag("--neighbor-clamp,!--no-neighbor-clamp", r.neighbor_clamp,
+                "Clamp radii by their neighbours' (R_i <= R_j + |x_i - x_j|); default off")
+      ->group(ic);
   cmd->add_option("--bounces", r.bounces, "Bounces of the gather paths (1 = one bounce); default: --max-depth - 1")
       ->check(CLI::Range(1u, 64u))
       ->group(ic);

@@ -29,10 +29,13 @@ struct IcGatherSample {
   uint rays;
 };
 
-// f.max_depth must already be 1 + bounces (ic_gather_frame).
+// The frame the gather paths run with: their depth limit and roulette start, and the salted seed.
 INLINE FrameUniforms ic_gather_frame(FrameUniforms f, uint bounces) {
   FrameUniforms g = f;
   g.max_depth = 1u + bounces;
+  // Depths count from the record, which is one bounce from the camera: Russian roulette starts
+  // where the path tracer's would on a path through the record's surface, not one bounce earlier.
+  g.rr_start_depth = f.rr_start_depth + 1u;
   g.seed = f.seed ^ k_ic_seed_salt;
   return g;
 }

@@ -46,8 +46,10 @@ void validate(const IcSettings& s) {
 float coverage_threshold(const IcSettings& s) {
   if (s.coverage_threshold > 0.0f) return s.coverage_threshold;
   // Ward's normalized weight is 1 at half the footprint, T&L's 0.5 there: either way, a pixel
-  // counts as covered when the records reaching it weigh as much as one record at half its reach.
-  return s.metric == IcMetric::Ward ? 1.0f : 0.5f;
+  // counts as covered when the records reaching it weigh as much as two records at half their
+  // reach. Two rather than one: record noise, not interpolation, limits the error (icvk bench ic:
+  // on the Cornell box at a = 0.4, 2.48 % instead of 2.9 % relative RMSE, for 12 % more records).
+  return s.metric == IcMetric::Ward ? 2.0f : 1.0f;
 }
 
 uint32_t ic_flags(const IcSettings& s) {

@@ -13,12 +13,12 @@ namespace icvk {
 enum class IcMetric { Ward, TabellionLamorlette };
 
 struct IcSettings {
-  float accuracy = 0.25f;  // Ward's a: the footprint is a R_i; smaller is more records and less error
+  float accuracy = 0.4f;   // Ward's a: the footprint is a R_i; smaller is more records and less error
   uint32_t rays = 1024;    // gather rays per record, as M x N strata (ic_strata)
   IcMetric metric = IcMetric::Ward;
   uint32_t bounces = 0;    // gather-path bounces (0: the render's max depth - 1)
   bool gradients = true;   // extrapolate with gradients when interpolating
-  bool neighbor_clamp = true;
+  bool neighbor_clamp = false;  // off by default: on the Cornell box it costs 4-5x the records for no less error
   bool behind_test = true;
   bool normal_limit = true;
   bool gradient_limit = true;
@@ -26,13 +26,13 @@ struct IcSettings {
   bool world_clamp = true;
   bool screen_clamp = true;
   bool cache_direct = false;     // records hold total irradiance; no per-pixel direct pass
-  float min_px = 3.0f;             // footprint radius a R_i at least this many pixels
+  float min_px = 6.0f;             // footprint radius a R_i at least this many pixels
   float max_px = 48.0f;          // and at most this many
   float world_min_fraction = 1.0f / 256.0f;  // R_i >= scene size / 256 (Radiance minarad = S / ar)
   float world_max_fraction = 0.2f;           // R_i <= 0.2 scene size (Radiance maxarad)
   uint32_t coarse_spacing = 0;   // pixels between sites of the first level (0: ~1/16 of the image, a power of 2)
   uint32_t fine_spacing = 1;     // of the last level
-  float coverage_threshold = 0;  // a site becomes a record below this weight sum (0: per metric)
+  float coverage_threshold = 0;  // a site becomes a record below this weight sum (0: per metric, ward 2, tl 1)
   uint32_t max_records = 1u << 19;
 };
 

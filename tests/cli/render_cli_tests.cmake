@@ -219,7 +219,7 @@ set_tests_properties(cli.render.same_seed_same_file PROPERTIES LABELS gpu ENVIRO
 # --- The irradiance cache (--method ic) ---------------------------------------------------------
 set(icvk_ic cornell-box --method ic --resolution 24x24 --spp 1 --ic-rays 64)
 icvk_render_test(cli.render.ic_stats ARGS ${icvk_ic} -o out.exr --stats FILES out.exr
-                 STDOUT_REGEX "method +ic.*ic records .*cache +ward metric, a = 0.25, 5x13 strata, gradients.*cache level.*records +[1-9][0-9]* .*rays/record.*fallback +[0-9]+ of [0-9]+ surface pixels")
+                 STDOUT_REGEX "method +ic.*ic records .*cache +ward metric, a = 0.4, 5x13 strata, gradients.*cache level.*records +[1-9][0-9]* .*rays/record.*fallback +[0-9]+ of [0-9]+ surface pixels")
 icvk_render_test(cli.render.ic_stats_json ARGS ${icvk_ic} --ic-metric tl --no-gradients -o out.exr --stats-json s.json
                  FILES out.exr s.json JSON s.json
                  JSON_CHECKS settings.method=ic ic.metric=tl ic.gradients=OFF ic.records:NUMBER ic.levels:ARRAY
@@ -228,6 +228,8 @@ icvk_render_test(cli.render.ic_every_switch ARGS ${icvk_ic} --no-neighbor-clamp 
                  --no-gradient-limit --no-gradient-cap --no-world-clamp --no-screen-clamp --ic-min-px 2 --ic-max-px 8
                  --bounces 2 --ic-accuracy 0.5 -o out.exr FILES out.exr)
 icvk_render_test(cli.render.ic_cache_direct ARGS ${icvk_ic} --ic-cache-direct -o out.png FILES out.png)
+icvk_render_test(cli.render.ic_neighbor_clamp ARGS ${icvk_ic} --neighbor-clamp --stats -o out.exr FILES out.exr
+                 STDOUT_REGEX "records +[1-9][0-9]* \\([0-9]+ neighbour-clamped\\)")
 icvk_render_rejects(cli.render.ic_accuracy_zero "--ic-accuracy 0.000000 is not in \\(0, 1\\]" ${icvk_ic} --ic-accuracy 0 -o out.exr)
 icvk_render_rejects(cli.render.ic_accuracy_nan "--ic-accuracy nan is not in \\(0, 1\\]" ${icvk_ic} --ic-accuracy nan -o out.exr)
 icvk_render_rejects(cli.render.ic_rays_too_many "--ic-rays 5000 is not in \\[6, 1600\\]" cornell-box --method ic ${icvk_tiny} --ic-rays 5000 -o out.exr)
