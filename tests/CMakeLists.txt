@@ -25,6 +25,7 @@ add_executable(icvk_core_tests
   core/traverse_test.cpp
   core/light_table_test.cpp
   core/ic_gradient_test.cpp
+  core/ic_build_steps_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main)

@@ -15,6 +15,7 @@
 #include "scene/scene_loader.h"
 #include "shared/bvh_layout.h"
 #include "shared/lights.h"
+#include "shared/rng.h"
 #include "util/paths.h"
 #include "util/progress.h"
 #include "util/version.h"
@@ -32,14 +33,30 @@ struct Reference {
   std::vector<double> variance;  // of the mean
 };
 
+// FNV-1a over bytes.
+uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
+  const unsigned char* p = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+// The reference is cached under a key of everything it depends on: the scene's triangles,
+// materials, lights and camera (from the loaded scene, so meshes a scene file includes count too),
+// the image, the path depths and the reference's own settings.
 std::filesystem::path reference_file(const Scene& scene, const RenderOptions& o, const IcBenchSettings& s) {
+  const SceneTables t = build_scene_tables(scene);
+  const gpu::FrameUniforms f = frame_uniforms(scene, t, o);
+  uint64_t h = fnv1a(t.bvh.triangles.data(), t.bvh.triangles.size() * sizeof(t.bvh.triangles[0]));
+  h = fnv1a(t.materials.data(), t.materials.size() * sizeof(gpu::GpuMaterial), h);
+  h = fnv1a(t.lights.data(), t.lights.size() * sizeof(gpu::GpuLight), h);
+  h = fnv1a(&f, sizeof f, h);
   std::ostringstream key;
-  key << version() << "|" << scene.source.string() << "|" << std::filesystem::file_size(scene.source) << "|" << o.width
+  key << version() << "|" << h << "|" << o.width
       << "x" << o.height << "|" << o.max_depth << "|" << o.rr_start_depth << "|" << s.reference_spacing << "|"
-      << s.reference_seeds << "|" << s.reference_rays;
-  const size_t h = std::hash<std::string>{}(key.str());
+      << s.reference_seeds << "|" << s.reference_rays << "|stratified";
+  const uint64_t k = fnv1a(key.str().data(), key.str().size());
   char name[64];
-  std::snprintf(name, sizeof name, "ic-reference-%016zx.bin", h);
+  std::snprintf(name, sizeof name, "ic-reference-%016llx.bin", static_cast<unsigned long long>(k));
   return user_cache_dir() / name;
 }
 
@@ -90,10 +107,28 @@ Reference sample_sites(vk::Context& ctx, vk::PipelineLibrary& pipelines, const S
   gpu::IcPush push = ic_push(raw, 2.0f * tables.scene_radius, o.max_depth);
   if (rays == 1) push.strata_m = push.strata_n = 1;
   Reference ref;
-  const std::vector<glm::vec4> none(pixels, glm::vec4(0.0f));
   uint32_t candidates = 0;
-  ref.sites = given ? *given
-                    : select_sites(o.width, o.height, spacing, 1.0f, none, g.normal_material, g.albedo_emission, candidates);
+  // One pixel drawn at random in each spacing x spacing block (stratified): an unbiased sample of
+  // the image's per-pixel error. A regular grid is not: it would sit on a coarse level's record
+  // sites (where the cache returns that record's raw value) or run along a one-pixel-high feature
+  // for its whole length, and weigh those pixels many times more than they occur.
+  (void)candidates;
+  if (given) {
+    ref.sites = *given;
+  } else {
+    for (uint32_t by = 0; by < o.height; by += spacing) {
+      for (uint32_t bx = 0; bx < o.width; bx += spacing) {
+        const glm::uvec4 h = gpu::rng_hash(by * o.width + bx, 0u, 0u, 0x1cbe7c11u);
+        const uint32_t x = bx + h.x % spacing, y = by + h.y % spacing;
+        if (x >= o.width || y >= o.height) continue;
+        const uint32_t i = y * o.width + x;
+        const glm::vec4 a = g.albedo_emission[i];
+        if (glm::floatBitsToUint(g.normal_material[i].w) == gpu::k_no_hit || (a.x <= 0.0f && a.y <= 0.0f && a.z <= 0.0f))
+          continue;
+        ref.sites.push_back(i);
+      }
+    }
+  }
   std::vector<std::vector<double>> values(seeds);
   Progress progress(label, seeds, "seeds", quiet);
   for (uint32_t k = 0; k < seeds; ++k) {
@@ -232,6 +267,9 @@ IcBenchResult bench_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const S
       double top = 0;
       for (size_t i = 0; i < errs.size() / 100; ++i) top += errs[i];
       row.worst_share = err2 > 0 ? top / err2 : 0.0;
+      // The error of the other 99 %: what the cache does away from its worst places (crevices).
+      const double n99 = double(errs.size() - errs.size() / 100);
+      row.rel_rmse_99 = std::sqrt(std::max(0.0, (err2 - top) / n99 - mean_of(ref.variance))) / out.reference_mean;
     }
     const double mse = std::max(0.0, err2 / double(ref.sites.size()) - mean_of(ref.variance));
     row.rel_rmse = std::sqrt(mse) / out.reference_mean;

@@ -37,6 +37,7 @@ struct IcBenchRow {
   double pt_ms = 0;      // the path tracer's time to the same relative RMSE
   uint32_t fallback_pixels = 0;
   double worst_share = 0;  // share of the squared error in the worst 1 % of sites
+  double rel_rmse_99 = 0;  // rel_rmse over the other 99 % of sites
 };
 
 struct IcBenchResult {

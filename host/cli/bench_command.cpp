@@ -80,8 +80,8 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
   const IcBenchResult r = bench_ic(ctx, pipelines, scene, s);
 
   std::printf("scene %s at %ux%u on %s\n", scene.name.c_str(), s.width, s.height, r.device.c_str());
-  std::printf("reference: %u sites (every %u px), %u x %u-ray records each, mean E %.4f, own noise %.2f %%\n",
-              r.reference_sites, s.reference_spacing, s.reference_seeds, s.reference_rays, r.reference_mean,
+  std::printf("reference: %u sites (one at random in every %u x %u block), %u x %u-ray records each, mean E %.4f, own noise %.2f %%\n",
+              r.reference_sites, s.reference_spacing, s.reference_spacing, s.reference_seeds, s.reference_rays, r.reference_mean,
               100.0 * r.reference_rel_noise);
   std::printf("path tracer: %.1f ms per spp; relative RMSE of E at 1 spp %.1f %% (rendered pixels), %.1f %% (pixel centres,\n"
               "  used for PT ms below)\n",
@@ -114,9 +114,11 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
                     {"pt_ms_same_error", row.pt_ms},
                     {"speedup", speedup},
                     {"fallback_pixels", row.fallback_pixels},
-                    {"worst_1pct_error_share", row.worst_share}});
-    std::printf("         fallback pixels %u; the worst 1 %% of sites hold %.0f %% of the squared error\n",
-                row.fallback_pixels, 100.0 * row.worst_share);
+                    {"worst_1pct_error_share", row.worst_share},
+                    {"rel_rmse_best_99pct", row.rel_rmse_99}});
+    std::printf("         fallback pixels %u; the worst 1 %% of sites hold %.0f %% of the squared error; the other\n"
+                "         99 %% have %.2f %% relative RMSE\n",
+                row.fallback_pixels, 100.0 * row.worst_share, 100.0 * row.rel_rmse_99);
   }
   std::printf("cache ms = G-buffer + coverage + records + splat + resolve (GPU) + host steps; the direct pass is\n"
               "left out of both sides (the error is of the indirect irradiance). PT ms = spp needed x ms per spp.\n");

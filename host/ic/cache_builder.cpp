@@ -55,6 +55,7 @@ CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, con
       settings_(settings),
       push_(push),
       timings_(timings),
+      scene_size_(2.0f * tables.scene_radius),
       pixels_(size_t{frame.width} * frame.height),
       // A pixel is a site at most once, so the image bounds the record count.
       capacity_(static_cast<uint32_t>(std::min<size_t>(settings.max_records, pixels_))),
@@ -65,6 +66,12 @@ CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, con
       result_(image_buffer(ctx, pixels_, "ic result")),
       direct_(image_buffer(ctx, pixels_, "ic direct")),
       image_(image_buffer(ctx, pixels_, "ic image")) {
+  // The record kernel keeps its strata in shared memory (Vulkan guarantees only 16 KB).
+  const uint32_t shared_bytes = gpu::k_ic_max_strata * 16u;
+  if (ctx.info().max_shared_memory < shared_bytes)
+    throw std::runtime_error(ctx.info().name + " has " + std::to_string(ctx.info().max_shared_memory) +
+                             " bytes of compute shared memory; the irradiance cache's record kernel needs " +
+                             std::to_string(shared_bytes));
   const uint64_t record_bytes = uint64_t{capacity_} * sizeof(gpu::IcRecord);
   if (record_bytes > ctx.info().max_storage_buffer_range)
     throw std::runtime_error("the irradiance cache's " + std::to_string(capacity_) + " records need " +
@@ -100,7 +107,13 @@ void CacheBuilder::upload_records() {
   if (tile_ranges_.size() < range_bytes) tile_ranges_ = storage(ctx_, range_bytes, "ic tile ranges");
   tile_ranges_.upload(ctx_, bins_.offsets.data(), range_bytes);
   const size_t entry_bytes = bins_.entries.size() * sizeof(uint32_t);
-  if (tile_entries_.size() < entry_bytes) tile_entries_ = storage(ctx_, entry_bytes + entry_bytes / 2, "ic tile entries");
+  if (entry_bytes > ctx_.info().max_storage_buffer_range)
+    throw std::runtime_error("the irradiance cache's tile lists need " + std::to_string(entry_bytes >> 20) +
+                             " MiB, more than a storage buffer may span on " + ctx_.info().name +
+                             " (fewer records: a larger --ic-accuracy or --ic-min-px)");
+  if (tile_entries_.size() < entry_bytes)
+    tile_entries_ = storage(ctx_, std::min<uint64_t>(entry_bytes + entry_bytes / 2, ctx_.info().max_storage_buffer_range),
+                            "ic tile entries");
   if (entry_bytes > 0) tile_entries_.upload(ctx_, bins_.entries.data(), entry_bytes);
 }
 
@@ -167,6 +180,7 @@ bool CacheBuilder::build(const RenderAccumulators& g, IcStats& stats, std::vecto
   const float threshold = coverage_threshold(settings_);
   const uint32_t levels = static_cast<uint32_t>(spacings.size());
   std::vector<glm::vec4> coverage(pixels_, glm::vec4(0.0f));
+  std::vector<uint8_t> taken(pixels_, 0);
   stats.strata = ic_strata(settings_.rays);
   for (uint32_t level = 0; level < levels; ++level) {
     IcLevelStats ls;
@@ -176,9 +190,8 @@ bool CacheBuilder::build(const RenderAccumulators& g, IcStats& stats, std::vecto
       coverage = result_.download<glm::vec4>(ctx_, pixels_);
     }
     Clock::time_point t0 = Clock::now();
-    std::vector<uint32_t> sites =
-        select_sites(frame_.width, frame_.height, ls.spacing, threshold, coverage, g.normal_material, g.albedo_emission,
-                     ls.candidates);
+    std::vector<uint32_t> sites = select_sites(frame_.width, frame_.height, ls.spacing, ls.spacing / 2, threshold, coverage,
+                                               g.normal_material, g.albedo_emission, &taken, ls.candidates);
     const size_t room = capacity_ - records_.size();
     if (sites.size() > room) {
       sites.resize(room);
@@ -192,12 +205,7 @@ bool CacheBuilder::build(const RenderAccumulators& g, IcStats& stats, std::vecto
       ls.records = static_cast<uint32_t>(made.size());
       stopped = ls.records < sites.size();
       t0 = Clock::now();
-      if (settings_.neighbor_clamp) {
-        // The search reach: the largest radius bound, but never past the scene.
-        float reach = 0.0f;
-        for (const gpu::IcRecord& r : records_) reach = std::max(reach, r.radius_max);
-        neighbor_clamp(records_, std::min(reach, push_.world_max_radius / settings_.world_max_fraction));
-      }
+      if (settings_.neighbor_clamp) neighbor_clamp(records_, scene_size_);
       add_host_time(host_passes, "ic neighbour clamp", ms_since(t0));
       t0 = Clock::now();
       upload_records();

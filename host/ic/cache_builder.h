@@ -58,6 +58,7 @@ class CacheBuilder {
   IcSettings settings_;
   gpu::IcPush push_;
   vk::TimingTable& timings_;
+  float scene_size_;
   size_t pixels_;
   uint32_t capacity_;
   std::vector<gpu::IcRecord> records_;

@@ -7,6 +7,7 @@
 #include "ic/cache_builder.h"
 #include "ic/record_overlay.h"
 #include "shared/bvh_layout.h"
+#include "shared/features.h"
 #include "shared/ic_common.h"
 #include "shared/layout.h"
 
@@ -84,19 +85,30 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
       r.indirect[3 * i + c] = image[i][c] - r.direct[3 * i + c];
     }
     if (std::bit_cast<uint32_t>(acc.normal_material[i].w) == gpu::k_no_hit) continue;
-    ++r.ic.surface_pixels;
     for (int c = 0; c < 3; ++c) r.ic_irradiance[3 * i + c] = result[i][c];
     r.ic_coverage[i] = result[i].w;
+    // Surfaces that reflect nothing never get records and never use E: they are not counted.
+    const glm::vec4 a = acc.albedo_emission[i];
+    if (a.x <= 0.0f && a.y <= 0.0f && a.z <= 0.0f) continue;
+    ++r.ic.surface_pixels;
     if (!(result[i].w > 0.0f)) ++r.ic.fallback_pixels;
   }
   if (s.cache_direct) {
-    // No direct pass: "direct" is what the pixel sees itself (emission or sky), the rest the cache's.
-    for (size_t i = 0; i < pixels; ++i)
+    // No direct pass: "direct" is exactly what the resolve added for the pixel itself (the emission
+    // of a front face, or the sky), and "indirect" all the reflected light the cache gave.
+    const bool sky = (tables.feature_mask & gpu::k_feature_sky) != 0u;
+    for (size_t i = 0; i < pixels; ++i) {
+      const uint32_t material = std::bit_cast<uint32_t>(acc.normal_material[i].w);
+      glm::vec3 own(0.0f);
+      if (material == gpu::k_no_hit)
+        own = sky ? frame.sky_radiance : glm::vec3(0.0f);
+      else if (acc.albedo_emission[i].w > 0.0f)
+        own = tables.materials[material].emission;
       for (int c = 0; c < 3; ++c) {
-        const float cached = r.albedo[3 * i + c] * gpu::k_inv_pi * r.ic_irradiance[3 * i + c];
-        r.direct[3 * i + c] = r.color[3 * i + c] - cached;
-        r.indirect[3 * i + c] = cached;
+        r.direct[3 * i + c] = own[c];
+        r.indirect[3 * i + c] = r.color[3 * i + c] - own[c];
       }
+    }
   }
   r.ic_records = builder.records();
   r.ic_overlay = record_overlay(r.color, w, h, s.accuracy, r.ic_records);

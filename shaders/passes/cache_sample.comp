@@ -23,6 +23,7 @@ vec4 ic_stratum(uint j, uint k) { return s_strata[j * pc.strata_n + k]; }
 #include "shared/ic_gradients.h"
 #include "shared/ic_gather.h"
 
+// The lanes' sums reuse the strata's shared memory (src/ic/cpu_cache.cpp checks that they fit).
 const uint k_sum_vec4s = 7u;
 
 void store_sums(uint lane, IcSums s) {
@@ -30,7 +31,7 @@ void store_sums(uint lane, IcSums s) {
   s_strata[b] = vec4(s.irradiance, s.inv_distance);
   s_strata[b + 1u] = vec4(s.rot_r, s.min_distance);
   s_strata[b + 2u] = vec4(s.rot_g, uintBitsToFloat(s.rays));
-  s_strata[b + 3u] = vec4(s.rot_b, 0.0);
+  s_strata[b + 3u] = vec4(s.rot_b, uintBitsToFloat(s.samples));
   s_strata[b + 4u] = vec4(s.trans_r, 0.0);
   s_strata[b + 5u] = vec4(s.trans_g, 0.0);
   s_strata[b + 6u] = vec4(s.trans_b, 0.0);
@@ -46,6 +47,7 @@ IcSums load_sums(uint lane) {
   s.rot_g = s_strata[b + 2u].xyz;
   s.rays = floatBitsToUint(s_strata[b + 2u].w);
   s.rot_b = s_strata[b + 3u].xyz;
+  s.samples = floatBitsToUint(s_strata[b + 3u].w);
   s.trans_r = s_strata[b + 4u].xyz;
   s.trans_g = s_strata[b + 5u].xyz;
   s.trans_b = s_strata[b + 6u].xyz;
@@ -92,6 +94,7 @@ void main() {
   if (lane != 0u) return;
   IcSums total = load_sums(0u);
   for (uint l = 1u; l < lanes; ++l) ic_merge_sums(total, load_sums(l));
-  records[record] = ic_finish_record(total, m, n, position, ns, t, b, gg.w, site, pc);
+  float pixel_width = ic_pixel_width(gg.w, normalize(position - frame.cam_position), ng);
+  records[record] = ic_finish_record(total, m, n, position, ns, t, b, pixel_width, site, pc);
   sites[record].y = total.rays;
 }

@@ -18,7 +18,7 @@ const uint k_ic_gradient_limit = 8u;    // R_i <= E_i / |grad_t E_i| per channel
 const uint k_ic_gradient_cap = 16u;     // first-order change over the footprint a R_i at most E_i
 const uint k_ic_world_clamp = 32u;      // R_i within world-space [min, max] relative to scene size
 const uint k_ic_screen_clamp = 64u;     // footprint a R_i within [min_px, max_px] pixels (ray cone)
-const uint k_ic_neighbor_clamp = 128u;  // R_i <= R_j + |x_i - x_j| (host, src/ic/neighbor_clamp.cpp)
+const uint k_ic_neighbor_clamp = 128u;  // R_i <= R_j + |x_i - x_j| (host, src/ic/cache_build_steps.cpp)
 const uint k_ic_cache_direct = 256u;    // records hold total irradiance (no per-pixel direct pass)
 
 // IcRecord::level_flags: the level in the low 8 bits, and what the fix-ups did to the record.
@@ -44,6 +44,12 @@ const float k_ic_behind_tolerance = 0.05f;
 // Extrapolated irradiance stays within [0.05, 20] times the record's own (Radiance ambient.c).
 const float k_ic_extrapolation_min = 0.05f;
 const float k_ic_extrapolation_max = 20.0f;
+
+// The hit distance of a stratum that holds no sample (its direction was below the geometric surface).
+const float k_ic_no_sample = -1.0f;
+
+// Radii never fall below this (world units): a zero radius would make the weights 0/0.
+const float k_ic_min_radius = 1e-20f;
 
 // Screen tiles the splat bins records into (pixels per side).
 const uint k_ic_tile_size = 16u;

@@ -1,7 +1,7 @@
 // ic_footprint.h: where a record can have weight on the screen. Its footprint, every point closer
 // than a R_i to x_i (both metrics give weight 0 beyond), lies in the sphere of that radius, whose
 // perspective projection is bounded per axis by the planes through the eye tangent to it.
-// Used by the host's tile binning (src/ic/tile_bins.cpp) and the record overlay.
+// Used by the host's tile binning (src/ic/cache_build_steps.cpp).
 #ifndef ICVK_SHARED_IC_FOOTPRINT_H
 #define ICVK_SHARED_IC_FOOTPRINT_H
 #include "prelude.h"

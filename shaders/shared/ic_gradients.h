@@ -1,6 +1,6 @@
 // ic_gradients.h: a record's irradiance and its Ward-Heckbert gradients from a stratified
 // cosine-weighted hemisphere, the same code in the record kernel (cache_sample.comp) and on the
-// CPU (src/ic/cpu_records.cpp, tests).
+// CPU (src/ic/cpu_cache.cpp, tests).
 //
 // Strata: M rings in elevation (sin^2 theta_j- = j / M) by N sectors in azimuth (phi_k- = 2 pi k/N),
 // each of projected solid angle pi / (MN) (sampling.h). With L_jk the radiance and R_jk the hit
@@ -41,6 +41,7 @@ struct IcSums {
   vec3 rot_g;
   uint rays;
   vec3 rot_b;
+  uint samples;  // strata that held a sample (not below the geometric surface)
   vec3 trans_r;
   vec3 trans_g;
   vec3 trans_b;
@@ -55,6 +56,7 @@ INLINE IcSums ic_empty_sums() {
   s.rot_g = vec3(0.0f);
   s.rays = 0u;
   s.rot_b = vec3(0.0f);
+  s.samples = 0u;
   s.trans_r = vec3(0.0f);
   s.trans_g = vec3(0.0f);
   s.trans_b = vec3(0.0f);
@@ -72,6 +74,7 @@ INLINE void ic_merge_sums(INOUT(IcSums) a, IcSums b) {
   a.trans_b += b.trans_b;
   a.min_distance = min(a.min_distance, b.min_distance);
   a.rays += b.rays;
+  a.samples += b.samples;
 }
 
 // The smallest cos theta the rotational term divides by in an m-ring stratification: that of
@@ -81,8 +84,11 @@ INLINE void ic_merge_sums(INOUT(IcSums) a, IcSums b) {
 INLINE float ic_rotation_min_cos(uint m) { return sqrt(0.5f / float(m)); }
 
 // Adds radiance `l` arriving from local direction `d` (z > 0) whose ray hit at `distance`
-// (k_ray_far: escaped): the irradiance, the rotational gradient and the distance terms.
+// (k_ray_far: escaped; k_ic_no_sample: none): the irradiance, the rotational gradient and the
+// distance terms.
 INLINE void ic_add_sample(INOUT(IcSums) s, vec3 d, vec3 l, float distance, float min_cos) {
+  if (distance == k_ic_no_sample) return;
+  s.samples += 1u;
   s.irradiance += l;
   // n x w = (-y, x, 0), divided by the density's cos theta: tan theta u(phi + pi/2).
   vec3 rot = vec3(-d.y, d.x, 0.0f) / max(d.z, min_cos);
@@ -103,20 +109,31 @@ INLINE void ic_add_trans(INOUT(IcSums) s, vec3 dl, vec3 dir) {
 // cell (j, k) of an m x n stratification.
 INLINE void ic_add_walls(INOUT(IcSums) s, uint j, uint k, uint m, uint n) {
   vec4 c = ic_stratum(j, k);
+  if (c.w == k_ic_no_sample) return;
   vec3 lc = vec3(c.x, c.y, c.z);
   float sin_lo = sqrt(float(j) / float(m));
   float sin_hi = sqrt(float(j + 1u) / float(m));
-  if (j > 0u) {
-    vec4 below = ic_stratum(j - 1u, k);
+  vec4 below = j > 0u ? ic_stratum(j - 1u, k) : c;
+  if (j > 0u && below.w != k_ic_no_sample) {
     float cos2_lo = float(m - j) / float(m);
     vec2 u = cos_sin_turns((float(k) + 0.5f) / float(n));
     float w = (k_two_pi / float(n)) * sin_lo * cos2_lo / max(min(c.w, below.w), 1e-30f);
     ic_add_trans(s, (lc - vec3(below.x, below.y, below.z)) * w, vec3(u.x, u.y, 0.0f));
   }
   vec4 left = ic_stratum(j, k == 0u ? n - 1u : k - 1u);
+  if (left.w == k_ic_no_sample) return;
   vec2 v = cos_sin_turns(float(k) / float(n));
   float w = (sin_hi - sin_lo) / max(min(c.w, left.w), 1e-30f);
   ic_add_trans(s, (lc - vec3(left.x, left.y, left.z)) * w, vec3(-v.y, v.x, 0.0f));
+}
+
+// The width of one pixel on the surface at a record: the primary ray cone's width `cone` over
+// sqrt(cos) of the angle between the surface and the view ray, the square root of the pixel's
+// projected area (Mitsuba's 2 sqrt(A_px), pbrt-v2's sqrt|dpdx x dpdy|). The plain cone width would
+// let footprints on grazing surfaces shrink to a pixel along the foreshortened axis. cos is
+// floored at 0.01 (at most 10x the cone width).
+INLINE float ic_pixel_width(float cone, vec3 view_dir, vec3 ng) {
+  return cone / sqrt(max(abs(dot(view_dir, ng)), 0.01f));
 }
 
 // Where the radius fix-ups leave R_i (REFERENCE.md a.3): the gradient limit, then the clamps.
@@ -131,8 +148,8 @@ struct IcRadius {
 INLINE float ic_max_length(vec3 a, vec3 b, vec3 c) { return max(length(a), max(length(b), length(c))); }
 
 // The record's radius bounds: world-space limits, and the screen-space limits of its footprint
-// a R_i in pixels of width pixel_width (the primary ray cone there). A maximum below the minimum
-// wins: the footprint never exceeds max_px.
+// a R_i in pixels of width pixel_width (ic_pixel_width: the primary ray cone there, projected on
+// the surface). A maximum below the minimum wins: the footprint never exceeds max_px.
 INLINE IcRadius ic_radius_bounds(float unclamped, float pixel_width, IcPush p) {
   IcRadius r;
   r.unclamped = unclamped;
@@ -146,7 +163,8 @@ INLINE IcRadius ic_radius_bounds(float unclamped, float pixel_width, IcPush p) {
     r.lo = max(r.lo, p.min_px * pixel_width / p.accuracy);
     r.hi = min(r.hi, p.max_px * pixel_width / p.accuracy);
   }
-  r.lo = min(r.lo, r.hi);
+  r.lo = max(min(r.lo, r.hi), k_ic_min_radius);
+  r.hi = max(r.hi, r.lo);
   r.value = clamp(unclamped, r.lo, r.hi);
   r.flags = 0u;
   if (unclamped < r.lo) r.flags |= k_ic_record_min_clamped;
@@ -181,7 +199,8 @@ INLINE IcRecord ic_finish_record(IcSums s, uint m, uint n, vec3 position, vec3 n
   r.trans_grad_r = frame_to_world(s.trans_r, t, b, normal);
   r.trans_grad_g = frame_to_world(s.trans_g, t, b, normal);
   r.trans_grad_b = frame_to_world(s.trans_b, t, b, normal);
-  r.harmonic_distance = s.inv_distance > 0.0f ? float(m * n) / s.inv_distance : k_ray_far;
+  // Over the strata that held a sample: those below the geometric surface say nothing of distance.
+  r.harmonic_distance = s.inv_distance > 0.0f ? float(s.samples) / s.inv_distance : k_ray_far;
   r.min_distance = s.min_distance;
   r.pixel_width = pixel_width;
   r.site = site;

@@ -1,5 +1,5 @@
 // ic_interpolate.h: weights, gradient extrapolation and the per-pixel sum of the splat pass
-// (cache_splat.comp), and the same on the CPU (src/ic/cpu_splat.cpp). REFERENCE.md a.1, a.2, a.5.
+// (cache_splat.comp), and the same on the CPU (src/ic/cpu_cache.cpp). REFERENCE.md a.1, a.2, a.5.
 //
 // The includer defines
 //   IcRecord ic_record(uint i);        // record i
@@ -17,9 +17,10 @@ ICVK_BEGIN
 // The weight of record r at point x with unit normal n (0: the record does not apply).
 //   Ward:  eps = |x - x_i| / R_i + sqrt(1 - n.n_i),  w = a / eps - 1  (the K&G form 1/eps - 1/a,
 //          times a: it reaches 0 at the validity boundary eps = a and 1 at eps = a/2).
-//   T&L:   eps_p = |x - x_i| / (a R_i), eps_n = sqrt(1 - n.n_i) / sqrt(1 - cos 10 deg),
-//          w = 1 - max(eps_p, eps_n). Their kappa is 1 / (2a) here, so that both metrics reach as
-//          far, a R_i, and `a` is the one quality knob.
+//   T&L:   w = 1 - kappa max(eps_p, eps_n) with eps_p = |x - x_i| / (R_i / 2) and
+//          eps_n = sqrt(1 - n.n_i) / sqrt(1 - cos 10 deg), as Mitsuba codes it (REFERENCE.md a.5),
+//          with kappa = 1 / (2a): both metrics then reach a R_i, and `a` is the one quality knob
+//          (a = 0.5 is Mitsuba's kappa = 1 and its 10 degrees).
 // The behind test and the normal limit come first when switched on.
 INLINE float ic_weight(IcRecord r, vec3 x, vec3 n, IcPush p) {
   vec3 d = x - r.position;
@@ -31,7 +32,7 @@ INLINE float ic_weight(IcRecord r, vec3 x, vec3 n, IcPush p) {
     return 0.0f;
   float normal_term = sqrt(max(0.0f, 1.0f - ndot));
   if (p.metric == k_ic_metric_tl) {
-    float eps = max(dist / (p.accuracy * r.radius), normal_term / k_ic_tl_normal_scale);
+    float eps = max(dist / (p.accuracy * r.radius), normal_term / (2.0f * p.accuracy * k_ic_tl_normal_scale));
     return max(0.0f, 1.0f - eps);
   }
   // Weights stay finite at the record itself: at most 10^6.

@@ -10,19 +10,24 @@
 
 namespace icvk {
 
-std::vector<uint32_t> select_sites(uint32_t width, uint32_t height, uint32_t spacing, float threshold,
+std::vector<uint32_t> select_sites(uint32_t width, uint32_t height, uint32_t spacing, uint32_t offset, float threshold,
                                    const std::vector<glm::vec4>& coverage, const std::vector<glm::vec4>& normal_material,
-                                   const std::vector<glm::vec4>& albedo_emission, uint32_t& candidates) {
+                                   const std::vector<glm::vec4>& albedo_emission, std::vector<uint8_t>* taken,
+                                   uint32_t& candidates) {
   std::vector<uint32_t> sites;
   candidates = 0;
-  for (uint32_t y = spacing / 2; y < height; y += spacing) {
-    for (uint32_t x = spacing / 2; x < width; x += spacing) {
+  for (uint32_t y = offset; y < height; y += spacing) {
+    for (uint32_t x = offset; x < width; x += spacing) {
       const uint32_t i = y * width + x;
+      if (taken && (*taken)[i]) continue;  // a pixel is a site once (its record would be the same)
       if (glm::floatBitsToUint(normal_material[i].w) == gpu::k_no_hit) continue;
       const glm::vec4 a = albedo_emission[i];
       if (a.x <= 0.0f && a.y <= 0.0f && a.z <= 0.0f) continue;  // nothing reflects: E is never used
       ++candidates;
-      if (coverage[i].w < threshold) sites.push_back(i);
+      if (coverage[i].w < threshold) {
+        sites.push_back(i);
+        if (taken) (*taken)[i] = 1;
+      }
     }
   }
   return sites;
@@ -39,11 +44,13 @@ TileBins bin_records(const gpu::FrameUniforms& frame, float accuracy, const std:
   std::vector<uint32_t> counts(tiles + 1, 0);
   for (size_t r = 0; r < records.size(); ++r) {
     const glm::vec4 px = gpu::ic_screen_bounds(frame, records[r].position, accuracy * records[r].radius);
+    // x1, y1 are exclusive: the last pixel is ceil(x1) - 1.
     const glm::uvec4 t(static_cast<uint32_t>(px.x) / ts, static_cast<uint32_t>(px.y) / ts,
-                       std::min(b.tiles_x - 1, static_cast<uint32_t>(std::ceil(px.z)) / ts),
-                       std::min(b.tiles_y - 1, static_cast<uint32_t>(std::ceil(px.w)) / ts));
+                       std::min(b.tiles_x - 1, static_cast<uint32_t>(std::max(std::ceil(px.z) - 1.0f, 0.0f)) / ts),
+                       std::min(b.tiles_y - 1, static_cast<uint32_t>(std::max(std::ceil(px.w) - 1.0f, 0.0f)) / ts));
     rects[r] = t;
-    if (px.z <= px.x || px.w <= px.y) {
+    // Off screen, or a record whose radius is not a number (it then has no weight anywhere).
+    if (!(px.z > px.x && px.w > px.y)) {
       rects[r] = glm::uvec4(1, 1, 0, 0);  // off screen: in no tile
       continue;
     }
@@ -64,18 +71,22 @@ TileBins bin_records(const gpu::FrameUniforms& frame, float accuracy, const std:
 
 namespace {
 struct CellKey {
-  int64_t operator()(const glm::ivec3& c) const {
-    return (int64_t(c.x) * 73856093) ^ (int64_t(c.y) * 19349663) ^ (int64_t(c.z) * 83492791);
+  size_t operator()(const glm::ivec3& c) const {
+    return size_t((int64_t(c.x) * 73856093) ^ (int64_t(c.y) * 19349663) ^ (int64_t(c.z) * 83492791));
   }
 };
 }  // namespace
 
-uint32_t neighbor_clamp(std::vector<gpu::IcRecord>& records, float max_reach) {
-  if (records.empty() || !(max_reach > 0.0f)) return 0;
+uint32_t neighbor_clamp(std::vector<gpu::IcRecord>& records, float scene_size) {
+  if (records.size() < 2 || !(scene_size > 0.0f)) return 0;
   std::vector<float> original(records.size());
-  for (size_t i = 0; i < records.size(); ++i) original[i] = std::min(records[i].radius_unclamped, max_reach);
-  // Uniform grid of cell size max_reach: a neighbour that can shorten R_i lies closer than R_i <= max_reach.
-  const float cell = max_reach;
+  for (size_t i = 0; i < records.size(); ++i) original[i] = records[i].radius_unclamped;
+  // Only a neighbour closer than R_i can shorten R_i, and every record lies within the scene, so
+  // searching min(R_i, scene size) around each record is exact. Grid cells of about the median
+  // radius (but no finer than 1/32 of the scene, which bounds the cells a large record visits).
+  std::vector<float> sorted(original);
+  std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
+  const float cell = std::max(std::min(sorted[sorted.size() / 2], scene_size), scene_size / 32.0f);
   auto cell_of = [&](const glm::vec3& p) { return glm::ivec3(glm::floor(p / cell)); };
   std::unordered_map<glm::ivec3, std::vector<uint32_t>, CellKey> grid;
   for (size_t i = 0; i < records.size(); ++i) grid[cell_of(records[i].position)].push_back(static_cast<uint32_t>(i));
@@ -83,15 +94,15 @@ uint32_t neighbor_clamp(std::vector<gpu::IcRecord>& records, float max_reach) {
   for (size_t i = 0; i < records.size(); ++i) {
     gpu::IcRecord& r = records[i];
     float ri = original[i];
-    const glm::ivec3 c = cell_of(r.position);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const auto it = grid.find(c + glm::ivec3(dx, dy, dz));
+    const float reach = std::min(ri, scene_size);
+    const glm::ivec3 lo = cell_of(r.position - glm::vec3(reach)), hi = cell_of(r.position + glm::vec3(reach));
+    for (int z = lo.z; z <= hi.z; ++z)
+      for (int y = lo.y; y <= hi.y; ++y)
+        for (int x = lo.x; x <= hi.x; ++x) {
+          const auto it = grid.find(glm::ivec3(x, y, z));
           if (it == grid.end()) continue;
           for (uint32_t j : it->second) {
-            if (j == i) continue;
-            ri = std::min(ri, original[j] + glm::length(r.position - records[j].position));
+            if (j != i) ri = std::min(ri, original[j] + glm::length(r.position - records[j].position));
           }
         }
     const float clamped = std::clamp(ri, r.radius_min, r.radius_max);

@@ -12,12 +12,14 @@
 
 namespace icvk {
 
-// Pixels on the level's grid (x, y = spacing/2 + multiples of spacing) with a surface
-// (normal_material.w != k_no_hit and some albedo) whose coverage (weight sum) is below threshold, in
-// row-major order. `candidates` returns how many surface pixels the grid had.
-std::vector<uint32_t> select_sites(uint32_t width, uint32_t height, uint32_t spacing, float threshold,
+// Pixels on the grid x, y = offset + multiples of spacing (the build's levels use offset
+// spacing / 2) with a surface (normal_material.w != k_no_hit and some albedo) whose coverage
+// (weight sum) is below threshold, in row-major order, skipping and then marking pixels in
+// `taken` (optional, one byte per pixel). `candidates` returns how many surface pixels the grid had.
+std::vector<uint32_t> select_sites(uint32_t width, uint32_t height, uint32_t spacing, uint32_t offset, float threshold,
                                    const std::vector<glm::vec4>& coverage, const std::vector<glm::vec4>& normal_material,
-                                   const std::vector<glm::vec4>& albedo_emission, uint32_t& candidates);
+                                   const std::vector<glm::vec4>& albedo_emission, std::vector<uint8_t>* taken,
+                                   uint32_t& candidates);
 
 // Records' screen footprints binned into k_ic_tile_size tiles, in CSR form: tile t's records are
 // entries[offsets[t] .. offsets[t + 1]), in increasing record order.
@@ -32,9 +34,8 @@ TileBins bin_records(const gpu::FrameUniforms& frame, float accuracy, const std:
 // inequality R_i <= R_j + |x_i - x_j| on the unclamped radii, then each radius clamped to its own
 // [radius_min, radius_max]. Euclidean distance obeys the triangle inequality, so one pass of
 // R_i = min_j (R_j + d_ij) over the original radii is already the fixpoint, and a minimum does not
-// depend on the order it is taken in. Radii are capped at `max_reach` first (the largest
-// clamp bound, so the result is unchanged for any record whose bound is max_reach), which bounds
-// the neighbour search. Returns how many records it shortened.
-uint32_t neighbor_clamp(std::vector<gpu::IcRecord>& records, float max_reach);
+// depend on the order it is taken in. `scene_size` (the scene's bounding diameter) bounds the
+// search: every record lies within it. Returns how many records it shortened.
+uint32_t neighbor_clamp(std::vector<gpu::IcRecord>& records, float scene_size);
 
 }  // namespace icvk

@@ -58,6 +58,9 @@ void parallel_for(size_t count, const SceneTables* tables, Body body) {
   for (std::thread& t : pool) t.join();
 }
 
+// cache_sample.comp stores its lanes' sums (7 vec4 each) over the strata in shared memory.
+static_assert(7 * gpu::k_ic_record_lanes <= gpu::k_ic_max_strata, "the record kernel's lane sums must fit its strata");
+
 // The kernel's reduction: lane l sums strata l, l + lanes, ...; the lanes are merged in order.
 gpu::IcRecord finish_like_kernel(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs,
                                  const std::vector<uint32_t>& rays, uint32_t m, uint32_t n, const glm::vec3& position,
@@ -108,7 +111,8 @@ std::vector<gpu::IcRecord> cpu_records(const SceneTables& tables, const gpu::Fra
       ray_counts[s] = gs.rays;
     }
     uint32_t total = 0;
-    out[r] = finish_like_kernel(strata, dirs, ray_counts, m, n, position, ns, t, b, geo.w, site, p, &total);
+    const float pixel_width = gpu::ic_pixel_width(geo.w, glm::normalize(position - frame.cam_position), ng);
+    out[r] = finish_like_kernel(strata, dirs, ray_counts, m, n, position, ns, t, b, pixel_width, site, p, &total);
     if (rays) (*rays)[r] = total;
   });
   return out;

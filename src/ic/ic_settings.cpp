@@ -47,8 +47,9 @@ float coverage_threshold(const IcSettings& s) {
   if (s.coverage_threshold > 0.0f) return s.coverage_threshold;
   // Ward's normalized weight is 1 at half the footprint, T&L's 0.5 there: either way, a pixel
   // counts as covered when the records reaching it weigh as much as two records at half their
-  // reach. Two rather than one: record noise, not interpolation, limits the error (icvk bench ic:
-  // on the Cornell box at a = 0.4, 2.48 % instead of 2.9 % relative RMSE, for 12 % more records).
+  // reach. Two rather than one: away from crevices record noise, not interpolation, limits the
+  // error, so overlap pays (docs/irradiance-cache.md: at a = 0.4 on the Cornell box, 2.48 % instead
+  // of 2.9 % relative RMSE for 12 % more records).
   return s.metric == IcMetric::Ward ? 2.0f : 1.0f;
 }
 

@@ -18,7 +18,7 @@ struct IcSettings {
   IcMetric metric = IcMetric::Ward;
   uint32_t bounces = 0;    // gather-path bounces (0: the render's max depth - 1)
   bool gradients = true;   // extrapolate with gradients when interpolating
-  bool neighbor_clamp = false;  // off by default: on the Cornell box it costs 4-5x the records for no less error
+  bool neighbor_clamp = false;  // off by default: on the Cornell box 2.7x the records for 5 % less error
   bool behind_test = true;
   bool normal_limit = true;
   bool gradient_limit = true;
