@@ -405,7 +405,11 @@ int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
   if (!cli.stats_json.empty()) write_stats_json(cli.stats_json, scene, options, result);
   if (!result.interrupted) return 0;
   if (!global.quiet) {
-    if (wrote)
+    if (wrote && options.method == RenderMethod::IrradianceCache && result.samples_done == options.spp)
+      std::cerr << "interrupted during the cache build after " << result.ic.records << " records in "
+                << result.ic.levels.size() << " levels (pixels they do not reach use the fallback); wrote "
+                << output.string() << "\n";
+    else if (wrote)
       std::cerr << "interrupted after " << result.samples_done << " of " << options.spp << " samples; wrote "
                 << output.string() << "\n";
     else

@@ -238,3 +238,7 @@ icvk_render_rejects(cli.render.ic_min_above_max "--ic-min-px 10.000000 is larger
 icvk_render_rejects(cli.render.ic_cpu_backend "--method ic runs on the GPU only" ${icvk_ic} --backend cpu -o out.exr)
 icvk_render_usage_error(cli.render.ic_metric_unknown "--ic-metric: bogus not in .ward,tl." ${icvk_ic} --ic-metric bogus)
 icvk_render_usage_error(cli.render.ic_bounces_zero "--bounces: Value 0 not in range 1 to 64" ${icvk_ic} --bounces 0)
+add_test(NAME cli.render.ic_interrupt_writes_partial_cache
+         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/interrupt_ic_render.sh $<TARGET_FILE:icvk>
+                 ${icvk_render_dir}/cli.render.ic_interrupt_writes_partial_cache)
+set_tests_properties(cli.render.ic_interrupt_writes_partial_cache PROPERTIES LABELS gpu ENVIRONMENT "${ICVK_TEST_ENV}")
