@@ -13,6 +13,7 @@
 #include "render/frame_setup.h"
 #include "render/renderer.h"
 #include "scene/scene_loader.h"
+#include "shared/pixel_tiles.h"
 #include "shared/bvh_layout.h"
 #include "shared/lights.h"
 #include "shared/rng.h"
@@ -95,7 +96,7 @@ Reference sample_sites(vk::Context& ctx, vk::PipelineLibrary& pipelines, const S
   const SceneTables tables = build_scene_tables(scene);
   gpu::FrameUniforms frame = frame_uniforms(scene, tables, o);
   const size_t pixels = size_t{o.width} * o.height;
-  const uint64_t invocations = uint64_t{(o.width + 7) / 8} * ((o.height + 7) / 8) * 64;
+  const uint64_t invocations = gpu::tiled_invocations(o.width, o.height);
   RenderBuffers buffers(ctx, tables, frame, pixels);
   vk::TimingTable timings;
   run_primary_pass(ctx, pipelines, tables, buffers.bindings(), invocations, timings);
@@ -162,9 +163,8 @@ double mean_of(const std::vector<double>& v) {
 }
 
 double pass_ms(const std::vector<PassTime>& passes, const std::string& name) {
-  for (const PassTime& p : passes)
-    if (p.name == name) return p.ms;
-  return 0.0;
+  const PassTime* p = find_pass(passes, name);
+  return p ? p->ms : 0.0;
 }
 
 // Indirect irradiance (luminance) at a pixel from an indirect-radiance image: pi L / albedo per

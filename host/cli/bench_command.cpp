@@ -91,9 +91,8 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
   nlohmann::json rows = nlohmann::json::array();
   for (const IcBenchRow& row : r.rows) {
     auto gpu = [&](const char* name) {
-      for (const PassTime& p : row.passes)
-        if (p.name == name) return p.ms;
-      return 0.0;
+      const PassTime* p = find_pass(row.passes, name);
+      return p ? p->ms : 0.0;
     };
     double host = 0;
     for (const PassTime& p : row.host_passes) host += p.ms;

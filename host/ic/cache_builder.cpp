@@ -4,6 +4,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "shared/pixel_tiles.h"
 #include "shared/ic_common.h"
 #include "shared/layout.h"
 
@@ -20,17 +21,6 @@ constexpr uint32_t k_records_per_submission = 512;
 vk::Buffer storage(vk::Context& ctx, size_t bytes, const char* name) {
   return vk::Buffer(ctx, std::max<size_t>(bytes, 16), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                     vk::MemoryUse::DeviceLocal, name);
-}
-
-void add_host_time(std::vector<PassTime>& passes, const std::string& name, double ms) {
-  for (PassTime& p : passes) {
-    if (p.name == name) {
-      p.ms += ms;
-      ++p.dispatches;
-      return;
-    }
-  }
-  passes.push_back({name, ms, 1});
 }
 
 }  // namespace
@@ -124,7 +114,7 @@ void CacheBuilder::splat(bool with_value, const glm::vec3& fallback) {
   gpu::IcPush p = push_;
   p.fallback = glm::vec4(fallback, 0.0f);
   const std::vector<vk::Binding> b = bindings();
-  const uint64_t invocations = uint64_t{(frame_.width + 7) / 8} * ((frame_.height + 7) / 8) * 64;
+  const uint64_t invocations = gpu::tiled_invocations(frame_.width, frame_.height);
   vk::CommandBatch batch(ctx_, with_value ? "ic splat" : "ic coverage", &timings_);
   batch.begin_pass(with_value ? "ic splat" : "ic coverage");
   const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(pipeline, invocations);
@@ -197,7 +187,7 @@ bool CacheBuilder::build(const RenderAccumulators& g, IcStats& stats, std::vecto
       sites.resize(room);
       stats.record_limit_reached = true;
     }
-    add_host_time(host_passes, "ic select", ms_since(t0));
+    add_pass_ms(host_passes, "ic select", ms_since(t0));
     bool stopped = false;
     if (!sites.empty()) {
       const std::vector<gpu::IcRecord> made = sample_records(sites, level, stats.gather_rays, progress, level, levels);
@@ -206,10 +196,10 @@ bool CacheBuilder::build(const RenderAccumulators& g, IcStats& stats, std::vecto
       stopped = ls.records < sites.size();
       t0 = Clock::now();
       if (settings_.neighbor_clamp) neighbor_clamp(records_, scene_size_);
-      add_host_time(host_passes, "ic neighbour clamp", ms_since(t0));
+      add_pass_ms(host_passes, "ic neighbour clamp", ms_since(t0));
       t0 = Clock::now();
       upload_records();
-      add_host_time(host_passes, "ic bin", ms_since(t0));
+      add_pass_ms(host_passes, "ic bin", ms_since(t0));
     }
     stats.levels.push_back(ls);
     stats.records = static_cast<uint32_t>(records_.size());

@@ -4,6 +4,7 @@
 
 #include "ic/ic_render.h"
 #include "render/frame_setup.h"
+#include "shared/pixel_tiles.h"
 #include "render/render_passes.h"
 
 namespace icvk {
@@ -15,8 +16,7 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
   const gpu::FrameUniforms frame = frame_uniforms(scene, tables, options);
   const uint32_t w = options.width, h = options.height;
   const size_t pixels = size_t{w} * h;
-  // Whole 8x8 tiles (shared/pixel_tiles.h tiled_pixel): invocations past the image return at once.
-  const uint64_t invocations = uint64_t{(w + 7) / 8} * ((h + 7) / 8) * 64;
+  const uint64_t invocations = gpu::tiled_invocations(w, h);
   check_image_fits(ctx, w, h);
 
   RenderBuffers buffers(ctx, tables, frame, pixels);

@@ -13,5 +13,13 @@ INLINE uvec2 tiled_pixel(uint invocation, uint tiles_x) {
   return uvec2((tile % tiles_x) * 8u + within % 8u, (tile / tiles_x) * 8u + within / 8u);
 }
 
+#ifdef __cplusplus
+// Invocations a tiled_pixel dispatch of a width x height image needs: whole 8x8 tiles
+// (invocations past the image return at once).
+INLINE uint64_t tiled_invocations(uint width, uint height) {
+  return uint64_t((width + 7u) / 8u) * uint64_t((height + 7u) / 8u) * 64u;
+}
+#endif
+
 ICVK_END
 #endif

@@ -13,4 +13,21 @@ RenderOptions default_render_options(const Scene& scene) {
   return o;
 }
 
+const PassTime* find_pass(const std::vector<PassTime>& passes, std::string_view name) {
+  for (const PassTime& p : passes)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+void add_pass_ms(std::vector<PassTime>& passes, std::string_view name, double ms) {
+  for (PassTime& p : passes) {
+    if (p.name == name) {
+      p.ms += ms;
+      ++p.dispatches;
+      return;
+    }
+  }
+  passes.push_back({std::string(name), ms, 1});
+}
+
 }  // namespace icvk

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ic/ic_settings.h"
@@ -46,6 +47,11 @@ struct PassTime {
   double ms = 0.0;
   uint32_t dispatches = 0;
 };
+
+// The entry of `passes` named `name`, or null.
+const PassTime* find_pass(const std::vector<PassTime>& passes, std::string_view name);
+// Adds `ms` to the entry named `name` (counting one more run), creating it first if needed.
+void add_pass_ms(std::vector<PassTime>& passes, std::string_view name, double ms);
 
 // Images are width*height pixels, row-major from the top-left.
 struct RenderResult {

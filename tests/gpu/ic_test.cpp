@@ -13,6 +13,7 @@
 #include "render/frame_setup.h"
 #include "render/renderer.h"
 #include "scene/scene_loader.h"
+#include "shared/pixel_tiles.h"
 #include "shared/bvh_layout.h"
 #include "shared/ic_common.h"
 #include "support/gpu_env.h"
@@ -66,7 +67,7 @@ struct Build {
         builder((run_primary(ctx, pipelines, o), ctx), pipelines, tables, frame, buffers, o.ic,
                 ic_push(o.ic, 2.0f * tables.scene_radius, o.max_depth), timings) {}
   int run_primary(vk::Context& ctx, vk::PipelineLibrary& pipelines, const RenderOptions& o) {
-    const uint64_t invocations = uint64_t{(o.width + 7) / 8} * ((o.height + 7) / 8) * 64;
+    const uint64_t invocations = gpu::tiled_invocations(o.width, o.height);
     run_primary_pass(ctx, pipelines, tables, buffers.bindings(), invocations, timings);
     download_gbuffer(ctx, buffers, size_t{o.width} * o.height, g);
     return 0;
