@@ -16,12 +16,16 @@ add_library(icvk_host STATIC
   ic/cache_builder.cpp
   ic/ic_render.cpp
   bench/traversal_bench.cpp
-  bench/ic_bench.cpp)
+  bench/ic_bench.cpp
+  study/reference_render.cpp
+  study/study_runner.cpp)
 target_include_directories(icvk_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_host PUBLIC icvk_core icvk_pass_shaders Vulkan::Vulkan)
 icvk_warnings(icvk_host)
 icvk_float_checks(icvk_host)
 
-add_executable(icvk cli/main.cpp cli/devices_command.cpp cli/bench_command.cpp cli/render_command.cpp)
+add_executable(icvk cli/main.cpp cli/devices_command.cpp cli/bench_command.cpp cli/render_command.cpp
+  cli/cli_parsing.cpp cli/reference_command.cpp cli/diff_command.cpp cli/study_command.cpp)
 target_link_libraries(icvk PRIVATE icvk_host CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(icvk PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 icvk_warnings(icvk)

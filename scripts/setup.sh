@@ -10,6 +10,7 @@ packages=(
   libglm-dev libglfw3-dev libopenexr-dev
   libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev libtinyobjloader-dev libstb-dev
+  python3 python3-matplotlib
 )
 
 missing=()

@@ -26,9 +26,10 @@ add_executable(icvk_core_tests
   core/light_table_test.cpp
   core/ic_gradient_test.cpp
   core/ic_build_steps_test.cpp
+  core/study_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main)
+target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(icvk_core_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ICVK_BENCH_SCENE="${CMAKE_BINARY_DIR}/assets/bench-large.json")
 add_dependencies(icvk_core_tests icvk_bench_scene)
 icvk_warnings(icvk_core_tests)
@@ -60,7 +61,9 @@ add_executable(icvk_gpu_tests
   gpu/pipeline_cache_test.cpp
   gpu/traverse_dispatch_test.cpp
   gpu/render_test.cpp
-  gpu/ic_test.cpp)
+  gpu/ic_test.cpp
+  gpu/reference_test.cpp
+  gpu/hard_case_test.cpp)
 target_include_directories(icvk_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_gpu_tests PRIVATE icvk_host icvk_test_shaders GTest::gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(icvk_gpu_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ICVK_BENCH_SCENE="${CMAKE_BINARY_DIR}/assets/bench-large.json")
@@ -116,3 +119,10 @@ add_executable(icvk_make_cornell_reference tools/make_cornell_reference.cpp)
 target_include_directories(icvk_make_cornell_reference PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_make_cornell_reference PRIVATE icvk_host nlohmann_json::nlohmann_json)
 icvk_warnings(icvk_make_cornell_reference)
+
+# `icvk reference`, `icvk diff` and `icvk study` end to end, and their bad input.
+add_test(NAME cli.study_end_to_end
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_end_to_end.sh $<TARGET_FILE:icvk> ${CMAKE_CURRENT_BINARY_DIR}/cli-study/end-to-end)
+add_test(NAME cli.study_bad_input
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_bad_input.sh $<TARGET_FILE:icvk> ${CMAKE_CURRENT_BINARY_DIR}/cli-study/bad-input)
+set_tests_properties(cli.study_end_to_end cli.study_bad_input PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")

@@ -17,6 +17,7 @@
 #include "shared/bvh_layout.h"
 #include "shared/lights.h"
 #include "shared/rng.h"
+#include "study/reference.h"
 #include "util/paths.h"
 #include "util/progress.h"
 #include "util/version.h"
@@ -34,27 +35,10 @@ struct Reference {
   std::vector<double> variance;  // of the mean
 };
 
-// FNV-1a over bytes.
-uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
-  const unsigned char* p = static_cast<const unsigned char*>(data);
-  for (size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  return h;
-}
-
-// The reference is cached under a key of everything it depends on: the scene's triangles,
-// materials, lights and camera (from the loaded scene, so meshes a scene file includes count too),
-// the image, the path depths and the reference's own settings.
 std::filesystem::path reference_file(const Scene& scene, const RenderOptions& o, const IcBenchSettings& s) {
-  const SceneTables t = build_scene_tables(scene);
-  const gpu::FrameUniforms f = frame_uniforms(scene, t, o);
-  uint64_t h = fnv1a(t.bvh.triangles.data(), t.bvh.triangles.size() * sizeof(t.bvh.triangles[0]));
-  h = fnv1a(t.materials.data(), t.materials.size() * sizeof(gpu::GpuMaterial), h);
-  h = fnv1a(t.lights.data(), t.lights.size() * sizeof(gpu::GpuLight), h);
-  h = fnv1a(&f, sizeof f, h);
   std::ostringstream key;
-  key << version() << "|" << h << "|" << o.width
-      << "x" << o.height << "|" << o.max_depth << "|" << o.rr_start_depth << "|" << s.reference_spacing << "|"
-      << s.reference_seeds << "|" << s.reference_rays << "|stratified";
+  key << version() << "|" << scene_render_key(scene, o) << "|" << s.reference_spacing << "|" << s.reference_seeds
+      << "|" << s.reference_rays << "|stratified";
   const uint64_t k = fnv1a(key.str().data(), key.str().size());
   char name[64];
   std::snprintf(name, sizeof name, "ic-reference-%016llx.bin", static_cast<unsigned long long>(k));

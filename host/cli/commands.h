@@ -47,7 +47,7 @@ struct RenderCliOptions {
   std::string resolution;  // "WxH"; empty: the scene camera's
   std::string backend = "gpu";
   float exposure = 0.0f;  // EV, for PNG output
-  bool stats = false;
+  bool stats = false, pixel_centres = false;
   std::string stats_json;
   // --method ic
   std::optional<float> ic_accuracy, ic_min_px, ic_max_px, ic_coverage;
@@ -58,6 +58,30 @@ struct RenderCliOptions {
        ic_cache_direct = false;
 };
 
+struct ReferenceCliOptions {
+  std::string scene, output, resolution;
+  std::optional<uint32_t> spp, max_spp, max_depth, seed;
+  std::optional<double> rel_error;
+  bool pixel_centres = false;
+};
+
+struct DiffCliOptions {
+  std::string image, reference, layer, crop, heatmap, json;
+  double epsilon = 1e-2, z = 3.0, heatmap_scale = 0.5;
+};
+
+struct StudyCliOptions {
+  std::vector<std::string> scenes;
+  std::string out;
+  bool quick = false, hard_cases = false, no_plots = false;
+  std::string resolution;
+  std::optional<double> reference_error;
+  std::optional<uint32_t> reference_max_spp;
+  std::vector<std::string> methods;  // subset of the method table (ids); empty: all
+  std::vector<uint32_t> spp, budgets;
+  std::vector<float> accuracies;
+};
+
 vk::ContextOptions context_options(const GlobalOptions& options);
 
 int run_devices(const GlobalOptions& options);
@@ -66,5 +90,11 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench);
 // Adds the `render` subcommand and its options (validated while parsing) to `app`.
 CLI::App* add_render_command(CLI::App& app, RenderCliOptions& render);
 int run_render(const GlobalOptions& options, const RenderCliOptions& render);
+CLI::App* add_reference_command(CLI::App& app, ReferenceCliOptions& reference);
+int run_reference(const GlobalOptions& options, const ReferenceCliOptions& reference);
+CLI::App* add_diff_command(CLI::App& app, DiffCliOptions& diff);
+int run_diff(const GlobalOptions& options, const DiffCliOptions& diff);
+CLI::App* add_study_command(CLI::App& app, StudyCliOptions& study);
+int run_study(const GlobalOptions& options, const StudyCliOptions& study);
 
 }  // namespace icvk::cli

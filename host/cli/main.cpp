@@ -48,6 +48,12 @@ int main(int argc, char** argv) {
   bench_cmd->require_subcommand(1);
   cli::RenderCliOptions render;
   CLI::App* render_cmd = cli::add_render_command(app, render);
+  cli::ReferenceCliOptions reference;
+  CLI::App* reference_cmd = cli::add_reference_command(app, reference);
+  cli::DiffCliOptions diff;
+  CLI::App* diff_cmd = cli::add_diff_command(app, diff);
+  cli::StudyCliOptions study;
+  CLI::App* study_cmd = cli::add_study_command(app, study);
   app.require_subcommand(0, 1);
 
   try {
@@ -61,6 +67,9 @@ int main(int argc, char** argv) {
     if (*bench_traversal) return cli::run_bench_traversal(options, bench);
     if (*bench_ic_cmd) return cli::run_bench_ic(options, bench_ic);
     if (*render_cmd) return cli::run_render(options, render);
+    if (*reference_cmd) return cli::run_reference(options, reference);
+    if (*diff_cmd) return cli::run_diff(options, diff);
+    if (*study_cmd) return cli::run_study(options, study);
     std::cout << app.help();
     return 0;
   } catch (const std::bad_alloc&) {

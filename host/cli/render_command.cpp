@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "cli_parsing.h"
 #include "commands.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
@@ -71,28 +72,6 @@ IcSettings ic_settings(const RenderCliOptions& cli) {
   return s;
 }
 
-std::optional<std::pair<uint32_t, uint32_t>> parse_resolution(const std::string& s) {
-  const size_t x = s.find_first_of("xX");
-  if (x == std::string::npos) return std::nullopt;
-  auto side = [](const char* begin, const char* end) -> std::optional<uint32_t> {
-    uint32_t v = 0;
-    const auto [ptr, ec] = std::from_chars(begin, end, v);
-    if (ec != std::errc() || ptr != end || begin == end || v < 1 || v > k_max_image_side) return std::nullopt;
-    return v;
-  };
-  const std::optional<uint32_t> w = side(s.data(), s.data() + x), h = side(s.data() + x + 1, s.data() + s.size());
-  if (!w || !h || uint64_t(*w) * *h > k_max_image_pixels) return std::nullopt;
-  return std::pair(*w, *h);
-}
-
-const CLI::Validator k_resolution_check(
-    [](std::string& s) -> std::string {
-      if (parse_resolution(s)) return {};
-      return "resolution '" + s + "' is not WxH with W and H in [1, " + std::to_string(k_max_image_side) +
-             "] and W*H at most " + std::to_string(k_max_image_pixels) + " pixels";
-    },
-    "WxH", "resolution");
-
 // CLI::Range lets NaN through; the exposure must be a finite number of stops.
 const CLI::Validator k_exposure_check(
     [](std::string& s) -> std::string {
@@ -121,6 +100,7 @@ RenderOptions render_options(const Scene& scene, const RenderCliOptions& cli) {
   if (cli.max_depth) o.max_depth = *cli.max_depth;
   if (cli.rr_start_depth) o.rr_start_depth = *cli.rr_start_depth;
   if (!cli.resolution.empty()) std::tie(o.width, o.height) = *parse_resolution(cli.resolution);
+  o.pixel_centres = cli.pixel_centres;
   if (o.method == RenderMethod::IrradianceCache) {
     if (!cli.spp) o.spp = std::min(o.spp, k_ic_default_direct_spp);
     o.ic = ic_settings(cli);
@@ -331,7 +311,7 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
       ->check(CLI::IsMember({"pt", "direct", "ic"}));
   cmd->add_option("--spp", r.spp, "Samples per pixel; default: the scene's")->check(CLI::Range(1u, 1000000u));
   cmd->add_option("--resolution", r.resolution, "Image size WxH, e.g. 640x480; default: the scene camera's")
-      ->check(k_resolution_check);
+      ->check(resolution_check());
   cmd->add_option("--seed", r.seed, "Random seed (any 32-bit unsigned value); default: the scene's");
   cmd->add_option("--max-depth", r.max_depth, "Bounces, 1 = direct lighting only; default: the scene's")
       ->check(CLI::Range(1u, 64u));
@@ -374,6 +354,8 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
   cmd->add_flag("--no-gradient-cap", r.no_gradient_cap, "Fix-up switch: no cap on the gradient's change")->group(ic);
   cmd->add_flag("--no-world-clamp", r.no_world_clamp, "Fix-up switch: no world-space radius limits")->group(ic);
   cmd->add_flag("--no-screen-clamp", r.no_screen_clamp, "Fix-up switch: no screen-space radius limits")->group(ic);
+  cmd->add_flag("--pixel-centres", r.pixel_centres,
+                "Path tracer: camera rays through pixel centres, not jittered (no anti-aliasing; what direct and ic see)");
   cmd->add_flag("--stats", r.stats, "Print scene, device, GPU time per pass and Mrays/s after the render");
   cmd->add_option("--stats-json", r.stats_json, "Also write the statistics as JSON to this file");
   return cmd;

@@ -20,6 +20,8 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 // image size, never on timing, or the same seed would not give the same image.
 constexpr uint64_t k_pixel_samples_per_batch = uint64_t{1} << 20;
 constexpr uint32_t k_max_samples_per_batch = 64;
+constexpr uint32_t k_min_variance_batches = 16;
+constexpr uint32_t k_target_check_samples = 8;
 
 // The scene's features as specialization constants: a kernel carries code only for what the
 // scene has (no sky sampling without a sky, no light list without emitters).
@@ -141,9 +143,14 @@ uint32_t accumulate_samples(vk::Context& ctx, const vk::ComputePipeline& sampler
       options.samples_per_submission > 0
           ? std::min(options.samples_per_submission, k_max_samples_per_batch)
           : static_cast<uint32_t>(std::clamp<uint64_t>(k_pixel_samples_per_batch / pixels, 1, k_max_samples_per_batch));
+  uint32_t per_submission = per_batch;
+  // Variance from batch means needs batches: at least k_min_variance_batches of them.
+  if (options.variance) per_submission = std::max(1u, std::min(per_batch, options.spp / k_min_variance_batches));
+  // Towards a target error, small submissions: the check runs after each, from the 16th on.
+  if (options.target_rel_error > 0) per_submission = std::min(per_submission, k_target_check_samples);
   uint32_t samples = 0, batches = 0;
   while (samples < options.spp) {
-    const uint32_t count = std::min(per_batch, options.spp - samples);
+    const uint32_t count = std::min(per_submission, options.spp - samples);
     const double gpu_before = timings.total_ms();
     const Clock::time_point t0 = Clock::now();
     {
@@ -163,8 +170,11 @@ uint32_t accumulate_samples(vk::Context& ctx, const vk::ComputePipeline& sampler
       batch.end_pass();
       batch.submit_and_wait();
     }
-    add_sums(acc.color, buffers.accum_color.download<glm::vec4>(ctx, pixels));
-    add_sums(acc.direct, buffers.accum_direct.download<glm::vec4>(ctx, pixels));
+    const std::vector<glm::vec4> color_batch = buffers.accum_color.download<glm::vec4>(ctx, pixels);
+    const std::vector<glm::vec4> direct_batch = buffers.accum_direct.download<glm::vec4>(ctx, pixels);
+    add_sums(acc.color, color_batch);
+    add_sums(acc.direct, direct_batch);
+    if (options.variance) add_batch_moments(acc, color_batch, direct_batch, count);
     if (batches == 0) r.compile_ms += std::max(0.0, ms_since(t0) - (timings.total_ms() - gpu_before));
     ++batches;
     samples += count;
@@ -172,6 +182,9 @@ uint32_t accumulate_samples(vk::Context& ctx, const vk::ComputePipeline& sampler
       r.interrupted = true;
       break;
     }
+    if (options.target_rel_error > 0 && batches >= k_min_variance_batches &&
+        image_rel_std_error(acc, samples) <= options.target_rel_error)
+      break;
   }
   return samples;
 }

@@ -38,6 +38,7 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
         accumulate_samples(ctx, sampler, pass, buffers, bindings, options, invocations, timings, acc, r, progress);
     download_gbuffer(ctx, buffers, pixels, acc);
     finish_images(acc, w, h, samples, r);
+    if (options.variance) finish_variance(acc, samples, r);
     add_pass_time(r.passes, timings, pass, samples);
   }
   r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

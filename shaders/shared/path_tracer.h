@@ -91,10 +91,12 @@ INLINE void continue_path(FrameUniforms f, uint features, uint stream, uint samp
   }
 }
 
-// One path-traced sample of pixel (x, y): a jittered camera ray, then continue_path.
+// One path-traced sample of pixel (x, y): a camera ray jittered over the pixel (or through its
+// centre, the point the G-buffer and so the cache see, with f.pixel_centres), then continue_path.
 INLINE PathSample path_trace_sample(FrameUniforms f, uint features, uint x, uint y, uint sample_index) {
   uint stream = y * f.width + x;
   vec4 u = rng_vec4(rng_hash(stream, 0u, sample_index, f.seed));
+  if (f.pixel_centres != 0u) u = vec4(0.5f, 0.5f, u.z, u.w);
   vec3 dir = camera_direction(f, float(x) + u.x, float(y) + u.y);
   PathSample ps = empty_path_sample();
   continue_path(f, features, stream, sample_index, f.cam_position, dir, vec3(1.0f), 0.0f, 0u, ps);

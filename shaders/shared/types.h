@@ -82,7 +82,7 @@ ICVK_STRUCT(RayHit)
   F(uint, light_count)               \
   F(float, light_total_power)        \
   F(float, scene_radius)             \
-  F(uint, reserved0)                 \
+  F(uint, pixel_centres)             \
   F(uint, reserved1)
 ICVK_STRUCT(FrameUniforms)
 

@@ -29,12 +29,15 @@ gpu::FrameUniforms frame_uniforms(const Scene& scene, const SceneTables& tables,
   gpu::FrameUniforms f = camera_uniforms(scene, options.width, options.height);
   f.sky_radiance = scene.sky_radiance;
   f.seed = options.seed;
+  f.pixel_centres = options.pixel_centres ? 1u : 0u;
   f.max_depth = effective_max_depth(options);
   f.rr_start_depth = options.rr_start_depth;
   const bool has_lights = (tables.feature_mask & gpu::k_feature_lights) != 0u;
   f.light_count = has_lights ? static_cast<uint32_t>(tables.lights.size()) : 0u;
   f.light_total_power = tables.total_light_power;
   f.scene_radius = tables.scene_radius;
+  // The tables may be translated toward the world origin (SceneTables::origin): so is the camera.
+  f.cam_position = glm::vec3(glm::dvec3(scene.camera.position) - tables.origin);
   return f;
 }
 

@@ -11,7 +11,7 @@ namespace icvk {
 gpu::FrameUniforms camera_uniforms(const Scene& scene, uint32_t width, uint32_t height);
 
 // Camera and sky from the scene; image size, seed and path settings from `options`; the light
-// list's size and power from `tables`.
+// list's size and power, and the origin the camera is placed relative to, from `tables`.
 gpu::FrameUniforms frame_uniforms(const Scene& scene, const SceneTables& tables, const RenderOptions& options);
 
 }  // namespace icvk

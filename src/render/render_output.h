@@ -15,7 +15,25 @@ struct RenderAccumulators {
   // of shaders/shared/path_tracer.h GBufferTexel.
   std::vector<glm::dvec4> color, direct;
   std::vector<glm::vec4> position_depth, normal_material, geometry_cone, albedo_emission;
+  // With RenderOptions::variance: per pixel, the sums over submissions of n_j m_j^2 (m_j: the
+  // submission's mean of n_j samples) for colour and for indirect light, and the submissions made.
+  std::vector<glm::dvec3> color_sq, indirect_sq;
+  uint32_t submissions = 0;
 };
+
+// Adds one submission of `count` samples (its float sums) to the variance moments.
+void add_batch_moments(RenderAccumulators& acc, const std::vector<glm::vec4>& color_batch,
+                       const std::vector<glm::vec4>& direct_batch, uint32_t count);
+
+// The variance of the mean estimated from batch means: per value, s^2 / N with
+// s^2 = (sum n_j m_j^2 - N M^2) / (B - 1), M the mean over all N samples and B the submissions
+// (exact for equal batches). Fills r.color_variance, r.indirect_variance and r.rel_std_error.
+// Needs B >= 2; with fewer the variances are left empty.
+void finish_variance(const RenderAccumulators& acc, uint32_t samples, RenderResult& r);
+
+// sqrt(mean over values of the colour's variance of the mean) / mean colour value: the image's
+// relative standard error, which `--rel-error` stops at. +inf while B < 2.
+double image_rel_std_error(const RenderAccumulators& acc, uint32_t samples);
 
 // Rays traced so far: the kernels count each pixel's rays in colour sum .w (plus one primary ray
 // per pixel for the G-buffer).

@@ -31,6 +31,14 @@ struct RenderOptions {
   // the same value; a different split rounds the running sums differently.
   uint32_t samples_per_submission = 0;
   IcSettings ic;  // method ic: the cache (spp is then the direct pass's samples per pixel)
+  // Estimate each pixel's variance from the means of the submissions (at least 16 of them), and
+  // stop once the image's relative standard error is at most target_rel_error (0: run all spp).
+  bool variance = false;
+  double target_rel_error = 0.0;
+  // Path tracer: camera rays through the pixel centres instead of jittered over the pixel. The
+  // G-buffer passes (direct, ic) always see the centre; a reference made this way measures them
+  // without the aliasing at edges that anti-aliasing would count as their error.
+  bool pixel_centres = false;
 };
 
 // The bounces a render follows: the direct method stops after one whatever max_depth says.
@@ -70,6 +78,11 @@ struct RenderResult {
   double compile_ms = 0.0;      // first dispatches (pipeline compilation) when measurable
   std::vector<PassTime> passes;
   std::string device;           // "llvmpipe (LLVM 15...)" or "cpu (2 threads)"
+  // With RenderOptions::variance: per value (RGB), the variance of the pixel's estimate (of the
+  // mean, not of one sample), of the colour and of the indirect light; and the image's relative
+  // standard error (src/render/render_output.h).
+  std::vector<float> color_variance, indirect_variance;
+  double rel_std_error = 0.0;
 
   // Method ic only. Per pixel: the interpolated irradiance E the cache gives (RGB; indirect unless
   // the cache holds direct light too), the sum of record weights (1 channel), and the record

@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "accel/aabb.h"
@@ -14,6 +15,24 @@ namespace {
 
 glm::uvec4 float_texel(glm::vec3 v) {
   return {std::bit_cast<uint32_t>(v.x), std::bit_cast<uint32_t>(v.y), std::bit_cast<uint32_t>(v.z), 0u};
+}
+
+// Float spacing grows with distance from 0: near 1e5 it is 1/128, and the ray offsets, which are
+// a few hundred spacings (shared/ray.h), then cross a room two units wide. So an axis on which
+// the whole scene lies farther from 0 than its own extent is translated toward 0. The translation
+// is a multiple of the spacing at the scene's nearest coordinate on that axis, so every moved
+// coordinate is exact: the geometry moves as a whole and keeps its shape.
+glm::dvec3 table_origin(const Aabb& b) {
+  glm::dvec3 origin(0.0);
+  if (b.empty()) return origin;
+  for (int k = 0; k < 3; ++k) {
+    const float lo = b.lo[k], hi = b.hi[k];
+    const float nearest = lo > 0.0f ? lo : (hi < 0.0f ? -hi : 0.0f);  // 0: the range holds 0
+    if (!(double(nearest) > double(hi) - double(lo))) continue;
+    const double spacing = double(std::nextafter(nearest, std::numeric_limits<float>::infinity())) - double(nearest);
+    origin[k] = std::round(0.5 * (double(lo) + double(hi)) / spacing) * spacing;
+  }
+  return origin;
 }
 
 }  // namespace
@@ -80,7 +99,16 @@ void build_alias_table(const std::vector<double>& weights, std::vector<gpu::GpuL
 SceneTables build_scene_tables(const Scene& scene) {
   SceneTables t;
   t.features = scene_features(scene);
-  t.bvh = build_gpu_bvh(scene.positions, scene.material_ids);
+  Aabb bounds;
+  for (const glm::vec3& p : scene.positions) bounds.grow(p);
+  t.origin = table_origin(bounds);
+  if (t.origin == glm::dvec3(0.0)) {
+    t.bvh = build_gpu_bvh(scene.positions, scene.material_ids);
+  } else {
+    std::vector<glm::vec3> moved(scene.positions.size());
+    for (size_t i = 0; i < moved.size(); ++i) moved[i] = glm::vec3(glm::dvec3(scene.positions[i]) - t.origin);
+    t.bvh = build_gpu_bvh(moved, scene.material_ids);
+  }
 
   for (const Material& m : scene.materials) {
     gpu::GpuMaterial g{};
@@ -136,8 +164,6 @@ SceneTables build_scene_tables(const Scene& scene) {
   t.feature_mask = (t.features.has_sky ? gpu::k_feature_sky : 0u) |
                    (light_triangle.empty() ? 0u : gpu::k_feature_lights) |
                    (scene.normals.empty() ? 0u : gpu::k_feature_normals);
-  Aabb bounds;
-  for (const glm::vec3& p : scene.positions) bounds.grow(p);
   t.scene_radius = 0.5f * glm::length(bounds.extent());
   return t;
 }

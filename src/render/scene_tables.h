@@ -23,6 +23,10 @@ struct SceneTables {
   uint32_t feature_mask = 0;                 // k_feature_* bits
   float total_light_power = 0.0f;            // sum of pi * area * luminance(emission)
   float scene_radius = 0.0f;                 // half the diagonal of the scene's bounds
+  // Where the tables' coordinates start: 0, or for a scene far from the world origin a translation
+  // that brings it near (exactly: scene_tables.cpp). Table position = world position - origin;
+  // frame_uniforms() places the camera the same way, and record positions are in table space.
+  glm::dvec3 origin{0.0};
 };
 
 SceneTables build_scene_tables(const Scene& scene);

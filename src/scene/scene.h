@@ -69,8 +69,8 @@ struct SceneFeatures {
 };
 
 SceneFeatures scene_features(const Scene& scene);
-// Human-readable list, e.g. {"sky", "emissive-triangles (2)"}; {"none"} never happens for a
-// loadable scene, since a scene without light is rejected.
+// Human-readable list, e.g. {"sky", "emissive-triangles (2)"}; {"none"} for a scene with no
+// light and no shading normals (it loads, and renders black).
 std::vector<std::string> feature_names(const SceneFeatures& features);
 
 }  // namespace icvk

@@ -225,15 +225,15 @@ void place_meshes(Scene& scene, std::vector<PendingMesh>& meshes, MaterialTable&
   builder.finish();
 }
 
-void check_result(const Scene& scene, const std::string& display, const char* light_hint) {
+// A scene without light is accepted: it renders black (issue #5's hard cases need one, and the
+// renderers handle an empty light table). A scene without triangles has nothing to build a BVH of.
+void check_result(const Scene& scene, const std::string& display) {
   if (scene.triangle_count() == 0) {
     throw InputError(display + ": no triangles" +
                      (scene.dropped_degenerate ? " (all " + std::to_string(scene.dropped_degenerate) +
                                                      " were degenerate)"
                                                : std::string()));
   }
-  const SceneFeatures f = scene_features(scene);
-  if (!f.has_sky && !f.has_emissive_triangles) throw InputError(display + ": no light: " + light_hint);
 }
 
 Scene load_json_scene(const fs::path& path, const std::string& display) {
@@ -258,9 +258,7 @@ Scene load_json_scene(const fs::path& path, const std::string& display) {
 
   MaterialTable table(scene, std::move(overrides));
   place_meshes(scene, meshes, table, true);
-  check_result(scene, display,
-               "no triangle's material emits and the sky is black (give a material an \"emission\", or add "
-               "\"sky\": {\"radiance\": ...})");
+  check_result(scene, display);
   scene.camera = camera ? *camera : framed_camera(scene, 512, 512);
   scene.camera_framed = !camera;
   return scene;
@@ -275,9 +273,7 @@ Scene load_obj_scene(const fs::path& path, const std::string& display) {
   meshes[0].geometry = read_obj(path, display);
   MaterialTable table(scene, {});
   place_meshes(scene, meshes, table, false);
-  check_result(scene, display,
-               "no material has an emission (Ke) and a bare OBJ has no sky (load it from a scene JSON with "
-               "\"sky\": {\"radiance\": ...})");
+  check_result(scene, display);
   scene.camera = framed_camera(scene, 512, 512);
   scene.camera_framed = true;
   return scene;

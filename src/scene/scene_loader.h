@@ -19,8 +19,8 @@ class InputError : public std::runtime_error {
 // Loads `path`: a .json scene, or a .obj model (its MTL materials, a camera framed automatically
 // on its bounds, default settings). Throws InputError for any problem with the input: missing or
 // unreadable file, malformed JSON or OBJ, unknown keys, wrong types, out-of-range values, missing
-// MTL, no triangles, non-finite vertices, a scene with no light. Zero-area triangles are dropped
-// and counted in Scene::dropped_degenerate.
+// MTL, no triangles, non-finite vertices. A scene with no light loads (it renders black). Zero-area
+// triangles are dropped and counted in Scene::dropped_degenerate.
 Scene load_scene(const std::filesystem::path& path);
 
 // A camera looking at the box [lo, hi] from its front (+z side), the whole box in view.

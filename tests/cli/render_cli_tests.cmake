@@ -120,8 +120,9 @@ icvk_render_rejects(cli.render.obj_zero_triangles "bad/no_triangles\\.obj: no tr
                     ${icvk_bad}/no_triangles.obj ${icvk_tiny} -o out.exr)
 icvk_render_rejects(cli.render.obj_all_degenerate "bad/all_degenerate\\.obj: no triangles \\(all 1 were degenerate\\)"
                     ${icvk_bad}/all_degenerate.obj ${icvk_tiny} -o out.exr)
-icvk_render_rejects(cli.render.obj_no_light "bad/no_light\\.obj: no light: no material has an emission \\(Ke\\)"
-                    ${icvk_bad}/no_light.obj ${icvk_tiny} -o out.exr)
+# No light at all is not an error: the image is black (tests/gpu/hard_case_test.cpp checks it is 0).
+icvk_render_test(cli.render.obj_no_light_renders ARGS ${icvk_good}/no_light.obj ${icvk_tiny} -o out.exr --stats
+                 FILES out.exr STDOUT_REGEX "features +none")
 icvk_render_rejects(cli.render.obj_nan_vertex "bad/nan_vertex\\.obj: line 4: 'nan' is not a finite number"
                     ${icvk_bad}/nan_vertex.obj ${icvk_tiny} -o out.exr)
 icvk_render_rejects(cli.render.obj_overflow_vertex "bad/overflow_vertex\\.obj: line 4: '1e39' is not a finite number"

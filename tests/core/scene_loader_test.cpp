@@ -662,16 +662,23 @@ TEST_F(SceneLoader, UnknownMaterialsAreErrors) {
   EXPECT_NO_THROW(icvk::load_scene(write_scene(t)));
 }
 
-TEST_F(SceneLoader, NoLightIsAnError) {
+// A scene without light loads (it renders black: tests/gpu/hard_case_test.cpp), and its features
+// say so; the same scene with a dim sky has one.
+TEST_F(SceneLoader, NoLightLoadsWithNoLightFeatures) {
   SceneText t;
   t.materials = R"({"white": {"albedo": 0.8}, "lamp": {"emission": 0}})";
-  EXPECT_CONTAINS(scene_error(t), at_scene("no light: no triangle's material emits and the sky is black"));
+  icvk::Scene dark = icvk::load_scene(write_scene(t));
+  icvk::SceneFeatures f = icvk::scene_features(dark);
+  EXPECT_FALSE(f.has_sky || f.has_emissive_triangles);
   t.extra = R"(, "sky": {"radiance": 0})";
-  EXPECT_CONTAINS(scene_error(t), at_scene("no light: "));
+  f = icvk::scene_features(icvk::load_scene(write_scene(t)));
+  EXPECT_FALSE(f.has_sky || f.has_emissive_triangles);
   t.extra = R"(, "sky": {"radiance": [0, 0, 0.01]})";
-  EXPECT_NO_THROW(icvk::load_scene(write_scene(t)));
+  EXPECT_TRUE(icvk::scene_features(icvk::load_scene(write_scene(t))).has_sky);
   const fs::path obj = write("dark.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  EXPECT_CONTAINS(error_of(obj), obj.string() + ": no light: no material has an emission (Ke)");
+  const icvk::Scene bare = icvk::load_scene(obj);
+  EXPECT_EQ(bare.triangle_count(), 1u);
+  EXPECT_FALSE(icvk::scene_features(bare).has_emissive_triangles);
 }
 
 TEST_F(SceneLoader, ZeroTrianglesIsAnError) {

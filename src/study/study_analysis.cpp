@@ -1,0 +1,156 @@
+#include "study/study_analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+namespace icvk {
+
+PathTracerCurve::PathTracerCurve(std::vector<TimeErrorPoint> points) {
+  std::erase_if(points, [](const TimeErrorPoint& p) { return !(p.time_ms > 0 && p.error > 0); });
+  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.time_ms < b.time_ms; });
+  // A longer run that measured a larger error (noise in the error estimate) would make the curve
+  // ambiguous; the best error reached by any time is the honest reading of "time to that error".
+  for (size_t i = 1; i < points.size(); ++i) points[i].error = std::min(points[i].error, points[i - 1].error);
+  points_ = std::move(points);
+}
+
+double PathTracerCurve::time_for_error(double error, bool& extrapolated) const {
+  extrapolated = false;
+  if (points_.empty() || !(error > 0)) return 0;
+  const TimeErrorPoint &first = points_.front(), &last = points_.back();
+  if (error >= first.error) {
+    extrapolated = error > first.error;
+    return first.time_ms * std::pow(first.error / error, 2.0);
+  }
+  if (error < last.error) {
+    extrapolated = true;
+    return last.time_ms * std::pow(last.error / error, 2.0);
+  }
+  for (size_t i = 1; i < points_.size(); ++i) {
+    const TimeErrorPoint &a = points_[i - 1], &b = points_[i];
+    if (error <= a.error && error >= b.error) {
+      if (a.error == b.error) return a.time_ms;
+      const double f = std::log(a.error / error) / std::log(a.error / b.error);
+      return std::exp(std::log(a.time_ms) + f * std::log(b.time_ms / a.time_ms));
+    }
+  }
+  return last.time_ms;
+}
+
+double PathTracerCurve::error_at_time(double time_ms, bool& extrapolated) const {
+  extrapolated = false;
+  if (points_.empty() || !(time_ms > 0)) return 0;
+  const TimeErrorPoint &first = points_.front(), &last = points_.back();
+  if (time_ms <= first.time_ms) {
+    extrapolated = time_ms < first.time_ms;
+    return first.error * std::sqrt(first.time_ms / time_ms);
+  }
+  if (time_ms >= last.time_ms) {
+    extrapolated = time_ms > last.time_ms;
+    return last.error * std::sqrt(last.time_ms / time_ms);
+  }
+  for (size_t i = 1; i < points_.size(); ++i) {
+    const TimeErrorPoint &a = points_[i - 1], &b = points_[i];
+    if (time_ms <= b.time_ms) {
+      const double f = std::log(time_ms / a.time_ms) / std::log(b.time_ms / a.time_ms);
+      return std::exp(std::log(a.error) + f * std::log(b.error / a.error));
+    }
+  }
+  return last.error;
+}
+
+double study_error(const StudyRun& run, ErrorPart part) {
+  const ImageMetrics& m = part == ErrorPart::Full ? run.full : run.indirect;
+  return m.has_variance ? m.nrmse_corrected : m.nrmse;
+}
+
+PathTracerCurve path_tracer_curve(const StudyScene& scene, ErrorPart part) {
+  std::vector<TimeErrorPoint> points;
+  for (const StudyRun& r : scene.runs)
+    if (r.family == "pt") points.push_back({r.wall_ms, study_error(r, part)});
+  return PathTracerCurve(std::move(points));
+}
+
+namespace {
+
+std::string format(const char* fmt, double a, double b = 0, double c = 0, double d = 0) {
+  char text[256];
+  std::snprintf(text, sizeof text, fmt, a, b, c, d);
+  return text;
+}
+
+std::string describe(const StudyRun& r) {
+  if (r.knob == "spp") return std::to_string(r.spp) + " spp";
+  if (r.knob == "budget")
+    return "a budget of " + std::to_string(r.budget) + " records (" + std::to_string(r.records) + " made)";
+  return format("a = %.2f", r.accuracy) + " (" + std::to_string(r.records) + " records)";
+}
+
+std::string part_name(ErrorPart part) { return part == ErrorPart::Full ? "the image" : "the indirect light"; }
+
+// "At 2.10 % relative RMSE of the image, IC ... (a = 0.40, 2589 records) takes 3.1 s; the path tracer
+// needs 106 s to reach it: the cache is 34x faster."
+std::string equal_error_sentence(const StudyRun& r, ErrorPart part, const PathTracerCurve& pt, double& speedup) {
+  bool extrapolated = false;
+  const double e = study_error(r, part);
+  const double t_pt = pt.time_for_error(e, extrapolated);
+  speedup = r.wall_ms > 0 ? t_pt / r.wall_ms : 0;
+  return format("At %.2f %% relative RMSE of ", 100 * e) + part_name(part) + ", " + r.label + " at " + describe(r) +
+         format(" takes %.2f s; the path tracer needs %.2f s to reach that error", r.wall_ms / 1e3, t_pt / 1e3) +
+         (extrapolated ? " (extrapolated beyond its measured runs at slope -1/2)" : "") +
+         format(": the cache is %.1fx faster.", speedup);
+}
+
+std::string equal_time_sentence(const StudyRun& r, ErrorPart part, const PathTracerCurve& pt) {
+  bool extrapolated = false;
+  const double e_pt = pt.error_at_time(r.wall_ms, extrapolated);
+  return format("In the same %.2f s the path tracer reaches %.2f %% relative RMSE of ", r.wall_ms / 1e3, 100 * e_pt) +
+         part_name(part) + (extrapolated ? " (extrapolated)" : "") +
+         format(" against the cache's %.2f %% (%.1fx lower error).", 100 * study_error(r, part),
+                study_error(r, part) > 0 ? e_pt / study_error(r, part) : 0.0);
+}
+
+}  // namespace
+
+void analyse_study_scene(StudyScene& scene) {
+  scene.findings.clear();
+  scene.headline.clear();
+  scene.headline_speedup = 0;
+  const PathTracerCurve full = path_tracer_curve(scene, ErrorPart::Full);
+  const PathTracerCurve indirect = path_tracer_curve(scene, ErrorPart::Indirect);
+  if (full.empty()) return;
+  // Per cache method: its run with the largest equal-error speed-up on the indirect light.
+  std::map<std::string, std::pair<double, const StudyRun*>> best;
+  for (const StudyRun& r : scene.runs) {
+    if (r.family == "pt") continue;
+    double s = 0;
+    equal_error_sentence(r, ErrorPart::Indirect, indirect, s);
+    auto& b = best[r.method];
+    if (!b.second || s > b.first) b = {s, &r};
+  }
+  // The headline is about the indirect light, what the cache computes: both methods estimate the
+  // emission seen and the direct light the same way (the cache's direct pass is the path tracer's
+  // first bounce), and in the full image that part's noise (at emitter edges above all) can dominate.
+  const StudyRun* head = nullptr;
+  for (const StudyRun& r : scene.runs)
+    if (r.headline) head = &r;
+  if (head) {
+    double s = 0;
+    scene.headline = equal_error_sentence(*head, ErrorPart::Indirect, indirect, s);
+    scene.headline_speedup = s;
+    scene.findings.push_back(scene.headline);
+    scene.findings.push_back(equal_time_sentence(*head, ErrorPart::Indirect, indirect));
+    double sf = 0;
+    scene.findings.push_back(equal_error_sentence(*head, ErrorPart::Full, full, sf));
+    scene.findings.push_back(equal_time_sentence(*head, ErrorPart::Full, full));
+  }
+  for (const auto& [method, b] : best) {
+    double s = 0;
+    scene.findings.push_back("Best run of " + method + ": " +
+                             equal_error_sentence(*b.second, ErrorPart::Indirect, indirect, s));
+  }
+}
+
+}  // namespace icvk
