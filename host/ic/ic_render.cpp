@@ -51,7 +51,15 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
   if (r.interrupted) return;
 
   CacheBuilder builder(ctx, pipelines, tables, frame, buffers, s, push, timings);
-  if (!builder.build(acc, r.ic, r.host_passes, cache_progress)) r.interrupted = true;
+  if (options.ic_initial_records) {
+    builder.set_records(*options.ic_initial_records);
+    r.ic.initial_records = static_cast<uint32_t>(options.ic_initial_records->size());
+  }
+  if (options.ic_records_only) {
+    r.ic.records = static_cast<uint32_t>(builder.records().size());
+  } else if (!builder.build(acc, r.ic, r.host_passes, cache_progress)) {
+    r.interrupted = true;
+  }
   builder.splat(true, mean_irradiance(builder.records()));
 
   // Resolve: direct + albedo / pi * E.

@@ -67,6 +67,7 @@ struct IcLevelStats {
 struct IcStats {
   std::vector<IcLevelStats> levels;
   uint32_t records = 0;
+  uint32_t initial_records = 0;  // of those, given by RenderOptions::ic_initial_records
   uint64_t gather_rays = 0;      // rays traced by the records (gather paths and their shadow rays)
   uint32_t fallback_pixels = 0;  // surface pixels no record reached
   uint32_t surface_pixels = 0;

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,6 +40,11 @@ struct RenderOptions {
   // G-buffer passes (direct, ic) always see the centre; a reference made this way measures them
   // without the aliasing at edges that anti-aliasing would count as their error.
   bool pixel_centres = false;
+  // Method ic: records to start from (a cache file's, or an earlier view's), in the scene tables'
+  // space (SceneTables::origin). They are re-binned for this camera, and the build adds records
+  // only where they leave pixels uncovered; with ic_records_only, none at all.
+  std::shared_ptr<const std::vector<gpu::IcRecord>> ic_initial_records;
+  bool ic_records_only = false;
 };
 
 // The bounces a render follows: the direct method stops after one whatever max_depth says.
