@@ -40,6 +40,16 @@ def save(fig, out_dir, name):
     plt.close(fig)
 
 
+def log_log_axes(ax, xlabel, ylabel, title):
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+
+
 def error_vs_time(scene, out_dir, key, title, name):
     fig, ax = plt.subplots(figsize=(7.5, 5))
     for i, m in enumerate(methods_in(scene["runs"])):
@@ -55,13 +65,8 @@ def error_vs_time(scene, out_dir, key, title, name):
         if budget:
             ax.plot([r["wall_ms"] / 1e3 for r in budget], [100 * r[key] for r in budget], linestyle="none",
                     marker=style["marker"], markerfacecolor="none", color=line.get_color())
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("wall time per render (s, warm pipelines)")
-    ax.set_ylabel("relative RMSE (%)")
-    ax.set_title(f"{scene['name']} {scene['width']}x{scene['height']}: {title}")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, loc="best")
+    log_log_axes(ax, "wall time per render (s, warm pipelines)", "relative RMSE (%)",
+                 f"{scene['name']} {scene['width']}x{scene['height']}: {title}")
     ax.text(0.99, 0.99, "hollow markers: record-budget runs", transform=ax.transAxes, fontsize=7, alpha=0.7,
             ha="right", va="top")
     save(fig, out_dir, f"{slug(scene['name'])}-{name}")
@@ -76,13 +81,7 @@ def error_vs_records(scene, out_dir):
             continue
         ax.plot([r["records"] for r in runs], [100 * r["indirect_error"] for r in runs], marker=MARKERS[i % len(MARKERS)],
                 label=runs[0]["label"], linewidth=1.2)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("records")
-    ax.set_ylabel("relative RMSE of the indirect light (%)")
-    ax.set_title(f"{scene['name']}: error vs record count")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, loc="best")
+    log_log_axes(ax, "records", "relative RMSE of the indirect light (%)", f"{scene['name']}: error vs record count")
     save(fig, out_dir, f"{slug(scene['name'])}-error-vs-records")
 
 
