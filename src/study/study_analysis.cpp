@@ -95,6 +95,10 @@ std::string part_name(ErrorPart part) { return part == ErrorPart::Full ? "the im
 std::string equal_error_sentence(const StudyRun& r, ErrorPart part, const PathTracerCurve& pt, double& speedup) {
   bool extrapolated = false;
   const double e = study_error(r, part);
+  speedup = 0;
+  if (!(e > 0) || pt.empty())  // exact (a black or all-sky scene), or no path tracer curve to read
+    return r.label + " at " + describe(r) + " has no measurable error in " + part_name(part) +
+           " here: there is no equal-error speed-up to state.";
   const double t_pt = pt.time_for_error(e, extrapolated);
   speedup = r.wall_ms > 0 ? t_pt / r.wall_ms : 0;
   return format("At %.2f %% relative RMSE of ", 100 * e) + part_name(part) + ", " + r.label + " at " + describe(r) +
@@ -105,6 +109,7 @@ std::string equal_error_sentence(const StudyRun& r, ErrorPart part, const PathTr
 
 std::string equal_time_sentence(const StudyRun& r, ErrorPart part, const PathTracerCurve& pt) {
   bool extrapolated = false;
+  if (!(study_error(r, part) > 0) || pt.empty()) return {};
   const double e_pt = pt.error_at_time(r.wall_ms, extrapolated);
   return format("In the same %.2f s the path tracer reaches %.2f %% relative RMSE of ", r.wall_ms / 1e3, 100 * e_pt) +
          part_name(part) + (extrapolated ? " (extrapolated)" : "") +
@@ -120,7 +125,6 @@ void analyse_study_scene(StudyScene& scene) {
   scene.headline_speedup = 0;
   const PathTracerCurve full = path_tracer_curve(scene, ErrorPart::Full);
   const PathTracerCurve indirect = path_tracer_curve(scene, ErrorPart::Indirect);
-  if (full.empty()) return;
   // Per cache method: its run with the largest equal-error speed-up on the indirect light.
   std::map<std::string, std::pair<double, const StudyRun*>> best;
   for (const StudyRun& r : scene.runs) {
@@ -141,10 +145,11 @@ void analyse_study_scene(StudyScene& scene) {
     scene.headline = equal_error_sentence(*head, ErrorPart::Indirect, indirect, s);
     scene.headline_speedup = s;
     scene.findings.push_back(scene.headline);
-    scene.findings.push_back(equal_time_sentence(*head, ErrorPart::Indirect, indirect));
     double sf = 0;
-    scene.findings.push_back(equal_error_sentence(*head, ErrorPart::Full, full, sf));
-    scene.findings.push_back(equal_time_sentence(*head, ErrorPart::Full, full));
+    for (std::string sentence : {equal_time_sentence(*head, ErrorPart::Indirect, indirect),
+                                 equal_error_sentence(*head, ErrorPart::Full, full, sf),
+                                 equal_time_sentence(*head, ErrorPart::Full, full)})
+      if (!sentence.empty()) scene.findings.push_back(std::move(sentence));
   }
   for (const auto& [method, b] : best) {
     double s = 0;

@@ -150,6 +150,12 @@ TEST(StudyAnalysis, StatesTheEqualErrorSpeedUpOfTheHeadlineRun) {
   EXPECT_NE(scene.headline.find("16.0x faster"), std::string::npos) << scene.headline;
   EXPECT_NE(scene.headline.find("indirect light"), std::string::npos);
   EXPECT_GE(scene.findings.size(), 5u);
+
+  // An exact cache (a black or all-sky scene) states no speed-up.
+  for (StudyRun& r : scene.runs) r.full.nrmse = r.indirect.nrmse = 0;
+  analyse_study_scene(scene);
+  EXPECT_EQ(scene.headline_speedup, 0.0);
+  EXPECT_EQ(scene.headline.find("faster"), std::string::npos) << scene.headline;
 }
 
 TEST(RecordBudget, InterpolatesThePowerLawOfRecordsInAccuracy) {
