@@ -24,8 +24,20 @@ target_link_libraries(icvk_host PUBLIC icvk_core icvk_pass_shaders Vulkan::Vulka
 icvk_warnings(icvk_host)
 icvk_float_checks(icvk_host)
 
+# The preview window (`icvk view`): GLFW, a swapchain, Dear ImGui (Debian's libimgui-dev: its
+# static library holds the GLFW and Vulkan backends). Imported targets: their headers are SYSTEM.
+find_package(glfw3 3.3 REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+add_library(icvk_view STATIC view/camera_controls.cpp view/view_image.cpp view/progressive_renderer.cpp
+  view/view_window.cpp view/presenter.cpp view/view_panel.cpp view/screenshot.cpp view/view_app.cpp)
+target_include_directories(icvk_view SYSTEM PRIVATE /usr/include/imgui/backends)
+target_link_libraries(icvk_view PUBLIC icvk_host PRIVATE glfw PkgConfig::IMGUI PkgConfig::STB nlohmann_json::nlohmann_json)
+icvk_warnings(icvk_view)
+icvk_float_checks(icvk_view)
+
 add_executable(icvk cli/main.cpp cli/devices_command.cpp cli/bench_command.cpp cli/render_command.cpp
-  cli/cli_parsing.cpp cli/reference_command.cpp cli/diff_command.cpp cli/study_command.cpp)
-target_link_libraries(icvk PRIVATE icvk_host CLI11::CLI11 nlohmann_json::nlohmann_json)
+  cli/cli_parsing.cpp cli/reference_command.cpp cli/diff_command.cpp cli/study_command.cpp
+  cli/cache_command.cpp cli/cache_reuse.cpp cli/view_command.cpp)
+target_link_libraries(icvk PRIVATE icvk_host icvk_view CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(icvk PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 icvk_warnings(icvk)

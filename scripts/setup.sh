@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslc glslang-tools spirv-tools
-  libglm-dev libglfw3-dev libopenexr-dev
+  libglm-dev libglfw3-dev libimgui-dev libopenexr-dev xvfb xauth libxtst6
   libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev libtinyobjloader-dev libstb-dev
   python3 python3-matplotlib

@@ -27,6 +27,7 @@ add_executable(icvk_core_tests
   core/ic_gradient_test.cpp
   core/ic_build_steps_test.cpp
   core/study_test.cpp
+  core/cache_file_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main nlohmann_json::nlohmann_json)
@@ -126,3 +127,21 @@ add_test(NAME cli.study_end_to_end
 add_test(NAME cli.study_bad_input
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_bad_input.sh $<TARGET_FILE:icvk> ${CMAKE_CURRENT_BINARY_DIR}/cli-study/bad-input)
 set_tests_properties(cli.study_end_to_end cli.study_bad_input PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
+
+# `icvk view` under Xvfb (xvfb-run -a): screenshots against `icvk render`, a camera change with the
+# cache, the panel, and the no-display message.
+add_test(NAME cli.view_xvfb
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/view_xvfb.sh $<TARGET_FILE:icvk> ${CMAKE_CURRENT_BINARY_DIR}/cli-view
+                 ${PROJECT_SOURCE_DIR}/assets/scenes)
+set_tests_properties(cli.view_xvfb PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
+# The preview's CPU parts: camera arithmetic and controls, camera paths, the display encoding.
+add_executable(icvk_view_tests view/view_test.cpp)
+target_link_libraries(icvk_view_tests PRIVATE icvk_view GTest::gtest_main)
+target_compile_definitions(icvk_view_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+icvk_warnings(icvk_view_tests)
+gtest_discover_tests(icvk_view_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS core TIMEOUT 300)
+
+# Irradiance-cache files (--cache-out, --cache-in, `icvk cache`) end to end, and damaged files.
+add_test(NAME cli.cache_file
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cache_file_cli.sh $<TARGET_FILE:icvk> ${CMAKE_CURRENT_BINARY_DIR}/cli-cache-file)
+set_tests_properties(cli.cache_file PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")

@@ -56,6 +56,10 @@ struct RenderCliOptions {
   bool no_gradients = false, neighbor_clamp = false, no_behind_test = false, no_normal_limit = false,
        no_gradient_limit = false, no_gradient_cap = false, no_world_clamp = false, no_screen_clamp = false,
        ic_cache_direct = false;
+  // Cache files (docs/cache-file.md): records to start from, where to write the records, and
+  // whether to use the loaded ones only (no new records).
+  std::string cache_in, cache_out;
+  bool ic_reuse_only = false;
 };
 
 struct ReferenceCliOptions {
@@ -82,6 +86,15 @@ struct StudyCliOptions {
   std::vector<float> accuracies;
 };
 
+// `icvk view`: the interactive preview (host/view/); unset values keep the scene's own settings.
+struct ViewCliOptions {
+  std::string scene, method, resolution, camera_path, screenshot, stats_json, reference, ic_metric;
+  std::optional<uint32_t> spp, seed, max_depth, frames;
+  std::optional<float> ic_accuracy;
+  float exposure = 0.0f;
+  bool no_gradients = false, neighbor_clamp = false, no_panel = false;
+};
+
 vk::ContextOptions context_options(const GlobalOptions& options);
 
 int run_devices(const GlobalOptions& options);
@@ -96,5 +109,16 @@ CLI::App* add_diff_command(CLI::App& app, DiffCliOptions& diff);
 int run_diff(const GlobalOptions& options, const DiffCliOptions& diff);
 CLI::App* add_study_command(CLI::App& app, StudyCliOptions& study);
 int run_study(const GlobalOptions& options, const StudyCliOptions& study);
+CLI::App* add_view_command(CLI::App& app, ViewCliOptions& view);
+int run_view(const GlobalOptions& options, const ViewCliOptions& view);
+
+// `icvk cache info FILE` and `icvk cache dump FILE --csv [-o out.csv]`.
+struct CacheCliOptions {
+  std::string action;  // "info" or "dump", set while parsing
+  std::string file, output;
+  bool csv = false;
+};
+CLI::App* add_cache_command(CLI::App& app, CacheCliOptions& cache);
+int run_cache(const GlobalOptions& options, const CacheCliOptions& cache);
 
 }  // namespace icvk::cli

@@ -54,6 +54,10 @@ int main(int argc, char** argv) {
   CLI::App* diff_cmd = cli::add_diff_command(app, diff);
   cli::StudyCliOptions study;
   CLI::App* study_cmd = cli::add_study_command(app, study);
+  cli::ViewCliOptions view;
+  CLI::App* view_cmd = cli::add_view_command(app, view);
+  cli::CacheCliOptions cache;
+  CLI::App* cache_cmd = cli::add_cache_command(app, cache);
   app.require_subcommand(0, 1);
 
   try {
@@ -70,6 +74,8 @@ int main(int argc, char** argv) {
     if (*reference_cmd) return cli::run_reference(options, reference);
     if (*diff_cmd) return cli::run_diff(options, diff);
     if (*study_cmd) return cli::run_study(options, study);
+    if (*view_cmd) return cli::run_view(options, view);
+    if (*cache_cmd) return cli::run_cache(options, cache);
     std::cout << app.help();
     return 0;
   } catch (const std::bad_alloc&) {

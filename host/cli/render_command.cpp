@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "cache_reuse.h"
 #include "cli_parsing.h"
 #include "commands.h"
 #include "io/atomic_file.h"
@@ -187,7 +188,9 @@ void write_image(const fs::path& path, OutputFormat format, const Scene& scene, 
     const IcSettings& s = options.ic;
     image.attributes["icvk.ic.accuracy"] = std::to_string(s.accuracy);
     image.attributes["icvk.ic.metric"] = metric_name(s.metric);
-    image.attributes["icvk.ic.rays"] = std::to_string(r.ic.strata.m) + "x" + std::to_string(r.ic.strata.n);
+    // From the settings: a render that only reuses records (--ic-reuse-only) builds none to report them.
+    const IcStrata strata = ic_strata(s.rays);
+    image.attributes["icvk.ic.rays"] = std::to_string(strata.m) + "x" + std::to_string(strata.n);
     image.attributes["icvk.ic.records"] = std::to_string(r.ic.records);
     image.attributes["icvk.ic.gradients"] = s.gradients ? "on" : "off";
     image.attributes["icvk.ic.screen_px"] = std::to_string(s.min_px) + ".." + std::to_string(s.max_px);
@@ -212,6 +215,7 @@ void print_ic_stats(const RenderOptions& options, const RenderResult& r) {
     std::printf("  %-22zu %10u %11u %10u\n", l, st.levels[l].spacing, st.levels[l].candidates, st.levels[l].records);
   std::printf("records      %u (%u neighbour-clamped%s)\n", st.records, st.neighbor_clamped,
               st.record_limit_reached ? ", record limit reached" : "");
+  if (st.initial_records) std::printf("loaded       %u of them (--cache-in)\n", st.initial_records);
   std::printf("rays/record  %.1f\n", st.records ? double(st.gather_rays) / st.records : 0.0);
   std::printf("fallback     %u of %u surface pixels\n", st.fallback_pixels, st.surface_pixels);
   for (const PassTime& p : r.host_passes) std::printf("  host %-17s %10.3f ms (%u times)\n", p.name.c_str(), p.ms, p.dispatches);
@@ -283,6 +287,7 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
                {"strata", {r.ic.strata.m, r.ic.strata.n}},
                {"gradients", options.ic.gradients},
                {"records", r.ic.records},
+               {"initial_records", r.ic.initial_records},
                {"levels", levels},
                {"gather_rays", r.ic.gather_rays},
                {"rays_per_record", r.ic.records ? double(r.ic.gather_rays) / r.ic.records : 0.0},
@@ -348,6 +353,11 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
       ->group(ic);
   cmd->add_flag("--ic-cache-direct", r.ic_cache_direct, "Records hold direct light too (no per-pixel direct pass)")
       ->group(ic);
+  cmd->add_option("--cache-in", r.cache_in,
+                  "Start from the records of this cache file (docs/cache-file.md); new ones only where they leave pixels uncovered")
+      ->group(ic);
+  cmd->add_option("--cache-out", r.cache_out, "Write the records the render ends with to this cache file")->group(ic);
+  cmd->add_flag("--ic-reuse-only", r.ic_reuse_only, "With --cache-in: use the loaded records only, add none")->group(ic);
   cmd->add_flag("--no-behind-test", r.no_behind_test, "Fix-up switch: no behind test")->group(ic);
   cmd->add_flag("--no-normal-limit", r.no_normal_limit, "Fix-up switch: no normal-angle limit")->group(ic);
   cmd->add_flag("--no-gradient-limit", r.no_gradient_limit, "Fix-up switch: no R <= E/|grad E| limit")->group(ic);
@@ -370,22 +380,35 @@ int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
   const OutputFormat format = output_format(output);
   check_writable(output);
   if (!cli.stats_json.empty()) check_writable(cli.stats_json);
+  check_cache_options(cli);
+  if (!cli.cache_out.empty()) check_writable(cli.cache_out);
 
   Scene scene = load_scene(scene_path);
   if (scene.dropped_degenerate && !global.quiet) {
     std::cerr << scene.source.string() << ": dropped " << scene.dropped_degenerate << " degenerate triangle"
               << (scene.dropped_degenerate == 1 ? "" : "s") << "\n";
   }
-  const RenderOptions options = render_options(scene, cli);
+  RenderOptions options = render_options(scene, cli);
   // An automatic camera frames the scene for the image shape actually rendered.
   if (scene.camera_framed) scene.camera = framed_camera(scene, options.width, options.height);
+  const bool cache_files = !cli.cache_in.empty() || !cli.cache_out.empty();
+  const SceneIdentity identity = cache_files ? scene_identity(scene) : SceneIdentity{};
+  if (!cli.cache_in.empty()) {
+    options.ic_initial_records = load_cache(cli.cache_in, scene, identity, options, global.quiet);
+    options.ic_records_only = cli.ic_reuse_only;
+  }
   const RenderResult result = render(global, cli, scene, options);
 
   const bool wrote = result.samples_done > 0 || (options.method == RenderMethod::IrradianceCache && !result.color.empty());  // an image of no samples holds nothing worth keeping
   if (wrote) write_image(output, format, scene, options, result, cli.exposure);
+  // A build stopped early still made valid records: they are kept (a later --cache-in completes them).
+  const bool save_cache_file = !cli.cache_out.empty() && (!result.interrupted || !result.ic_records.empty());
+  if (save_cache_file) save_cache(cli.cache_out, scene, identity, options, result);
   if (cli.stats) print_stats(scene, options, result);
   if (!cli.stats_json.empty()) write_stats_json(cli.stats_json, scene, options, result);
   if (!result.interrupted) return 0;
+  if (save_cache_file && !global.quiet)
+    std::cerr << "wrote the " << result.ic_records.size() << " records made so far to " << cli.cache_out << "\n";
   if (!global.quiet) {
     if (wrote && options.method == RenderMethod::IrradianceCache && result.samples_done == options.spp)
       std::cerr << "interrupted during the cache build after " << result.ic.records << " records in "

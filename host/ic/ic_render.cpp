@@ -57,6 +57,7 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
   }
   if (options.ic_records_only) {
     r.ic.records = static_cast<uint32_t>(builder.records().size());
+    r.ic.strata = ic_strata(s.rays);  // the settings' (the build, skipped here, would set it)
   } else if (!builder.build(acc, r.ic, r.host_passes, cache_progress)) {
     r.interrupted = true;
   }

@@ -39,6 +39,19 @@ bool layer_present(const char* name) {
   return std::any_of(v.begin(), v.end(), [&](const VkLayerProperties& l) { return std::strcmp(l.layerName, name) == 0; });
 }
 
+// A window needs VK_KHR_swapchain and a queue that can draw (the preview's overlay pass).
+bool can_present(VkPhysicalDevice pd, uint32_t family) {
+  uint32_t n = 0;
+  vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, nullptr);
+  std::vector<VkExtensionProperties> exts(n);
+  vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, exts.data());
+  vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, nullptr);
+  std::vector<VkQueueFamilyProperties> families(n);
+  vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, families.data());
+  return has_extension(exts, VK_KHR_SWAPCHAIN_EXTENSION_NAME) && family < n &&
+         (families[family].queueFlags & VK_QUEUE_GRAPHICS_BIT) != 0;
+}
+
 template <class Fn> Fn instance_proc(VkInstance instance, const char* name) {
   return reinterpret_cast<Fn>(vkGetInstanceProcAddr(instance, name));
 }
@@ -47,7 +60,8 @@ template <class Fn> Fn instance_proc(VkInstance instance, const char* name) {
 
 uint32_t validation_messages_in_process() { return g_validation_messages.load(); }
 
-Instance::Instance(bool validation, bool sync_validation, bool print_validation)
+Instance::Instance(bool validation, bool sync_validation, bool print_validation,
+                   const std::vector<std::string>& extra_extensions)
     : validation_(validation || sync_validation || env_flag("ICVK_VALIDATION")), print_(print_validation) {
   if (validation_ && !layer_present(k_validation_layer))
     throw std::runtime_error(
@@ -62,6 +76,11 @@ Instance::Instance(bool validation, bool sync_validation, bool print_validation)
       throw std::runtime_error("synchronization validation was requested but this validation layer lacks "
                                "VK_EXT_validation_features");
     extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+  }
+  for (const std::string& e : extra_extensions) {
+    if (!has_extension(instance_extensions(nullptr), e.c_str()))
+      throw std::runtime_error("the Vulkan instance lacks " + e + ", which presenting to a window needs");
+    extensions.push_back(e.c_str());
   }
 
   uint32_t loader_version = VK_API_VERSION_1_0;
@@ -164,7 +183,8 @@ std::vector<DeviceInfo> list_devices(bool validation) {
 }
 
 Context::Context(const ContextOptions& options)
-    : instance_(std::make_unique<Instance>(options.validation, options.sync_validation, options.print_validation)) {
+    : instance_(std::make_unique<Instance>(options.validation, options.sync_validation, options.print_validation,
+                                           options.instance_extensions)) {
   devices_ = describe_devices(instance_->handle());
   info_ = select_device(devices_, options.device.empty() ? env_string("ICVK_DEVICE") : options.device);
   vkGetPhysicalDeviceMemoryProperties(info_.handle, &memory_);
@@ -180,10 +200,10 @@ Context::Context(const ContextOptions& options)
   cmd_end_label = instance_->cmd_end_label;
   set_object_name = instance_->set_object_name;
   on_gpu_hang = [](const std::string& message) { std::cerr << "icvk: fatal: " << message << "\n" << std::flush; };
-  create_device();
+  create_device(options.swapchain);
 }
 
-void Context::create_device() {
+void Context::create_device(bool swapchain) {
   float priority = 1.0f;
   VkDeviceQueueCreateInfo queue_info{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
   queue_info.queueFamilyIndex = queue_family();
@@ -191,6 +211,11 @@ void Context::create_device() {
   queue_info.pQueuePriorities = &priority;
 
   std::vector<const char*> extensions = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+  if (swapchain) {
+    if (!can_present(info_.handle, queue_family()))
+      throw std::runtime_error(info_.name + " cannot present to a window (no graphics queue or no VK_KHR_swapchain)");
+    extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+  }
 
   // Features icvk uses where present; kernels that need one are only built when it is there.
   VkPhysicalDeviceShaderAtomicFloatFeaturesEXT atomic_float{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_ATOMIC_FLOAT_FEATURES_EXT};

@@ -21,6 +21,10 @@ struct ContextOptions {
   bool validation = false;       // Khronos validation layer; also on when $ICVK_VALIDATION=1
   bool sync_validation = false;  // synchronization validation (implies validation); an error if unavailable
   bool print_validation = true;  // echo validation messages to stderr (errors are always echoed)
+  // Presentation (icvk view): the instance extensions the window system needs (what
+  // glfwGetRequiredInstanceExtensions lists) and VK_KHR_swapchain on the device. Empty/false: headless.
+  std::vector<std::string> instance_extensions;
+  bool swapchain = false;
 };
 
 // Validation-layer messages (errors and warnings of the validation type).
@@ -37,7 +41,8 @@ uint32_t validation_messages_in_process();
 // The instance, its optional validation layer and the debug messenger that counts messages.
 class Instance {
  public:
-  Instance(bool validation, bool sync_validation, bool print_validation);
+  Instance(bool validation, bool sync_validation, bool print_validation,
+           const std::vector<std::string>& extra_extensions = {});
   ~Instance();
   Instance(const Instance&) = delete;
   Instance& operator=(const Instance&) = delete;
@@ -117,7 +122,7 @@ class Context {
   void name_object(VkObjectType type, uint64_t handle, const std::string& name) const;
 
  private:
-  void create_device();
+  void create_device(bool swapchain);
 
   std::unique_ptr<Instance> instance_;
   std::vector<DeviceInfo> devices_;

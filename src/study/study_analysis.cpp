@@ -96,9 +96,12 @@ std::string equal_error_sentence(const StudyRun& r, ErrorPart part, const PathTr
   bool extrapolated = false;
   const double e = study_error(r, part);
   speedup = 0;
-  if (!(e > 0) || pt.empty())  // exact (a black or all-sky scene), or no path tracer curve to read
-    return r.label + " at " + describe(r) + " has no measurable error in " + part_name(part) +
-           " here: there is no equal-error speed-up to state.";
+  // Exact (a black or all-sky scene), below the reference's own noise (the corrected error is
+  // clamped at 0), or no path tracer curve to read: no speed-up can be stated.
+  if (!(e > 0) || pt.empty())
+    return r.label + " at " + describe(r) + " shows no error in " + part_name(part) +
+           " above the reference's own noise: there is no equal-error speed-up to state (a more converged "
+           "reference would measure one).";
   const double t_pt = pt.time_for_error(e, extrapolated);
   speedup = r.wall_ms > 0 ? t_pt / r.wall_ms : 0;
   return format("At %.2f %% relative RMSE of ", 100 * e) + part_name(part) + ", " + r.label + " at " + describe(r) +

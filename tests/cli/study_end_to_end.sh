@@ -36,7 +36,7 @@ python3 -c "import json; d=json.load(open('self.json')); assert d['mse'] == 0 an
 
 # A tiny study: two methods, short ladders, one record budget.
 "$icvk" -q study cornell-box --resolution 24x24 --methods pt,ic-ward-grad --spp 4,16 --accuracies 0.6,0.4 \
-  --budgets 150 --reference-max-spp 64 --out study > study.txt
+  --budgets 150 --reference-max-spp 1024 --out study > study.txt
 for f in results.csv results.json report.html images/cornell-box/reference.png; do
   [ -s "study/$f" ] || fail "study wrote no $f"
 done
@@ -62,7 +62,7 @@ if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
 fi
 
 # A second study of the same scene and size reuses the reference.
-"$icvk" -q study cornell-box --resolution 24x24 --methods pt --spp 4 --reference-max-spp 64 --out study2 > /dev/null
+"$icvk" -q study cornell-box --resolution 24x24 --methods pt --spp 4 --reference-max-spp 1024 --out study2 > /dev/null
 python3 -c "import json; s=json.load(open('study2/results.json'))['scenes'][0]; assert s['reference']['reused'], s['reference']" \
   || fail "the second study did not reuse the reference"
 echo "study end to end: ok"

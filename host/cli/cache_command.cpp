@@ -1,0 +1,179 @@
+// `icvk cache info FILE`: what a cache file holds (format, scene, settings, camera, records per
+// level, radius, irradiance and gradient statistics). `icvk cache dump FILE --csv`: one row per
+// record with every field of gpu::IcRecord, for users' own plots. Neither needs a GPU.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "ic/cache_compat.h"
+#include "ic/cache_file.h"
+#include "io/atomic_file.h"
+#include "io/image_io.h"
+#include "shared/ic_common.h"
+#include "study/reference.h"
+
+namespace icvk::cli {
+namespace {
+
+double luminance(const glm::vec3& c) { return 0.2126 * double(c.x) + 0.7152 * double(c.y) + 0.0722 * double(c.z); }
+
+// The luminance gradient: the per-channel gradients weighted like the channels.
+double gradient_magnitude(const glm::vec3& r, const glm::vec3& g, const glm::vec3& b) {
+  const glm::dvec3 v = 0.2126 * glm::dvec3(r) + 0.7152 * glm::dvec3(g) + 0.0722 * glm::dvec3(b);
+  return glm::length(v);
+}
+
+struct Summary {
+  double min = 0.0, median = 0.0, mean = 0.0, max = 0.0;
+};
+
+Summary summarize(std::vector<double> v) {
+  Summary s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  s.min = v.front();
+  s.max = v.back();
+  const size_t n = v.size();
+  s.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  for (double x : v) s.mean += x;
+  s.mean /= double(n);
+  return s;
+}
+
+void print_summary(const char* name, const std::vector<double>& values) {
+  const Summary s = summarize(values);
+  std::printf("%-26s %12.6g %12.6g %12.6g %12.6g\n", name, s.min, s.median, s.mean, s.max);
+}
+
+void print_info(const std::string& path, const CacheFile& f) {
+  const CacheFileSettings& s = f.settings;
+  const Camera& c = f.camera;
+  std::printf("file         %s\n", path.c_str());
+  std::printf("format       version %u, written by icvk %s\n", f.version, f.icvk_version.c_str());
+  std::printf("scene hash   %s\n", hex_key(f.scene_hash).c_str());
+  std::printf("origin       %.17g %.17g %.17g\n", f.origin.x, f.origin.y, f.origin.z);
+  std::printf("camera       position %g %g %g, forward %g %g %g, up %g %g %g, fov %g deg, image %ux%u\n",
+              double(c.position.x), double(c.position.y), double(c.position.z), double(c.forward.x),
+              double(c.forward.y), double(c.forward.z), double(c.up.x), double(c.up.y), double(c.up.z),
+              double(c.vertical_fov_deg), c.width, c.height);
+  std::printf("settings     %s metric, a = %g, %u rays (%ux%u strata), %u gather bounces (max depth %u, "
+              "roulette from %u)\n",
+              metric_name(s.metric), double(s.accuracy), s.rays, s.strata_m, s.strata_n, s.bounces, s.max_depth,
+              s.rr_start_depth);
+  std::printf("             footprint %g..%g px, coverage %g, world radius %g..%g of the scene size\n",
+              double(s.min_px), double(s.max_px), double(s.coverage_threshold), double(s.world_min_fraction),
+              double(s.world_max_fraction));
+  std::printf("flags        %s\n", describe_flags(s.flags).c_str());
+  std::printf("records      %zu\n", f.records.size());
+
+  std::map<uint32_t, size_t> levels;
+  size_t zero = 0, limited = 0, capped = 0, min_clamped = 0, max_clamped = 0, neighbor = 0;
+  std::vector<double> radius, harmonic, lum, rot, trans;
+  for (const gpu::IcRecord& r : f.records) {
+    ++levels[r.level_flags & gpu::k_ic_level_mask];
+    limited += (r.level_flags & gpu::k_ic_record_gradient_limited) != 0;
+    capped += (r.level_flags & gpu::k_ic_record_gradient_capped) != 0;
+    min_clamped += (r.level_flags & gpu::k_ic_record_min_clamped) != 0;
+    max_clamped += (r.level_flags & gpu::k_ic_record_max_clamped) != 0;
+    neighbor += (r.level_flags & gpu::k_ic_record_neighbor_clamped) != 0;
+    radius.push_back(double(r.radius));
+    harmonic.push_back(double(r.harmonic_distance));
+    const double l = luminance(r.irradiance);
+    lum.push_back(l);
+    zero += l == 0.0;
+    rot.push_back(gradient_magnitude(r.rot_grad_r, r.rot_grad_g, r.rot_grad_b));
+    trans.push_back(gradient_magnitude(r.trans_grad_r, r.trans_grad_g, r.trans_grad_b));
+  }
+  for (const auto& [level, count] : levels) std::printf("  level %-4u %10zu\n", level, count);
+  if (f.records.empty()) return;
+  std::printf("fix-ups      %zu gradient-limited, %zu gradient-capped, %zu raised to the minimum radius, "
+              "%zu lowered to the maximum, %zu neighbour-clamped\n",
+              limited, capped, min_clamped, max_clamped, neighbor);
+  std::printf("%-26s %12s %12s %12s %12s\n", "", "min", "median", "mean", "max");
+  print_summary("radius", radius);
+  print_summary("harmonic distance", harmonic);
+  print_summary("irradiance (luminance)", lum);
+  print_summary("|rotational gradient|", rot);
+  print_summary("|translational gradient|", trans);
+  std::printf("zero irradiance %zu of %zu records\n", zero, f.records.size());
+}
+
+// The CSV: "index", every field of gpu::IcRecord in types.h order (vec3 fields as name_x, name_y,
+// name_z), then "level" (the low 8 bits of level_flags). From the X-macro, so new fields appear.
+void add_header(std::string& out, const char* name, int components) {
+  static const char* k_axes[] = {"_x", "_y", "_z", "_w"};
+  for (int i = 0; i < components; ++i) out += std::string(",") + name + (components > 1 ? k_axes[i] : "");
+}
+void add_value(std::string& out, float v) {
+  char text[32];
+  std::snprintf(text, sizeof text, ",%.9g", double(v));
+  out += text;
+}
+void add_value(std::string& out, uint32_t v) { out += "," + std::to_string(v); }
+void add_value(std::string& out, const glm::vec3& v) {
+  for (int i = 0; i < 3; ++i) add_value(out, v[i]);
+}
+template <class T>
+constexpr int components() {
+  return static_cast<int>(sizeof(T) / 4);
+}
+
+std::string csv(const CacheFile& f) {
+  std::string out = "index";
+#define ICVK_CSV_HEADER(type, name) add_header(out, #name, components<decltype(gpu::IcRecord::name)>());
+  ICVK_FIELDS_IcRecord(ICVK_CSV_HEADER)
+#undef ICVK_CSV_HEADER
+  out += ",level\n";
+  for (size_t i = 0; i < f.records.size(); ++i) {
+    const gpu::IcRecord& r = f.records[i];
+    out += std::to_string(i);
+#define ICVK_CSV_VALUE(type, name) add_value(out, r.name);
+    ICVK_FIELDS_IcRecord(ICVK_CSV_VALUE)
+#undef ICVK_CSV_VALUE
+    out += "," + std::to_string(r.level_flags & gpu::k_ic_level_mask) + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+CLI::App* add_cache_command(CLI::App& app, CacheCliOptions& c) {
+  CLI::App* cmd = app.add_subcommand("cache", "Irradiance-cache files (icvk render --cache-out): info and CSV dump");
+  CLI::App* info = cmd->add_subcommand("info", "Format, scene hash, settings, camera and record statistics of a cache file");
+  info->add_option("FILE", c.file, "Cache file")->required();
+  info->callback([&c] { c.action = "info"; });
+  CLI::App* dump = cmd->add_subcommand("dump", "Every record of a cache file, one row each");
+  dump->add_option("FILE", c.file, "Cache file")->required();
+  dump->add_flag("--csv", c.csv, "As CSV: index, every field of the record (vec3 as _x _y _z), level")->required();
+  dump->add_option("-o,--output", c.output, "Write to this file instead of stdout");
+  dump->callback([&c] { c.action = "dump"; });
+  cmd->require_subcommand(1);
+  return cmd;
+}
+
+int run_cache(const GlobalOptions&, const CacheCliOptions& c) {
+  if (c.action == "dump" && !c.output.empty()) check_writable(c.output);
+  const CacheFile f = read_cache_file(c.file);
+  if (c.action == "info") {
+    print_info(c.file, f);
+    return 0;
+  }
+  const std::string text = csv(f);
+  if (c.output.empty()) {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    return std::fflush(stdout) == 0 ? 0 : 1;
+  }
+  AtomicFile out(c.output);
+  out.write(text.data(), text.size());
+  out.commit();
+  return 0;
+}
+
+}  // namespace icvk::cli

@@ -1,0 +1,106 @@
+// `icvk view`: the interactive preview window (host/view/). This file turns the command line into
+// ViewSettings; the window, its frame loop and the progressive renderer live under host/view/.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <iostream>
+#include <stdexcept>
+
+#include "cli_parsing.h"
+#include "commands.h"
+#include "io/image_io.h"
+#include "scene/scene_loader.h"
+#include "util/asset_paths.h"
+#include "view/view_app.h"
+#include "view/view_window.h"
+
+namespace icvk::cli {
+namespace {
+
+// As `icvk render`: the cache's direct pass takes at most 16 spp unless --spp says otherwise.
+constexpr uint32_t k_ic_default_direct_spp = 16;
+
+view::ViewSettings view_settings(const GlobalOptions& global, const ViewCliOptions& cli) {
+  view::ViewSettings s;
+  s.scene = load_scene(resolve_scene_path(cli.scene));
+  RenderOptions& o = s.options;
+  o = default_render_options(s.scene);
+  if (!cli.resolution.empty()) std::tie(o.width, o.height) = *parse_resolution(cli.resolution);
+  if (s.scene.camera_framed) s.scene.camera = framed_camera(s.scene, o.width, o.height);
+  if (cli.method == "ic") o.method = RenderMethod::IrradianceCache;
+  else if (cli.method == "pt") o.method = RenderMethod::PathTrace;
+  if (cli.spp) o.spp = *cli.spp;
+  else if (o.method == RenderMethod::IrradianceCache) o.spp = std::min(o.spp, k_ic_default_direct_spp);
+  if (cli.seed) o.seed = *cli.seed;
+  if (cli.max_depth) o.max_depth = *cli.max_depth;
+  if (cli.ic_accuracy) o.ic.accuracy = *cli.ic_accuracy;
+  if (cli.ic_metric == "tl") o.ic.metric = IcMetric::TabellionLamorlette;
+  o.ic.gradients = !cli.no_gradients;
+  o.ic.neighbor_clamp = cli.neighbor_clamp;
+  validate(o.ic);
+  s.context = context_options(global);
+  if (!cli.camera_path.empty()) s.path = view::read_camera_path(cli.camera_path);
+  s.frames = cli.frames.value_or(0);
+  if (!cli.screenshot.empty() && s.frames == 0) throw std::runtime_error("--screenshot needs --frames (a scripted run)");
+  s.screenshot = cli.screenshot;
+  s.stats_json = cli.stats_json;
+  if (!s.screenshot.empty()) check_writable(s.screenshot);
+  if (!s.stats_json.empty()) check_writable(s.stats_json);
+  if (!cli.reference.empty()) {
+    const LayeredImage ref = read_exr(cli.reference);
+    const ImageLayer* main = ref.find("");
+    if (!main || main->channels != 3) throw std::runtime_error(cli.reference + ": no RGB image layer");
+    if (ref.width != o.width || ref.height != o.height)
+      throw std::runtime_error(cli.reference + ": the reference is " + std::to_string(ref.width) + "x" +
+                               std::to_string(ref.height) + ", the view " + std::to_string(o.width) + "x" +
+                               std::to_string(o.height) + " (give --resolution)");
+    s.reference = main->data;
+  }
+  s.exposure = cli.exposure;
+  s.panel = !cli.no_panel;
+  s.quiet = global.quiet;
+  return s;
+}
+
+}  // namespace
+
+CLI::App* add_view_command(CLI::App& app, ViewCliOptions& v) {
+  CLI::App* cmd = app.add_subcommand("view", "Interactive preview window: orbit/fly camera, progressive pt or ic, overlay panel");
+  cmd->fallthrough();
+  cmd->footer("Controls: docs/preview.md. Without a display use `icvk render`.");
+  cmd->add_option("SCENE", v.scene, "Scene name (e.g. cornell-box) or a .json/.obj file")->required();
+  cmd->add_option("--method", v.method, "pt (path tracer) or ic (irradiance cache); default: pt")
+      ->check(CLI::IsMember({"pt", "ic"}));
+  cmd->add_option("--spp", v.spp, "Samples per pixel to accumulate (ic: of the direct pass)")->check(CLI::Range(1u, 1000000u));
+  cmd->add_option("--resolution", v.resolution, "Window and image size WxH; default: the scene camera's")
+      ->check(resolution_check());
+  cmd->add_option("--seed", v.seed, "Random seed; default: the scene's");
+  cmd->add_option("--max-depth", v.max_depth, "Bounces, 1 = direct lighting only")->check(CLI::Range(1u, 64u));
+  cmd->add_option("--ic-accuracy", v.ic_accuracy, "Cache accuracy a in (0, 1]")->check(CLI::Range(0.001f, 1.0f));
+  cmd->add_option("--ic-metric", v.ic_metric, "ward or tl")->check(CLI::IsMember({"ward", "tl"}));
+  cmd->add_flag("--no-gradients", v.no_gradients, "Interpolate without gradients");
+  cmd->add_flag("--neighbor-clamp", v.neighbor_clamp, "Neighbour clamping of record radii");
+  cmd->add_option("--exposure", v.exposure, "Exposure in stops")->check(CLI::Range(-64.0f, 64.0f));
+  cmd->add_option("--reference", v.reference, "An EXR of the same size for the error view");
+  cmd->add_flag("--no-panel", v.no_panel, "No overlay panel (the window shows the image alone)");
+  const char* script = "Scripted runs (tests)";
+  cmd->add_option("--frames", v.frames, "Show each keyframe for at least N frames and until its render is done, then exit")
+      ->check(CLI::Range(1u, 1000000u))
+      ->group(script);
+  cmd->add_option("--camera-path", v.camera_path, "JSON array of keyframes {\"position\", \"target\", \"up\"}")->group(script);
+  cmd->add_option("--screenshot", v.screenshot, "Write the last frame's swapchain image to this PNG")->group(script);
+  cmd->add_option("--stats-json", v.stats_json, "Write per-frame times, record counts and pass times as JSON")->group(script);
+  return cmd;
+}
+
+int run_view(const GlobalOptions& global, const ViewCliOptions& cli) {
+  const view::ViewSettings settings = view_settings(global, cli);
+  try {
+    return view::run_view(settings);
+  } catch (const view::NoDisplayError& e) {
+    std::cerr << "icvk view: no display (" << e.what() << "); use icvk render for headless images\n";
+    return 1;
+  }
+}
+
+}  // namespace icvk::cli

@@ -1,0 +1,82 @@
+// progressive_renderer.h: the preview's renderer. It runs on its own thread with its own Vulkan
+// device (the window's device only copies and presents), so the frame loop never waits for it.
+// Work comes in bounded slices: the path tracer one sample per pixel per submission, added on
+// the host in the order the headless render adds them (so the finished image has the same bits);
+// the cache one record batch or direct-pass submission at a time. A new job (camera or settings)
+// supersedes the running one at its next slice. The cache's records are world-space and are kept
+// from camera to camera: each new view starts from them (RenderOptions::ic_initial_records) and
+// adds records only where they leave pixels uncovered.
+#pragma once
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "render/render_types.h"
+#include "scene/scene.h"
+#include "vk/context.h"
+
+namespace icvk::view {
+
+// What the window asks for: the scene's camera (with the job's resolution) and render options.
+struct ViewJob {
+  Camera camera;
+  RenderOptions options;
+};
+
+// A finished or partial image of one job.
+struct ViewSnapshot {
+  uint64_t job = 0;       // the generation submit() returned for it
+  RenderOptions options;  // without ic_initial_records
+  RenderResult result;    // colour, AOVs; for ic the cache's layers, records and stats
+  bool complete = false;  // all spp (pt), or the cache built and splatted (ic)
+  double job_ms = 0.0;    // wall time from the job's start to this snapshot
+};
+
+class ProgressiveRenderer {
+ public:
+  // Creates the render device and the scene's tables and buffers for width x height images.
+  ProgressiveRenderer(const vk::ContextOptions& options, const Scene& scene, uint32_t width, uint32_t height);
+  ~ProgressiveRenderer();
+  ProgressiveRenderer(const ProgressiveRenderer&) = delete;
+  ProgressiveRenderer& operator=(const ProgressiveRenderer&) = delete;
+
+  // Starts `job` (the running one stops at its next slice); returns its generation.
+  uint64_t submit(const ViewJob& job);
+  // The latest image (null before the first); check() first to see errors.
+  std::shared_ptr<const ViewSnapshot> snapshot() const;
+  // What the renderer is doing now, for the panel ("ic: level 3 of 7, 1204 records").
+  std::string status() const;
+  // Rethrows on the caller's thread an error the render thread met.
+  void check() const;
+  const std::string& device_name() const { return device_name_; }
+
+ private:
+  struct State;
+  void run();
+  void run_job(const ViewJob& job, uint64_t generation);
+  bool superseded(uint64_t generation) const;
+  void publish(std::shared_ptr<const ViewSnapshot> s);
+  void set_status(std::string s);
+
+  std::unique_ptr<State> state_;  // the device, tables and buffers, used by the render thread only
+  std::string device_name_;
+  uint32_t width_, height_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<ViewJob> pending_;
+  uint64_t generation_ = 0;
+  bool stop_ = false;
+  std::shared_ptr<const ViewSnapshot> snapshot_;
+  std::string status_ = "starting";
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
+}  // namespace icvk::view

@@ -1,0 +1,35 @@
+// view_app.h: `icvk view`, the interactive preview: the window, its frame loop and the scripted
+// mode the tests drive (a camera path, a frame count, a screenshot and per-frame statistics).
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "render/render_types.h"
+#include "scene/scene.h"
+#include "view/camera_controls.h"
+#include "vk/context.h"
+
+namespace icvk::view {
+
+struct ViewSettings {
+  Scene scene;
+  RenderOptions options;  // width x height is the window's size
+  vk::ContextOptions context;
+  // Scripted mode (frames > 0): each keyframe of `path` (none: the scene's camera) is shown for at
+  // least `frames` frames and until its render is complete; then the last frame is read back into
+  // `screenshot` and the window closes.
+  std::vector<LookAt> path;
+  uint32_t frames = 0;
+  std::filesystem::path screenshot, stats_json;
+  std::vector<float> reference;  // RGB, same size, for the error view (empty: none)
+  float exposure = 0.0f;
+  bool panel = true;
+  bool quiet = false;
+};
+
+// Runs the window until it is closed (or the script ends). Returns the exit code; throws
+// NoDisplayError (view_window.h) when there is no display.
+int run_view(const ViewSettings& settings);
+
+}  // namespace icvk::view

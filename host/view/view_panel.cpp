@@ -1,0 +1,139 @@
+#include "view/view_panel.h"
+
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_vulkan.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "view/presenter.h"
+#include "vk/check.h"
+
+namespace icvk::view {
+Panel::Panel(GLFWwindow* window, vk::Context& ctx, const Presenter& presenter) : ctx_(ctx) {
+  // The 1.86 backend allocates its descriptor sets (the font texture) from a pool we own.
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 8};
+  VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  pi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+  pi.maxSets = 8;
+  pi.poolSizeCount = 1;
+  pi.pPoolSizes = &size;
+  VK_CHECK(vkCreateDescriptorPool(ctx.device(), &pi, nullptr, &pool_));
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini in the working directory
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForVulkan(window, true);
+  ImGui_ImplVulkan_InitInfo info{};
+  info.Instance = ctx.instance();
+  info.PhysicalDevice = ctx.physical_device();
+  info.Device = ctx.device();
+  info.QueueFamily = ctx.queue_family();
+  info.Queue = ctx.queue();
+  info.DescriptorPool = pool_;
+  info.MinImageCount = presenter.min_image_count();
+  info.ImageCount = std::max(presenter.image_count(), presenter.min_image_count());
+  info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+  info.CheckVkResultFn = nullptr;
+  if (!ImGui_ImplVulkan_Init(&info, presenter.render_pass())) throw std::runtime_error("ImGui's Vulkan backend failed to start");
+
+  // The font atlas, uploaded once.
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = ctx.command_pool();
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &ai, &cmd));
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
+  ImGui_ImplVulkan_CreateFontsTexture(cmd);
+  VK_CHECK(vkEndCommandBuffer(cmd));
+  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  si.commandBufferCount = 1;
+  si.pCommandBuffers = &cmd;
+  VK_CHECK(vkQueueSubmit(ctx.queue(), 1, &si, VK_NULL_HANDLE));
+  VK_CHECK(vkQueueWaitIdle(ctx.queue()));
+  vkFreeCommandBuffers(ctx.device(), ctx.command_pool(), 1, &cmd);
+  ImGui_ImplVulkan_DestroyFontUploadObjects();
+}
+
+Panel::~Panel() {
+  vkDeviceWaitIdle(ctx_.device());
+  ImGui_ImplVulkan_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  vkDestroyDescriptorPool(ctx_.device(), pool_, nullptr);
+}
+
+bool Panel::wants_mouse() const { return ImGui::GetIO().WantCaptureMouse; }
+bool Panel::wants_keyboard() const { return ImGui::GetIO().WantCaptureKeyboard; }
+
+bool Panel::build(PanelControls& c, const PanelFigures& f) {
+  ImGui_ImplVulkan_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  bool changed = false;
+  if (c.visible) {
+    ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(0.8f);
+    ImGui::Begin("icvk view", &c.visible, ImGuiWindowFlags_AlwaysAutoResize);
+    int method = c.method == RenderMethod::IrradianceCache ? 1 : 0;
+    changed |= ImGui::RadioButton("pt", &method, 0);
+    ImGui::SameLine();
+    changed |= ImGui::RadioButton("ic", &method, 1);
+    c.method = method == 1 ? RenderMethod::IrradianceCache : RenderMethod::PathTrace;
+    changed |= ImGui::SliderInt("bounces", &c.max_depth, 1, 16);
+    if (c.method == RenderMethod::IrradianceCache) {
+      int metric = c.metric == IcMetric::TabellionLamorlette ? 1 : 0;
+      changed |= ImGui::Combo("metric", &metric, "ward\0tl\0");
+      c.metric = metric == 1 ? IcMetric::TabellionLamorlette : IcMetric::Ward;
+      // Applied on release: every value while dragging would restart the build.
+      ImGui::SliderFloat("accuracy", &c.accuracy, 0.05f, 1.0f, "%.2f");
+      changed |= ImGui::IsItemDeactivatedAfterEdit();
+      changed |= ImGui::Checkbox("gradients", &c.gradients);
+      changed |= ImGui::Checkbox("neighbour clamping", &c.neighbor_clamp);
+    }
+    int mode = static_cast<int>(c.mode);
+    ImGui::Combo("view", &mode, "final image\0indirect only\0coverage heatmap\0records\0error vs reference\0");
+    c.mode = static_cast<ViewMode>(mode);
+    ImGui::SliderFloat("exposure", &c.exposure, -8.0f, 8.0f, "%.1f EV");
+    ImGui::Separator();
+    ImGui::Text("%s", f.device.c_str());
+    ImGui::Text("frame %.1f ms (mean %.1f)", f.frame_ms, f.frame_ms_mean);
+    ImGui::TextWrapped("%s", f.status.c_str());
+    if (!f.note.empty()) ImGui::TextWrapped("%s", f.note.c_str());
+    if (const ViewSnapshot* s = f.snapshot) {
+      const RenderResult& r = s->result;
+      ImGui::Text("%s, %u spp%s, %.0f ms", s->options.method == RenderMethod::IrradianceCache ? "ic" : "pt",
+                  r.samples_done, s->complete ? " (done)" : "", s->job_ms);
+      if (s->options.method == RenderMethod::IrradianceCache)
+        ImGui::Text("records %u (%u kept, %u new), fallback %u px", r.ic.records, r.ic.initial_records,
+                    r.ic.records - r.ic.initial_records, r.ic.fallback_pixels);
+      if (ImGui::BeginTable("passes", 2)) {
+        for (const PassTime& p : r.passes) {
+          ImGui::TableNextRow();
+          ImGui::TableNextColumn();
+          ImGui::TextUnformatted(p.name.c_str());
+          ImGui::TableNextColumn();
+          ImGui::Text("%.1f ms", p.ms);
+        }
+        ImGui::EndTable();
+      }
+    }
+    ImGui::TextDisabled("drag: orbit  right-drag: look  WASD/QE: fly  scroll: zoom");
+    ImGui::TextDisabled("R reset  +/- exposure  1-5 view  P png  H exr  Tab panel");
+    ImGui::End();
+  }
+  ImGui::Render();
+  drawn_ = true;
+  return changed;
+}
+
+void Panel::draw(VkCommandBuffer cmd) {
+  if (drawn_) ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
+}
+
+}  // namespace icvk::view

@@ -1,0 +1,58 @@
+// view_panel.h: the preview's overlay panel (Dear ImGui, GLFW and Vulkan backends): the render
+// settings it lets one change, and the figures of the current image (status, per-pass GPU times,
+// record counts, frame times).
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <string>
+
+#include "view/progressive_renderer.h"
+#include "view/view_image.h"
+
+struct GLFWwindow;
+
+namespace icvk::view {
+
+class Presenter;
+
+// What the panel edits (and the keyboard: exposure, view mode).
+struct PanelControls {
+  RenderMethod method = RenderMethod::PathTrace;
+  IcMetric metric = IcMetric::Ward;
+  float accuracy = 0.4f;
+  bool gradients = true;
+  bool neighbor_clamp = false;
+  int max_depth = 8;  // bounces of the render (the cache's gather paths follow max depth - 1)
+  ViewMode mode = ViewMode::Final;
+  float exposure = 0.0f;
+  bool visible = true;
+};
+
+struct PanelFigures {
+  double frame_ms = 0.0, frame_ms_mean = 0.0;
+  std::string status, device, note;
+  const ViewSnapshot* snapshot = nullptr;  // the image shown (may be null)
+  uint32_t records_before = 0;             // records the view started from (ic)
+};
+
+class Panel {
+ public:
+  Panel(GLFWwindow* window, vk::Context& ctx, const Presenter& presenter);
+  ~Panel();
+  Panel(const Panel&) = delete;
+  Panel& operator=(const Panel&) = delete;
+
+  // Builds this frame's widgets. Returns true when a render setting changed (not mode or exposure).
+  bool build(PanelControls& c, const PanelFigures& f);
+  // Records the panel's draws (inside the presenter's render pass).
+  void draw(VkCommandBuffer cmd);
+  bool wants_mouse() const;
+  bool wants_keyboard() const;
+
+ private:
+  vk::Context& ctx_;
+  VkDescriptorPool pool_ = VK_NULL_HANDLE;
+  bool drawn_ = false;
+};
+
+}  // namespace icvk::view

@@ -1,0 +1,142 @@
+#!/usr/bin/env bash
+# Irradiance-cache files end to end (docs/cache-file.md) on a tiny Cornell box: --cache-out, then
+# --cache-in --ic-reuse-only with the same seed gives the same image bits; --cache-in alone adds no
+# records for the same camera; `icvk cache info` and `dump --csv` agree with the file; another
+# scene, other settings, truncated and corrupted files, and misused options are clear errors with
+# exit code 1. Usage: cache_file_cli.sh ICVK WORKDIR
+set -euo pipefail
+icvk=$1
+work=$2
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work"
+export ICVK_PROGRESS=off
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# expect_error REGEX ARGS...: icvk must exit with 1 and print REGEX (extended) on stderr.
+expect_error() {
+  local regex=$1
+  shift
+  local rc=0
+  "$icvk" "$@" > out.txt 2> err.txt || rc=$?
+  [ "$rc" -eq 1 ] || fail "exit code $rc, not 1, for: $* (stderr: $(cat err.txt))"
+  grep -Eq -- "$regex" err.txt || fail "no /$regex/ in the error of: $* (stderr: $(cat err.txt))"
+}
+
+box=(cornell-box --method ic --resolution 32x32 --seed 7 --spp 4)
+"$icvk" -q render "${box[@]}" -o a.exr --cache-out box.icc --stats-json a.json
+[ -s box.icc ] || fail "no cache file written"
+records=$(python3 -c "import json; print(json.load(open('a.json'))['ic']['records'])")
+[ "$records" -gt 0 ] || fail "the first render made no records"
+python3 - "$records" <<'PY' || fail "cache file size"
+import os, sys
+n = int(sys.argv[1])
+assert os.path.getsize("box.icc") == 208 + 144 * n, (os.path.getsize("box.icc"), n)
+PY
+
+# The loaded records only, the same seed: the same bits in every layer (the EXR files are equal).
+"$icvk" -q render "${box[@]}" -o b.exr --cache-in box.icc --ic-reuse-only --stats-json b.json
+for layer in "" irradiance coverage indirect records; do
+  "$icvk" diff b.exr a.exr --layer "$layer" --json "m.json" > /dev/null
+  python3 -c "import json; d=json.load(open('m.json')); assert d['max_error'] == 0 and d['nonfinite'] == 0 and d['values'] > 0, d" \
+    || fail "layer '$layer' differs after --cache-in --ic-reuse-only"
+done
+cmp -s a.exr b.exr || fail "the EXR files differ after --cache-in --ic-reuse-only"
+python3 - "$records" <<'PY' || fail "reuse-only stats"
+import json, sys
+ic = json.load(open("b.json"))["ic"]
+assert ic["records"] == int(sys.argv[1]) and ic["initial_records"] == int(sys.argv[1]), ic
+assert ic["gather_rays"] == 0, ic
+PY
+
+# --cache-in alone for the same camera: the loaded records already cover every pixel.
+"$icvk" -q render "${box[@]}" -o c.exr --cache-in box.icc --cache-out c.icc --stats-json c.json
+python3 - "$records" <<'PY' || fail "--cache-in added records for the same camera"
+import json, sys
+ic = json.load(open("c.json"))["ic"]
+assert ic["initial_records"] == int(sys.argv[1]) and ic["records"] == int(sys.argv[1]), ic
+PY
+cmp -s box.icc c.icc || fail "the records written back differ from the ones loaded"
+
+# A larger image: --ic-reuse-only adds nothing; without it the build fills the gaps the loaded
+# records leave at the finer pixel scale.
+wide=(cornell-box --method ic --resolution 64x64 --seed 7 --spp 1 --cache-in box.icc)
+"$icvk" -q render "${wide[@]}" --ic-reuse-only -o w1.exr --stats-json w1.json
+"$icvk" -q render "${wide[@]}" -o w2.exr --stats-json w2.json
+python3 - "$records" <<'PY' || fail "records added for another image size"
+import json, sys
+n = int(sys.argv[1])
+only, grown = json.load(open("w1.json"))["ic"], json.load(open("w2.json"))["ic"]
+assert only["records"] == n and only["initial_records"] == n and only["gather_rays"] == 0, only
+assert grown["initial_records"] == n and grown["records"] > n and grown["gather_rays"] > 0, grown
+PY
+
+# info and dump.
+"$icvk" cache info box.icc > info.txt
+for word in "format       version 1" "scene hash" "camera" "ward metric, a = 0.4" "records      $records" "level 0" \
+            "radius" "irradiance (luminance)" "translational gradient" "zero irradiance"; do
+  grep -qF "$word" info.txt || fail "cache info printed no '$word': $(cat info.txt)"
+done
+"$icvk" cache dump box.icc --csv -o records.csv
+"$icvk" cache dump box.icc --csv > stdout.csv
+cmp -s records.csv stdout.csv || fail "dump to a file and to stdout differ"
+python3 - "$records" <<'PY' || fail "dump --csv"
+import csv, math, sys
+rows = list(csv.DictReader(open("records.csv")))
+assert len(rows) == int(sys.argv[1]), len(rows)
+for col in ["index", "position_x", "position_z", "radius", "normal_y", "irradiance_x", "rot_grad_b_z", "trans_grad_r_x",
+            "pixel_width", "site", "level_flags", "level"]:
+    assert col in rows[0], (col, list(rows[0]))
+assert len(rows[0]) == 1 + 36 + 1, len(rows[0])
+for r in rows:
+    assert float(r["radius"]) > 0 and math.isfinite(float(r["irradiance_y"])), r
+    assert abs(math.hypot(float(r["normal_x"]), float(r["normal_y"]), float(r["normal_z"])) - 1) < 1e-3, r
+    assert int(r["level"]) == int(r["level_flags"]) & 255, r
+assert [int(r["index"]) for r in rows] == list(range(len(rows)))
+PY
+
+# Other settings: an accuracy change is reported and allowed; metric and bounces are errors.
+"$icvk" render "${box[@]}" -o d.exr --cache-in box.icc --ic-reuse-only --ic-accuracy 0.3 2> d.txt
+grep -q "box.icc: reusing records made with other settings: --ic-accuracy: the file's 0.4, this render's 0.3" d.txt \
+  || fail "no note of the accuracy difference: $(cat d.txt)"
+expect_error "box.icc: its records were made with other settings.*" render "${box[@]}" -o e.exr --cache-in box.icc --ic-metric tl
+grep -q "metric: the file's ward, this render's tl" err.txt || fail "metric not named: $(cat err.txt)"
+expect_error "box.icc: its records were made" render "${box[@]}" -o e.exr --cache-in box.icc --bounces 2
+grep -q "gather bounces: the file's 7, this render's 2" err.txt || fail "bounces not named: $(cat err.txt)"
+
+# Another scene.
+expect_error "box.icc: made for another scene \(scene hash [0-9a-f]{16} in the file, [0-9a-f]{16} for .*furnace" \
+  render furnace --method ic --resolution 32x32 -o f.exr --cache-in box.icc
+[ ! -e f.exr ] || fail "an image was written despite the error"
+
+# Damaged files: truncated at a few lengths, a flipped byte, not a cache file at all.
+size=$(stat -c %s box.icc)
+for n in 0 7 100 207 $((size - 1)) $((size - 145)); do
+  head -c "$n" box.icc > cut.icc
+  expect_error "cut.icc: (truncated|empty)" render "${box[@]}" -o g.exr --cache-in cut.icc
+  expect_error "cut.icc: (truncated|empty)" cache info cut.icc
+done
+python3 - <<'PY'
+b = bytearray(open("box.icc", "rb").read())
+b[300] ^= 0x04
+open("flip.icc", "wb").write(bytes(b))
+PY
+expect_error "flip.icc: checksum mismatch \(stored [0-9a-f]{16}, computed [0-9a-f]{16}\): the file is corrupt" \
+  render "${box[@]}" -o g.exr --cache-in flip.icc
+expect_error "flip.icc: checksum mismatch" cache dump flip.icc --csv
+expect_error "a.exr: not an icvk cache file" cache info a.exr
+expect_error "missing.icc: cannot read: No such file" render "${box[@]}" -o g.exr --cache-in missing.icc
+python3 - <<'PY'
+b = bytearray(open("box.icc", "rb").read())
+b[8] = 9
+open("v9.icc", "wb").write(bytes(b))
+PY
+expect_error "v9.icc: cache file format version 9, but this icvk reads only version 1" cache info v9.icc
+
+# Misused options, all before anything renders.
+expect_error "need --method ic" render cornell-box --resolution 32x32 -o h.exr --cache-out h.icc
+expect_error "need --method ic" render cornell-box --method pt --resolution 32x32 -o h.exr --cache-in box.icc
+expect_error "--ic-reuse-only needs --cache-in" render "${box[@]}" -o h.exr --ic-reuse-only
+expect_error "no-such-dir/h.icc: cannot write" render "${box[@]}" -o h.exr --cache-out no-such-dir/h.icc
+[ ! -e h.exr ] || fail "an image was written despite a bad --cache-out"
+echo "cache file CLI: all checks passed ($records records)"

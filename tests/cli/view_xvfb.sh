@@ -1,0 +1,203 @@
+#!/usr/bin/env bash
+# `icvk view` end to end under Xvfb: scripted runs open the window, render, and read the swapchain
+# image back. Checks: the path tracer's screenshot against `icvk render` of the same camera; a
+# camera change with the cache keeps every record and adds new ones, and its image matches a fresh
+# headless render of the new camera; the panel draws; no display gives the clear message; a bad
+# camera path names the problem. Usage: view_xvfb.sh ICVK WORKDIR SCENE_DIR
+set -euo pipefail
+icvk=$1
+work=$2
+scenes=$3
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work"
+export ICVK_PROGRESS=off ICVK_CACHE_DIR="$work/cache"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# No display: exit code 1 and the suggestion to use icvk render (needs no Xvfb).
+set +e
+env -u DISPLAY -u WAYLAND_DISPLAY "$icvk" view cornell-box --resolution 32x32 > nodisplay.txt 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || fail "no display: exit code $rc, expected 1: $(cat nodisplay.txt)"
+grep -q "icvk view: no display (.*); use icvk render for headless images" nodisplay.txt ||
+  fail "no display: message: $(cat nodisplay.txt)"
+
+# A bad camera path is an error naming the file and keyframe, before any window opens.
+echo '[{"position": [0, 1, 3], "target": [0, 1, 3]}]' > bad-path.json
+set +e
+env -u DISPLAY "$icvk" view cornell-box --frames 1 --camera-path bad-path.json > bad.txt 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 1 ] && grep -q "bad-path.json: keyframe 0: the camera's target must differ" bad.txt ||
+  fail "bad camera path: exit $rc: $(cat bad.txt)"
+
+if ! command -v xvfb-run > /dev/null; then
+  echo "SKIP: xvfb-run is not installed (apt-get install xvfb xauth); the window tests did not run"
+  exit 0
+fi
+xvfb() { xvfb-run -a -s "-screen 0 1024x768x24" "$@"; }
+
+# Two cameras, and scene files with the same cameras for the headless renders.
+cat > path.json <<'JSON'
+[{"position": [0.3, 1.1, 3.9], "target": [0, 1, 0]},
+ {"position": [-0.5, 1.2, 3.7], "target": [0.1, 0.9, 0]}]
+JSON
+python3 - "$scenes" <<'PY'
+import json, sys, os
+scenes = sys.argv[1]
+base = json.load(open(os.path.join(scenes, "cornell-box.json")))
+for mesh in base["meshes"]:
+    mesh["file"] = os.path.join(scenes, mesh["file"])
+path = json.load(open("path.json"))
+for i, key in enumerate(path):
+    s = json.loads(json.dumps(base))
+    cam = {"position": key["position"], "target": key["target"], "up": [0, 1, 0], "fov": base["camera"]["fov"]}
+    s["camera"] = cam
+    json.dump(s, open(f"camera{i}.json", "w"))
+json.dump(path[:1], open("path0.json", "w"))
+PY
+
+# A PNG decoder (zlib and the five row filters) so the comparison needs nothing beyond python3.
+cat > png_diff.py <<'PY'
+import struct, sys, zlib
+def read_png(name):
+    data = open(name, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", name
+    pos, idat, w = 8, b"", 0
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, ctype = struct.unpack(">IIBB", body[:10])
+            assert depth == 8 and ctype in (2, 6), (name, depth, ctype)
+            bpp = 3 if ctype == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    raw, stride, rows, prev = zlib.decompress(idat), w * bpp, [], bytearray(w * bpp)
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for x in range(stride):
+            a = line[x - bpp] if x >= bpp else 0
+            b, c = prev[x], prev[x - bpp] if x >= bpp else 0
+            if f == 1: line[x] = (line[x] + a) & 255
+            elif f == 2: line[x] = (line[x] + b) & 255
+            elif f == 3: line[x] = (line[x] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(bytes(v for i, v in enumerate(line) if i % bpp < 3))
+        prev = line
+    return w, h, b"".join(rows)
+wa, ha, a = read_png(sys.argv[1])
+wb, hb, b = read_png(sys.argv[2])
+assert (wa, ha) == (wb, hb), ((wa, ha), (wb, hb))
+diffs = [abs(x - y) for x, y in zip(a, b)]
+mean = sum(diffs) / len(diffs)
+print(f"{sys.argv[1]} vs {sys.argv[2]}: mean |diff| {mean:.4f} of 255, max {max(diffs)}")
+if len(sys.argv) > 3 and mean > float(sys.argv[3]):
+    sys.exit(f"mean |diff| {mean:.4f} above the tolerance {sys.argv[3]}")
+PY
+
+# 1. The path tracer: the window's image is the headless PNG's bytes. The view adds its
+#    one-sample submissions in the headless render's groups, so they are expected to be equal;
+#    the tolerance, 0.01 of 255 (mean), allows a rare rounding flip and nothing more.
+xvfb "$icvk" view cornell-box --resolution 64x64 --spp 8 --frames 3 --camera-path path0.json --no-panel \
+  --screenshot view-pt.png --stats-json view-pt.json > view-pt.txt
+"$icvk" render camera0.json --resolution 64x64 --spp 8 -o render-pt.png -q
+python3 png_diff.py view-pt.png render-pt.png 0.01 || fail "pt screenshot differs from icvk render"
+python3 - <<'PY' || fail "pt stats"
+import json
+d = json.load(open("view-pt.json"))
+k = d["keyframes"][0]
+assert k["samples"] == 8 and k["frames"] >= 3, k
+assert len(d["frames"]) >= 3 and all(f["ms"] > 0 for f in d["frames"]), d["frames"][:3]
+assert d["swapchain"]["width"] == 64 and d["swapchain"]["height"] == 64, d["swapchain"]
+PY
+
+# 2. The cache, first view: the same records and pixels as the headless render (expected equal).
+xvfb "$icvk" view cornell-box --method ic --resolution 96x96 --frames 2 --camera-path path0.json --no-panel \
+  --screenshot view-ic0.png > view-ic0.txt
+"$icvk" render camera0.json --method ic --resolution 96x96 -o render-ic0.png -q
+python3 png_diff.py view-ic0.png render-ic0.png 0.01 || fail "ic screenshot differs from icvk render"
+
+# 3. The cache across a camera change: the second view starts from all the first view's records
+#    and adds some; its image matches a fresh headless render of the second camera within the
+#    cache's own variation (records placed differently): measured 0.55 of 255 (mean), tolerance 1.5.
+xvfb "$icvk" view cornell-box --method ic --resolution 96x96 --frames 2 --camera-path path.json --no-panel \
+  --screenshot view-ic.png --stats-json view-ic.json > view-ic.txt
+"$icvk" render camera1.json --method ic --resolution 96x96 -o render-ic.png -q
+python3 - <<'PY' || fail "ic record counts: $(cat view-ic.txt)"
+import json
+k0, k1 = json.load(open("view-ic.json"))["keyframes"]
+assert k0["initial_records"] == 0 and k0["records"] > 0, k0
+assert k1["initial_records"] == k0["records"], (k0, k1)
+assert k1["records"] >= k0["records"] and k1["new_records"] > 0, (k0, k1)
+assert k1["new_records"] < k0["records"], ("the move should reuse most records", k0, k1)
+print("records", k0["records"], "->", k1["records"], "new", k1["new_records"])
+PY
+python3 png_diff.py view-ic.png render-ic.png 1.5 || fail "ic screenshot after the move differs from a fresh render"
+
+# 4. The panel draws over the image (the screenshot differs from the image alone).
+xvfb "$icvk" view cornell-box --resolution 64x64 --spp 2 --frames 2 --camera-path path0.json \
+  --screenshot view-panel.png > view-panel.txt
+xvfb "$icvk" view cornell-box --resolution 64x64 --spp 2 --frames 2 --camera-path path0.json --no-panel \
+  --screenshot view-nopanel.png > view-nopanel.txt
+if python3 png_diff.py view-panel.png view-nopanel.png 0.0 > panel-diff.txt 2>&1; then
+  fail "the panel drew nothing: $(cat panel-diff.txt)"
+fi
+# 5. Interactive input, where libXtst (X's input-faking extension; libxtst6) is there to send it:
+#    P saves the window, a left drag orbits (the render restarts), = raises the exposure, Esc quits.
+if python3 -c 'import ctypes; ctypes.CDLL("libXtst.so.6"); ctypes.CDLL("libX11.so.6")' 2> /dev/null; then
+  cat > drive.py <<'PY'
+import ctypes, os, sys, time
+x11, xt = ctypes.CDLL("libX11.so.6"), ctypes.CDLL("libXtst.so.6")
+x11.XOpenDisplay.restype = ctypes.c_void_p
+x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+x11.XFlush.argtypes = [ctypes.c_void_p]
+x11.XKeysymToKeycode.argtypes = [ctypes.c_void_p, ctypes.c_ulong]
+xt.XTestFakeKeyEvent.argtypes = [ctypes.c_void_p, ctypes.c_uint, ctypes.c_int, ctypes.c_ulong]
+xt.XTestFakeButtonEvent.argtypes = [ctypes.c_void_p, ctypes.c_uint, ctypes.c_int, ctypes.c_ulong]
+xt.XTestFakeMotionEvent.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_ulong]
+d = x11.XOpenDisplay(None)
+assert d, "cannot open the display"
+def key(sym):
+    kc = x11.XKeysymToKeycode(d, sym)
+    for down in (1, 0):
+        xt.XTestFakeKeyEvent(d, kc, down, 0); x11.XFlush(d); time.sleep(0.15)
+def wait_for(name):
+    for _ in range(120):
+        if os.path.exists(name): return
+        key(0x70); time.sleep(0.5)  # P, until the window answers
+    sys.exit("no " + name)
+wait_for("view-cornell-box-0.png")
+xt.XTestFakeMotionEvent(d, -1, 64, 64, 0); x11.XFlush(d); time.sleep(0.2)
+xt.XTestFakeButtonEvent(d, 1, 1, 0); x11.XFlush(d)
+for i in range(20):
+    xt.XTestFakeMotionEvent(d, -1, 64 + 3 * i, 64, 0); x11.XFlush(d); time.sleep(0.05)
+xt.XTestFakeButtonEvent(d, 1, 0, 0); x11.XFlush(d)
+time.sleep(3)
+key(0x70); time.sleep(1)  # P
+key(0x3d); key(0x3d); time.sleep(1)  # = twice: +1 EV
+key(0x70); time.sleep(1)  # P
+key(0xff1b)  # Esc
+PY
+  xvfb bash -c "\"$icvk\" -q view cornell-box --resolution 128x128 --spp 1000 --no-panel --stats-json view-input.json &
+                pid=\$!; python3 drive.py; wait \$pid" > view-input.txt 2>&1 || fail "interactive run: $(cat view-input.txt)"
+  python3 - <<'PY' || fail "interactive input"
+import json
+exec(open("png_diff.py").read().split("wa, ha, a")[0])
+jobs = {f["job"] for f in json.load(open("view-input.json"))["frames"]}
+assert len(jobs) > 1, ("the drag did not move the camera", jobs)
+a, b, c = (read_png(f"view-cornell-box-{i}.png")[2] for i in range(3))
+moved = sum(abs(x - y) for x, y in zip(a, b)) / len(a)
+assert moved > 2, ("the orbit did not change the image", moved)
+assert sum(c) > 1.1 * sum(b), ("+1 EV did not brighten the image", sum(b), sum(c))
+print(f"input: {len(jobs)} jobs, orbit changed the image by {moved:.1f} of 255 (mean)")
+PY
+else
+  echo "note: libXtst is not installed (libxtst6): the interactive-input part did not run"
+fi
+echo "PASS"

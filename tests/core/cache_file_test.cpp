@@ -1,0 +1,348 @@
+// The irradiance-cache file (src/ic/cache_file.h, docs/cache-file.md): every field survives a round
+// trip bit for bit, the bytes sit where the document says, and every kind of damage (truncation at
+// any length, a flipped byte, another magic or version, non-finite records) is an IoError naming
+// the file, never garbage.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "ic/cache_compat.h"
+#include "ic/cache_file.h"
+#include "io/image_io.h"
+#include "shared/ic_common.h"
+#include "study/reference.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using icvk::CacheFile;
+using icvk::IoError;
+using icvk::gpu::IcRecord;
+
+class CacheFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("icvk-cache-file-" + std::to_string(::getpid()) + "-" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path file(const std::string& name) const { return dir_ / name; }
+
+  static void write_bytes(const fs::path& path, const std::vector<uint8_t>& bytes, size_t count) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(count));
+  }
+
+  // The message of the IoError reading `path` throws ("" when it reads fine).
+  static std::string read_error(const fs::path& path) {
+    try {
+      icvk::read_cache_file(path);
+    } catch (const IoError& e) {
+      return e.what();
+    }
+    return "";
+  }
+
+  fs::path dir_;
+};
+
+// A record whose every field has its own value (radius > 0, unit normal: a valid record).
+IcRecord record(uint32_t i) {
+  IcRecord r{};
+  float v = 0.25f + float(i);
+  auto next = [&v] { return v += 0.125f; };
+  r.position = glm::vec3(next(), -next(), next());
+  r.radius = next();
+  r.normal = glm::normalize(glm::vec3(1.0f, 2.0f + float(i), -3.0f));
+  r.harmonic_distance = next();
+  r.irradiance = glm::vec3(next(), next(), next());
+  r.min_distance = next();
+  r.rot_grad_r = glm::vec3(next(), -next(), next());
+  r.radius_unclamped = next();
+  r.rot_grad_g = glm::vec3(next(), next(), -next());
+  r.radius_min = next();
+  r.rot_grad_b = glm::vec3(-next(), next(), next());
+  r.radius_max = next();
+  r.trans_grad_r = glm::vec3(next(), next(), next());
+  r.pixel_width = next();
+  r.trans_grad_g = glm::vec3(-next(), next(), next());
+  r.site = 1000u + i;
+  r.trans_grad_b = glm::vec3(next(), next(), -next());
+  r.level_flags = (i % 5u) | icvk::gpu::k_ic_record_min_clamped;
+  return r;
+}
+
+CacheFile sample_file(uint32_t records) {
+  CacheFile f;
+  f.scene_hash = 0x0123456789abcdefull;
+  f.origin = glm::dvec3(1e6, -2.5, 0.1);
+  f.camera.position = glm::vec3(0.5f, 1.0f, 3.0f);
+  f.camera.forward = glm::vec3(0.0f, 0.0f, -1.0f);
+  f.camera.up = glm::vec3(0.0f, 1.0f, 0.0f);
+  f.camera.vertical_fov_deg = 39.5f;
+  f.camera.width = 320;
+  f.camera.height = 240;
+  icvk::IcSettings s;
+  s.accuracy = 0.3f;
+  s.metric = icvk::IcMetric::TabellionLamorlette;
+  s.rays = 800;
+  s.gradients = false;
+  s.min_px = 3.5f;
+  s.max_px = 40.0f;
+  s.cache_direct = true;
+  f.settings = icvk::cache_file_settings(s, 6, 2);
+  f.icvk_version = "9.8.7-test";
+  for (uint32_t i = 0; i < records; ++i) f.records.push_back(record(i));
+  return f;
+}
+
+TEST_F(CacheFileTest, RoundTripKeepsEveryFieldExactly) {
+  const CacheFile in = sample_file(5);
+  icvk::write_cache_file(file("a.icc"), in);
+  const CacheFile out = icvk::read_cache_file(file("a.icc"));
+  EXPECT_EQ(out.version, icvk::k_cache_file_version);
+  EXPECT_EQ(out.scene_hash, in.scene_hash);
+  EXPECT_EQ(out.origin, in.origin);
+  EXPECT_EQ(out.camera.position, in.camera.position);
+  EXPECT_EQ(out.camera.forward, in.camera.forward);
+  EXPECT_EQ(out.camera.up, in.camera.up);
+  EXPECT_EQ(out.camera.vertical_fov_deg, in.camera.vertical_fov_deg);
+  EXPECT_EQ(out.camera.width, 320u);
+  EXPECT_EQ(out.camera.height, 240u);
+  const icvk::CacheFileSettings &a = in.settings, &b = out.settings;
+  EXPECT_EQ(b.accuracy, 0.3f);
+  EXPECT_EQ(b.metric, icvk::IcMetric::TabellionLamorlette);
+  EXPECT_EQ(b.rays, 800u);
+  EXPECT_EQ(b.strata_m, a.strata_m);
+  EXPECT_EQ(b.strata_n, a.strata_n);
+  EXPECT_EQ(b.bounces, 5u);  // max depth 6 - 1
+  EXPECT_EQ(b.max_depth, 6u);
+  EXPECT_EQ(b.rr_start_depth, 2u);
+  EXPECT_EQ(b.flags, a.flags);
+  EXPECT_EQ(b.flags & icvk::gpu::k_ic_gradients, 0u);
+  EXPECT_NE(b.flags & icvk::gpu::k_ic_cache_direct, 0u);
+  EXPECT_EQ(b.min_px, 3.5f);
+  EXPECT_EQ(b.max_px, 40.0f);
+  EXPECT_EQ(b.coverage_threshold, a.coverage_threshold);
+  EXPECT_EQ(b.world_min_fraction, a.world_min_fraction);
+  EXPECT_EQ(b.world_max_fraction, a.world_max_fraction);
+  EXPECT_EQ(out.icvk_version, "9.8.7-test");
+  ASSERT_EQ(out.records.size(), in.records.size());
+  for (size_t i = 0; i < in.records.size(); ++i)
+    EXPECT_EQ(std::memcmp(&out.records[i], &in.records[i], sizeof(IcRecord)), 0) << "record " << i;
+}
+
+TEST_F(CacheFileTest, BytesSitWhereTheFormatDocumentSays) {
+  const CacheFile in = sample_file(2);
+  const std::vector<uint8_t> b = icvk::encode_cache_file(in);
+  ASSERT_EQ(b.size(), 200u + 2u * 144u + 8u);
+  auto u32 = [&b](size_t at) {
+    uint32_t v = 0;
+    for (size_t i = 0; i < 4; ++i) v |= uint32_t{b[at + i]} << (8 * i);
+    return v;
+  };
+  auto u64 = [&](size_t at) { return uint64_t{u32(at)} | (uint64_t{u32(at + 4)} << 32); };
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data()), 8), "ICVKCACH");
+  EXPECT_EQ(u32(8), 1u);
+  EXPECT_EQ(u32(12), 200u);
+  EXPECT_EQ(u32(16), 144u);
+  EXPECT_EQ(u64(24), 2u);
+  EXPECT_EQ(u64(32), in.scene_hash);
+  EXPECT_EQ(std::bit_cast<double>(u64(40)), 1e6);
+  EXPECT_EQ(std::bit_cast<float>(u32(64 + 36)), 39.5f);  // fov after three vec3s
+  EXPECT_EQ(u32(104), 320u);
+  EXPECT_EQ(std::bit_cast<float>(u32(112)), 0.3f);
+  EXPECT_EQ(u32(116), 1u);  // tl
+  EXPECT_EQ(u32(120), 800u);
+  EXPECT_EQ(std::bit_cast<float>(u32(148)), 3.5f);
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data() + 168)), "9.8.7-test");
+  // Records: the fields in types.h order, one 32-bit word per component.
+  EXPECT_EQ(std::bit_cast<float>(u32(200)), in.records[0].position.x);
+  EXPECT_EQ(std::bit_cast<float>(u32(200 + 12)), in.records[0].radius);
+  EXPECT_EQ(u32(200 + 124), in.records[0].site);
+  EXPECT_EQ(u32(200 + 144 + 140), in.records[1].level_flags);
+  EXPECT_EQ(u64(b.size() - 8), icvk::fnv1a(b.data(), b.size() - 8));
+}
+
+TEST_F(CacheFileTest, EmptyCacheIsAllowed) {
+  icvk::write_cache_file(file("empty.icc"), sample_file(0));
+  EXPECT_EQ(fs::file_size(file("empty.icc")), 208u);
+  EXPECT_TRUE(icvk::read_cache_file(file("empty.icc")).records.empty());
+}
+
+TEST_F(CacheFileTest, TruncationAtEveryLengthIsAnErrorNamingTheFile) {
+  const std::vector<uint8_t> b = icvk::encode_cache_file(sample_file(3));
+  const fs::path path = file("cut.icc");
+  for (size_t n = 0; n < b.size(); ++n) {
+    write_bytes(path, b, n);
+    const std::string e = read_error(path);
+    ASSERT_NE(e.find(path.string()), std::string::npos) << "length " << n << ": '" << e << "'";
+    const char* expected = n == 0 ? "empty" : "truncated";
+    EXPECT_NE(e.find(expected), std::string::npos) << "length " << n << ": " << e;
+  }
+  // Bytes after the end are an error too.
+  std::vector<uint8_t> longer = b;
+  longer.push_back(0);
+  write_bytes(path, longer, longer.size());
+  EXPECT_NE(read_error(path).find("1 bytes after the end"), std::string::npos) << read_error(path);
+}
+
+TEST_F(CacheFileTest, FlippedByteIsAChecksumError) {
+  const std::vector<uint8_t> b = icvk::encode_cache_file(sample_file(2));
+  const fs::path path = file("flip.icc");
+  // Past the fields read before the checksum (magic, version, sizes, count), any flipped bit is a
+  // checksum mismatch; before them, some other clear error.
+  for (size_t at = 0; at < b.size(); ++at) {
+    std::vector<uint8_t> c = b;
+    c[at] ^= 0x10;
+    write_bytes(path, c, c.size());
+    const std::string e = read_error(path);
+    ASSERT_NE(e.find(path.string()), std::string::npos) << "byte " << at << ": '" << e << "'";
+    if (at >= 32) {
+      EXPECT_NE(e.find("checksum mismatch"), std::string::npos) << "byte " << at << ": " << e;
+    }
+  }
+}
+
+TEST_F(CacheFileTest, WrongMagicAndOtherVersionsAreNamed) {
+  std::vector<uint8_t> b = icvk::encode_cache_file(sample_file(1));
+  const fs::path path = file("bad.icc");
+  std::vector<uint8_t> c = b;
+  c[0] = 'X';
+  write_bytes(path, c, c.size());
+  EXPECT_NE(read_error(path).find("not an icvk cache file"), std::string::npos) << read_error(path);
+  c = b;
+  c[8] = 2;
+  write_bytes(path, c, c.size());
+  const std::string e = read_error(path);
+  EXPECT_NE(e.find("version 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("only version 1"), std::string::npos) << e;
+  // Another kind of file altogether.
+  const std::string png = "\x89PNG\r\n\x1a\n";
+  write_bytes(path, std::vector<uint8_t>(png.begin(), png.end()), png.size());
+  EXPECT_NE(read_error(path).find("not an icvk cache file"), std::string::npos) << read_error(path);
+  EXPECT_NE(read_error(file("missing.icc")).find("missing.icc: cannot read"), std::string::npos);
+  EXPECT_NE(read_error(dir_).find("cannot read"), std::string::npos) << read_error(dir_);
+}
+
+TEST_F(CacheFileTest, NonFiniteOrImpossibleRecordsAreRejected) {
+  const fs::path path = file("nan.icc");
+  CacheFile f = sample_file(3);
+  f.records[1].irradiance.y = std::numeric_limits<float>::quiet_NaN();
+  icvk::write_cache_file(path, f);  // a valid checksum over a bad value
+  std::string e = read_error(path);
+  EXPECT_NE(e.find("record 1: field irradiance is not finite"), std::string::npos) << e;
+  f = sample_file(3);
+  f.records[2].trans_grad_b.z = std::numeric_limits<float>::infinity();
+  icvk::write_cache_file(path, f);
+  e = read_error(path);
+  EXPECT_NE(e.find("record 2: field trans_grad_b is not finite"), std::string::npos) << e;
+  f = sample_file(3);
+  f.records[0].radius = 0.0f;
+  icvk::write_cache_file(path, f);
+  EXPECT_NE(read_error(path).find("record 0: radius 0 is not positive"), std::string::npos) << read_error(path);
+  f = sample_file(3);
+  f.records[0].normal = glm::vec3(0.0f);
+  icvk::write_cache_file(path, f);
+  EXPECT_NE(read_error(path).find("record 0: normal has length 0"), std::string::npos) << read_error(path);
+  f = sample_file(1);
+  f.settings.accuracy = std::numeric_limits<float>::quiet_NaN();
+  icvk::write_cache_file(path, f);
+  EXPECT_NE(read_error(path).find("accuracy"), std::string::npos) << read_error(path);
+}
+
+TEST_F(CacheFileTest, FailedWriteLeavesTheOldFile) {
+  const fs::path path = file("keep.icc");
+  icvk::write_cache_file(path, sample_file(1));
+  EXPECT_THROW(icvk::write_cache_file(dir_ / "no-such-dir" / "x.icc", sample_file(1)), IoError);
+  EXPECT_EQ(icvk::read_cache_file(path).records.size(), 1u);
+}
+
+TEST(CacheSceneHash, CoversGeometryMaterialsAndSkyButNotTheCamera) {
+  icvk::Scene s;
+  s.materials.push_back({"white", glm::vec3(0.8f), glm::vec3(0.0f)});
+  s.positions = {glm::vec3(0.0f), glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f)};
+  s.material_ids = {0};
+  const uint64_t h = icvk::cache_scene_hash(s);
+  icvk::Scene t = s;
+  t.camera.position = glm::vec3(5.0f);
+  t.camera.width = 17;
+  EXPECT_EQ(icvk::cache_scene_hash(t), h);
+  t = s;
+  t.materials[0].albedo.y = 0.5f;
+  EXPECT_NE(icvk::cache_scene_hash(t), h);
+  t = s;
+  t.materials[0].emission.x = 1.0f;
+  EXPECT_NE(icvk::cache_scene_hash(t), h);
+  t = s;
+  t.positions[2].z = 1e-3f;
+  EXPECT_NE(icvk::cache_scene_hash(t), h);
+  t = s;
+  t.sky_radiance = glm::vec3(0.1f);
+  EXPECT_NE(icvk::cache_scene_hash(t), h);
+}
+
+}  // namespace
+
+namespace {
+
+icvk::CacheFileSettings settings_of(const icvk::IcSettings& s, uint32_t max_depth = 8) {
+  return icvk::cache_file_settings(s, max_depth, 3);
+}
+
+// Whether `list` holds an entry starting with `prefix`.
+bool has(const std::vector<std::string>& list, const std::string& prefix) {
+  for (const std::string& s : list)
+    if (s.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+TEST(CacheCompatibility, SameSettingsAgree) {
+  const icvk::CacheCompatibility c = icvk::compare_cache_settings(settings_of({}), settings_of({}));
+  EXPECT_TRUE(c.errors.empty());
+  EXPECT_TRUE(c.notes.empty());
+}
+
+TEST(CacheCompatibility, WhatRecordsMeanMustAgree) {
+  icvk::IcSettings tl;
+  tl.metric = icvk::IcMetric::TabellionLamorlette;
+  icvk::CacheCompatibility c = icvk::compare_cache_settings(settings_of({}), settings_of(tl));
+  EXPECT_TRUE(has(c.errors, "metric: the file's ward, this render's tl")) << ::testing::PrintToString(c.errors);
+  icvk::IcSettings direct;
+  direct.cache_direct = true;
+  c = icvk::compare_cache_settings(settings_of({}), settings_of(direct));
+  EXPECT_TRUE(has(c.errors, "--ic-cache-direct: the file's off, this render's on")) << ::testing::PrintToString(c.errors);
+  // Bounces compare as the kernels see them: --bounces 7 is the same as max depth 8's default.
+  icvk::IcSettings seven;
+  seven.bounces = 7;
+  EXPECT_TRUE(icvk::compare_cache_settings(settings_of({}), settings_of(seven)).errors.empty());
+  c = icvk::compare_cache_settings(settings_of({}), settings_of({}, 4));
+  EXPECT_TRUE(has(c.errors, "gather bounces: the file's 7, this render's 3")) << ::testing::PrintToString(c.errors);
+}
+
+TEST(CacheCompatibility, PlacementSettingsAreNotedNotRefused) {
+  icvk::IcSettings other;
+  other.accuracy = 0.25f;
+  other.rays = 400;
+  other.min_px = 3.0f;
+  other.gradients = false;
+  other.neighbor_clamp = true;
+  const icvk::CacheCompatibility c = icvk::compare_cache_settings(settings_of({}), settings_of(other));
+  EXPECT_TRUE(c.errors.empty()) << ::testing::PrintToString(c.errors);
+  for (const char* what : {"--ic-accuracy: the file's 0.4, this render's 0.25", "strata:", "footprint px: the file's 6..48, this render's 3..48",
+                           "gradients: the file's on, this render's off", "neighbor-clamp: the file's off, this render's on"})
+    EXPECT_TRUE(has(c.notes, what)) << what << " in " << ::testing::PrintToString(c.notes);
+}
+
+}  // namespace
