@@ -29,7 +29,7 @@ icvk_float_checks(icvk_host)
 find_package(glfw3 3.3 REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 add_library(icvk_view STATIC view/camera_controls.cpp view/view_image.cpp view/progressive_renderer.cpp
-  view/view_window.cpp view/presenter.cpp view/view_panel.cpp view/screenshot.cpp view/view_app.cpp)
+  view/view_window.cpp view/presenter.cpp view/view_panel.cpp view/view_app.cpp)
 target_include_directories(icvk_view SYSTEM PRIVATE /usr/include/imgui/backends)
 target_link_libraries(icvk_view PUBLIC icvk_host PRIVATE glfw PkgConfig::IMGUI PkgConfig::STB nlohmann_json::nlohmann_json)
 icvk_warnings(icvk_view)

@@ -13,7 +13,6 @@
 #include "io/image_io.h"
 #include "view/presenter.h"
 #include "view/progressive_renderer.h"
-#include "view/screenshot.h"
 #include "view/view_image.h"
 #include "view/view_panel.h"
 #include "view/view_window.h"

@@ -9,6 +9,20 @@
 
 namespace icvk::vk {
 
+VkImageMemoryBarrier color_image_barrier(VkImage image, VkImageLayout from, VkImageLayout to, VkAccessFlags src,
+                                         VkAccessFlags dst) {
+  VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+  b.srcAccessMask = src;
+  b.dstAccessMask = dst;
+  b.oldLayout = from;
+  b.newLayout = to;
+  b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image;
+  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  return b;
+}
+
 StorageImage::StorageImage(Context& ctx, uint32_t width, uint32_t height, VkFormat format, std::string name)
     : name_(std::move(name)), width_(width), height_(height), format_(format) {
   VkImageFormatProperties limits{};

@@ -10,6 +10,10 @@
 
 namespace icvk::vk {
 
+// A layout transition of a whole single-mip, single-layer colour image, no queue transfer.
+VkImageMemoryBarrier color_image_barrier(VkImage image, VkImageLayout from, VkImageLayout to, VkAccessFlags src,
+                                         VkAccessFlags dst);
+
 class Context;
 
 class StorageImage {

@@ -59,6 +59,9 @@ LayeredImage read_exr(const std::filesystem::path& path);
 void write_png(const std::filesystem::path& path, uint32_t width, uint32_t height,
                const std::vector<float>& rgb, float exposure = 0.0f);
 
+// Writes 8-bit RGB bytes (width*height*3, already encoded: a window's pixels) as PNG. Throws IoError.
+void write_png8(const std::filesystem::path& path, uint32_t width, uint32_t height, const std::vector<uint8_t>& rgb);
+
 // Throws IoError now if `path` cannot be created or overwritten (missing directory, no permission),
 // so a long render fails before it starts rather than at the end. Leaves no file behind: it opens
 // an existing file for appending (never truncating) and creates and removes the temporary file a

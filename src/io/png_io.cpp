@@ -52,11 +52,17 @@ void write_png(const std::filesystem::path& path, uint32_t width, uint32_t heigh
   const double scale = std::exp2(static_cast<double>(exposure));
   std::vector<uint8_t> bytes(count);
   for (size_t i = 0; i < count; ++i) bytes[i] = encode_srgb8(rgb[i], scale);
+  write_png8(path, width, height, bytes);
+}
 
+void write_png8(const std::filesystem::path& path, uint32_t width, uint32_t height, const std::vector<uint8_t>& rgb) {
+  if (width == 0 || height == 0 || width > INT_MAX / 3 || height > INT_MAX || rgb.size() != size_t{width} * height * 3)
+    throw std::invalid_argument(path.string() + ": " + std::to_string(rgb.size()) + " bytes do not make a " +
+                                std::to_string(width) + "x" + std::to_string(height) + " RGB image");
   AtomicFile file(path);
   PngSink sink{&file, nullptr};
   const int w = static_cast<int>(width), h = static_cast<int>(height);
-  const int ok = stbi_write_png_to_func(write_to_sink, &sink, w, h, 3, bytes.data(), w * 3);
+  const int ok = stbi_write_png_to_func(write_to_sink, &sink, w, h, 3, rgb.data(), w * 3);
   if (sink.error) std::rethrow_exception(sink.error);
   if (!ok) throw_io_error(path, "cannot write: PNG encoding failed");
   file.commit();
