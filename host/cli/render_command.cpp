@@ -109,6 +109,12 @@ RenderOptions render_options(const Scene& scene, const RenderCliOptions& cli) {
   return o;
 }
 
+// Gather rays per record this render made: records loaded with --cache-in traced none here.
+double rays_per_new_record(const IcStats& s) {
+  const uint32_t made = s.records - std::min(s.records, s.initial_records);
+  return made ? double(s.gather_rays) / made : 0.0;
+}
+
 double mrays_per_s(uint64_t rays, double ms) { return ms > 0.0 ? static_cast<double>(rays) / (ms * 1e3) : 0.0; }
 
 // Runs the render with a progress bar; `run` calls the renderer with the progress callback.
@@ -216,7 +222,7 @@ void print_ic_stats(const RenderOptions& options, const RenderResult& r) {
   std::printf("records      %u (%u neighbour-clamped%s)\n", st.records, st.neighbor_clamped,
               st.record_limit_reached ? ", record limit reached" : "");
   if (st.initial_records) std::printf("loaded       %u of them (--cache-in)\n", st.initial_records);
-  std::printf("rays/record  %.1f\n", st.records ? double(st.gather_rays) / st.records : 0.0);
+  std::printf("rays/record  %.1f\n", rays_per_new_record(st));
   std::printf("fallback     %u of %u surface pixels\n", st.fallback_pixels, st.surface_pixels);
   for (const PassTime& p : r.host_passes) std::printf("  host %-17s %10.3f ms (%u times)\n", p.name.c_str(), p.ms, p.dispatches);
 }
@@ -290,7 +296,7 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
                {"initial_records", r.ic.initial_records},
                {"levels", levels},
                {"gather_rays", r.ic.gather_rays},
-               {"rays_per_record", r.ic.records ? double(r.ic.gather_rays) / r.ic.records : 0.0},
+               {"rays_per_record", rays_per_new_record(r.ic)},
                {"fallback_pixels", r.ic.fallback_pixels},
                {"surface_pixels", r.ic.surface_pixels},
                {"neighbor_clamped", r.ic.neighbor_clamped},
