@@ -6,6 +6,7 @@ add_library(icvk_core STATIC
   util/paths.cpp
   util/shared_headers.cpp
   util/version.cpp
+  util/hash.cpp
   util/progress.cpp
   util/interrupt.cpp
   scene/scene.cpp

@@ -18,6 +18,7 @@
 #include "shared/lights.h"
 #include "shared/rng.h"
 #include "study/reference.h"
+#include "util/hash.h"
 #include "util/paths.h"
 #include "util/progress.h"
 #include "util/version.h"

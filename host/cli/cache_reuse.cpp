@@ -23,8 +23,7 @@ void check_cache_options(const RenderCliOptions& cli) {
 }
 
 SceneIdentity scene_identity(const Scene& scene) {
-  // The tables' origin comes from the scene's bounds; building them is the one way to know it.
-  return {cache_scene_hash(scene), build_scene_tables(scene).origin};
+  return {scene_content_hash(scene), scene_table_origin(scene)};
 }
 
 std::shared_ptr<const std::vector<gpu::IcRecord>> load_cache(const std::filesystem::path& path, const Scene& scene,

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "util/hash.h"
 #include "util/paths.h"
 #include "vk/check.h"
 #include "vk/context.h"
@@ -34,11 +35,6 @@ struct CacheTrailer {
   uint64_t magic;
 };
 
-uint64_t fnv1a(const char* data, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ull;
-  return h;
-}
 
 // The driver data inside a cache file, or nothing when the file is not an intact cache written by
 // this very device and driver (VkPipelineCacheHeaderVersionOne: 32 bytes, ids and UUID must match).

@@ -15,6 +15,7 @@
 #include "io/image_io.h"
 #include "shared/ic_common.h"
 #include "study/reference.h"
+#include "util/hash.h"
 
 namespace icvk {
 namespace {
@@ -78,16 +79,6 @@ class Reader {
   size_t at_;
 };
 
-uint64_t hash_u32(uint32_t v, uint64_t h) {
-  uint8_t b[4];
-  for (int i = 0; i < 4; ++i) b[i] = static_cast<uint8_t>(v >> (8 * i));
-  return fnv1a(b, 4, h);
-}
-uint64_t hash_vec3(const glm::vec3& v, uint64_t h) {
-  for (int i = 0; i < 3; ++i) h = hash_u32(std::bit_cast<uint32_t>(v[i]), h);
-  return h;
-}
-
 bool finite(float v) { return std::isfinite(v); }
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 bool finite(uint32_t) { return true; }
@@ -132,19 +123,6 @@ void check_header(const CacheFile& f, const std::filesystem::path& path) {
 }
 
 }  // namespace
-
-uint64_t cache_scene_hash(const Scene& scene) {
-  uint64_t h = fnv1a("icvk scene", 10);
-  h = hash_u32(static_cast<uint32_t>(scene.positions.size()), h);
-  for (const glm::vec3& p : scene.positions) h = hash_vec3(p, h);
-  h = hash_u32(static_cast<uint32_t>(scene.normals.size()), h);
-  for (const glm::vec3& n : scene.normals) h = hash_vec3(n, h);
-  h = hash_u32(static_cast<uint32_t>(scene.material_ids.size()), h);
-  for (uint32_t m : scene.material_ids) h = hash_u32(m, h);
-  h = hash_u32(static_cast<uint32_t>(scene.materials.size()), h);
-  for (const Material& m : scene.materials) h = hash_vec3(m.emission, hash_vec3(m.albedo, h));
-  return hash_vec3(scene.sky_radiance, h);
-}
 
 CacheFileSettings cache_file_settings(const IcSettings& s, uint32_t max_depth, uint32_t rr_start_depth) {
   const gpu::IcPush p = ic_push(s, 1.0f, max_depth);

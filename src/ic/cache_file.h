@@ -41,18 +41,13 @@ struct CacheFileSettings {
 
 struct CacheFile {
   uint32_t version = k_cache_file_version;  // what the file said (reading); written as k_cache_file_version
-  uint64_t scene_hash = 0;                  // cache_scene_hash
+  uint64_t scene_hash = 0;                  // scene_content_hash: records are world-space, valid for any camera
   glm::dvec3 origin{0.0};                   // SceneTables::origin: record positions are relative to it
   Camera camera;                            // for information: records hold for any camera (width/height: the image)
   CacheFileSettings settings;
   std::string icvk_version;                 // of the writer (at most 31 bytes are kept)
   std::vector<gpu::IcRecord> records;       // in SceneTables space
 };
-
-// A hash of what the records depend on in the scene: triangles (positions, shading normals,
-// material ids), materials (albedo, emission) and the sky. Not the camera: records are world-space
-// and hold for any view.
-uint64_t cache_scene_hash(const Scene& scene);
 
 // The settings of a render (its IcSettings and path depths) as a cache file states them.
 CacheFileSettings cache_file_settings(const IcSettings& s, uint32_t max_depth, uint32_t rr_start_depth);

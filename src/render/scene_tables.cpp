@@ -96,6 +96,12 @@ void build_alias_table(const std::vector<double>& weights, std::vector<gpu::GpuL
   for (size_t i = 0; i < n; ++i) lights[i].select_pdf = static_cast<float>(pick[i]);
 }
 
+glm::dvec3 scene_table_origin(const Scene& scene) {
+  Aabb bounds;
+  for (const glm::vec3& p : scene.positions) bounds.grow(p);
+  return table_origin(bounds);
+}
+
 SceneTables build_scene_tables(const Scene& scene) {
   SceneTables t;
   t.features = scene_features(scene);

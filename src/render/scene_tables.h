@@ -30,6 +30,8 @@ struct SceneTables {
 };
 
 SceneTables build_scene_tables(const Scene& scene);
+// SceneTables::origin alone, without building the tables (the BVH).
+glm::dvec3 scene_table_origin(const Scene& scene);
 
 // Walker/Vose alias table over `weights` (finite, >= 0, positive sum): fills alias_threshold and
 // alias_index of lights[i] for choose_light() (shaders/shared/shading.h), and select_pdf with the

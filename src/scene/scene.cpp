@@ -1,11 +1,26 @@
 #include "scene/scene.h"
 
+#include "util/hash.h"
+
 namespace icvk {
 namespace {
 
 bool any_positive(const glm::vec3& v) { return v.x > 0.0f || v.y > 0.0f || v.z > 0.0f; }
 
 }  // namespace
+
+uint64_t scene_content_hash(const Scene& scene) {
+  uint64_t h = fnv1a("icvk scene", 10);
+  h = hash_u32(static_cast<uint32_t>(scene.positions.size()), h);
+  for (const glm::vec3& p : scene.positions) h = hash_vec3(p, h);
+  h = hash_u32(static_cast<uint32_t>(scene.normals.size()), h);
+  for (const glm::vec3& n : scene.normals) h = hash_vec3(n, h);
+  h = hash_u32(static_cast<uint32_t>(scene.material_ids.size()), h);
+  for (uint32_t m : scene.material_ids) h = hash_u32(m, h);
+  h = hash_u32(static_cast<uint32_t>(scene.materials.size()), h);
+  for (const Material& m : scene.materials) h = hash_vec3(m.emission, hash_vec3(m.albedo, h));
+  return hash_vec3(scene.sky_radiance, h);
+}
 
 SceneFeatures scene_features(const Scene& scene) {
   SceneFeatures f;

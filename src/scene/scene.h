@@ -68,6 +68,11 @@ struct SceneFeatures {
   // Later: has_glossy, has_media.
 };
 
+// A hash of what light transport in the scene depends on: triangles (positions, shading normals,
+// material ids), materials (albedo, emission) and the sky; not the camera. Byte-order fixed, so
+// the same scene hashes alike everywhere (cache files store it).
+uint64_t scene_content_hash(const Scene& scene);
+
 SceneFeatures scene_features(const Scene& scene);
 // Human-readable list, e.g. {"sky", "emissive-triangles (2)"}; {"none"} for a scene with no
 // light and no shading normals (it loads, and renders black).

@@ -4,30 +4,19 @@
 #include <sstream>
 
 #include "render/frame_setup.h"
-#include "render/scene_tables.h"
+#include "util/hash.h"
 #include "util/version.h"
 
 namespace icvk {
 
-uint64_t fnv1a(const void* data, size_t size, uint64_t h) {
-  const unsigned char* p = static_cast<const unsigned char*>(data);
-  for (size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  return h;
-}
-
 uint64_t scene_render_key(const Scene& scene, const RenderOptions& o) {
-  const SceneTables t = build_scene_tables(scene);
-  RenderOptions frame_options = o;
-  frame_options.seed = 0;  // the seed is the reference's own, stated separately
-  frame_options.method = RenderMethod::PathTrace;  // the light paths, not how they are estimated
-  const gpu::FrameUniforms f = frame_uniforms(scene, t, frame_options);
-  uint64_t h = fnv1a(t.bvh.triangles.data(), t.bvh.triangles.size() * sizeof(t.bvh.triangles[0]));
-  h = fnv1a(t.materials.data(), t.materials.size() * sizeof(gpu::GpuMaterial), h);
-  h = fnv1a(t.lights.data(), t.lights.size() * sizeof(gpu::GpuLight), h);
-  h = fnv1a(&f, sizeof f, h);
-  const std::string extra = std::to_string(o.width) + "x" + std::to_string(o.height) + "|" +
-                            std::to_string(o.max_depth) + "|" + std::to_string(o.rr_start_depth);
-  return fnv1a(extra.data(), extra.size(), h);
+  // The scene's content, then what the image adds: the camera for this size, the path depths and
+  // how camera rays cross the pixel. Seed and method stay out (the seed is stated separately; the
+  // method is how the light is estimated, not which light).
+  const gpu::FrameUniforms camera = camera_uniforms(scene, o.width, o.height);
+  uint64_t h = fnv1a(&camera, sizeof camera, scene_content_hash(scene));
+  for (uint32_t v : {o.width, o.height, o.max_depth, o.rr_start_depth, o.pixel_centres ? 1u : 0u}) h = hash_u32(v, h);
+  return h;
 }
 
 std::string hex_key(uint64_t key) {

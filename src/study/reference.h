@@ -14,11 +14,9 @@
 
 namespace icvk {
 
-// FNV-1a over bytes, chained through `h`.
-uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull);
-
-// A hash of what a render of `scene` sees and follows: its triangles, materials, lights, camera
-// (the loaded scene, so meshes a scene file includes count too), the image size and path depths.
+// A hash of what a render of `scene` sees and follows: its content (scene_content_hash: the loaded
+// scene, so meshes a scene file includes count too), camera, image size, path depths and
+// pixel-centre rays. Builds nothing (no BVH), so it is cheap to ask.
 uint64_t scene_render_key(const Scene& scene, const RenderOptions& options);
 
 struct ReferenceSettings {

@@ -16,6 +16,7 @@
 
 #include "ic/cache_compat.h"
 #include "ic/cache_file.h"
+#include "util/hash.h"
 #include "io/image_io.h"
 #include "shared/ic_common.h"
 #include "study/reference.h"
@@ -274,23 +275,23 @@ TEST(CacheSceneHash, CoversGeometryMaterialsAndSkyButNotTheCamera) {
   s.materials.push_back({"white", glm::vec3(0.8f), glm::vec3(0.0f)});
   s.positions = {glm::vec3(0.0f), glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f)};
   s.material_ids = {0};
-  const uint64_t h = icvk::cache_scene_hash(s);
+  const uint64_t h = icvk::scene_content_hash(s);
   icvk::Scene t = s;
   t.camera.position = glm::vec3(5.0f);
   t.camera.width = 17;
-  EXPECT_EQ(icvk::cache_scene_hash(t), h);
+  EXPECT_EQ(icvk::scene_content_hash(t), h);
   t = s;
   t.materials[0].albedo.y = 0.5f;
-  EXPECT_NE(icvk::cache_scene_hash(t), h);
+  EXPECT_NE(icvk::scene_content_hash(t), h);
   t = s;
   t.materials[0].emission.x = 1.0f;
-  EXPECT_NE(icvk::cache_scene_hash(t), h);
+  EXPECT_NE(icvk::scene_content_hash(t), h);
   t = s;
   t.positions[2].z = 1e-3f;
-  EXPECT_NE(icvk::cache_scene_hash(t), h);
+  EXPECT_NE(icvk::scene_content_hash(t), h);
   t = s;
   t.sky_radiance = glm::vec3(0.1f);
-  EXPECT_NE(icvk::cache_scene_hash(t), h);
+  EXPECT_NE(icvk::scene_content_hash(t), h);
 }
 
 }  // namespace
