@@ -26,6 +26,7 @@ add_executable(icvk_core_tests
   core/light_table_test.cpp
   core/ic_gradient_test.cpp
   core/ic_hessian_test.cpp
+  core/ic_hessian_mesh_test.cpp
   core/ic_build_steps_test.cpp
   core/study_test.cpp
   core/cache_file_test.cpp

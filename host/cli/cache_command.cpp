@@ -1,5 +1,5 @@
 // `icvk cache info FILE`: what a cache file holds (format, scene, settings, camera, records per
-// level, radius, irradiance and gradient statistics). `icvk cache dump FILE --csv`: one row per
+// level, radius, ellipse, irradiance and gradient statistics). `icvk cache dump FILE --csv`: one row per
 // record with every field of gpu::IcRecord, for users' own plots. Neither needs a GPU.
 #include <CLI/CLI.hpp>
 
@@ -52,6 +52,17 @@ void print_summary(const char* name, const std::vector<double>& values) {
   std::printf("%-26s %12.6g %12.6g %12.6g %12.6g\n", name, s.min, s.median, s.mean, s.max);
 }
 
+// The name of a k_ic_hessian_* code (CacheFileSettings::hessian), as --hessian spells it.
+std::string hessian_variant_name(uint32_t code) {
+  switch (code) {
+    case gpu::k_ic_hessian_none: return "none";
+    case gpu::k_ic_hessian_occlusion: return hessian_name(IcHessian::Occlusion);
+    case gpu::k_ic_hessian_radiometric: return hessian_name(IcHessian::Radiometric);
+    case gpu::k_ic_hessian_geometric: return hessian_name(IcHessian::Geometric);
+  }
+  return "unknown (" + std::to_string(code) + ")";
+}
+
 void print_info(const std::string& path, const CacheFile& f) {
   const CacheFileSettings& s = f.settings;
   const Camera& c = f.camera;
@@ -70,12 +81,15 @@ void print_info(const std::string& path, const CacheFile& f) {
   std::printf("             footprint %g..%g px, coverage %g, world radius %g..%g of the scene size\n",
               double(s.min_px), double(s.max_px), double(s.coverage_threshold), double(s.world_min_fraction),
               double(s.world_max_fraction));
+  if (s.metric == IcMetric::Hessian)
+    std::printf("             hessian %s, error %g, max aspect %g\n", hessian_variant_name(s.hessian).c_str(),
+                double(s.error), double(s.max_aspect));
   std::printf("flags        %s\n", describe_flags(s.flags).c_str());
   std::printf("records      %zu\n", f.records.size());
 
   std::map<uint32_t, size_t> levels;
-  size_t zero = 0, limited = 0, capped = 0, min_clamped = 0, max_clamped = 0, neighbor = 0;
-  std::vector<double> radius, harmonic, lum, rot, trans;
+  size_t zero = 0, limited = 0, capped = 0, min_clamped = 0, max_clamped = 0, neighbor = 0, aspect = 0, geometric = 0;
+  std::vector<double> radius, radius_v, ratio, harmonic, lum, rot, trans;
   for (const gpu::IcRecord& r : f.records) {
     ++levels[r.level_flags & gpu::k_ic_level_mask];
     limited += (r.level_flags & gpu::k_ic_record_gradient_limited) != 0;
@@ -83,7 +97,11 @@ void print_info(const std::string& path, const CacheFile& f) {
     min_clamped += (r.level_flags & gpu::k_ic_record_min_clamped) != 0;
     max_clamped += (r.level_flags & gpu::k_ic_record_max_clamped) != 0;
     neighbor += (r.level_flags & gpu::k_ic_record_neighbor_clamped) != 0;
+    aspect += (r.level_flags & gpu::k_ic_record_aspect_clamped) != 0;
+    geometric += (r.level_flags & gpu::k_ic_record_geometric) != 0;
     radius.push_back(double(r.radius));
+    radius_v.push_back(double(r.radius_v));
+    ratio.push_back(double(r.radius_v) / double(r.radius));  // radius > 0: the reader checked
     harmonic.push_back(double(r.harmonic_distance));
     const double l = luminance(r.irradiance);
     lum.push_back(l);
@@ -94,10 +112,12 @@ void print_info(const std::string& path, const CacheFile& f) {
   for (const auto& [level, count] : levels) std::printf("  level %-4u %10zu\n", level, count);
   if (f.records.empty()) return;
   std::printf("fix-ups      %zu gradient-limited, %zu gradient-capped, %zu raised to the minimum radius, "
-              "%zu lowered to the maximum, %zu neighbour-clamped\n",
-              limited, capped, min_clamped, max_clamped, neighbor);
+              "%zu lowered to the maximum, %zu neighbour-clamped, %zu aspect-clamped, %zu geometric-Hessian\n",
+              limited, capped, min_clamped, max_clamped, neighbor, aspect, geometric);
   std::printf("%-26s %12s %12s %12s %12s\n", "", "min", "median", "mean", "max");
   print_summary("radius", radius);
+  print_summary("radius_v", radius_v);
+  print_summary("aspect (radius_v/radius)", ratio);
   print_summary("harmonic distance", harmonic);
   print_summary("irradiance (luminance)", lum);
   print_summary("|rotational gradient|", rot);

@@ -53,6 +53,11 @@ struct RenderCliOptions {
   std::optional<float> ic_accuracy, ic_min_px, ic_max_px, ic_coverage;
   std::optional<uint32_t> ic_rays, bounces, ic_max_records;
   std::string ic_metric;
+  std::string hessian, ic_gradient;
+  std::string png_layer = "image";  // with a .png output: image, indirect or records
+  std::optional<float> ic_error, ic_max_aspect;
+  std::optional<uint32_t> ic_records;
+  bool second_order = false;
   bool no_gradients = false, neighbor_clamp = false, no_behind_test = false, no_normal_limit = false,
        no_gradient_limit = false, no_gradient_cap = false, no_world_clamp = false, no_screen_clamp = false,
        ic_cache_direct = false;

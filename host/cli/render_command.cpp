@@ -52,6 +52,13 @@ constexpr uint32_t k_ic_default_direct_spp = 16;
 
 IcSettings ic_settings(const RenderCliOptions& cli) {
   IcSettings s;
+  if (!cli.ic_metric.empty()) use_metric(s, parse_metric(cli.ic_metric));
+  if (!cli.hessian.empty()) s.hessian = parse_hessian(cli.hessian);
+  if (cli.ic_gradient == "triangles") s.gradient = IcGradient::Triangles;
+  if (cli.ic_error) s.error = *cli.ic_error;
+  if (cli.ic_max_aspect) s.max_aspect = *cli.ic_max_aspect;
+  if (cli.ic_records) s.target_records = *cli.ic_records;
+  s.second_order = cli.second_order;
   if (cli.ic_accuracy) s.accuracy = *cli.ic_accuracy;
   if (cli.ic_rays) s.rays = *cli.ic_rays;
   if (cli.ic_min_px) s.min_px = *cli.ic_min_px;
@@ -59,7 +66,6 @@ IcSettings ic_settings(const RenderCliOptions& cli) {
   if (cli.bounces) s.bounces = *cli.bounces;
   if (cli.ic_coverage) s.coverage_threshold = *cli.ic_coverage;
   if (cli.ic_max_records) s.max_records = *cli.ic_max_records;
-  if (cli.ic_metric == "tl") s.metric = IcMetric::TabellionLamorlette;
   s.gradients = !cli.no_gradients;
   s.neighbor_clamp = cli.neighbor_clamp;
   s.behind_test = !cli.no_behind_test;
@@ -166,9 +172,14 @@ RenderResult render(const GlobalOptions& global, const RenderCliOptions& cli, co
 }
 
 void write_image(const fs::path& path, OutputFormat format, const Scene& scene, const RenderOptions& options,
-                 const RenderResult& r, float exposure) {
+                 const RenderResult& r, float exposure, const std::string& png_layer) {
   if (format == OutputFormat::Png) {
-    write_png(path, r.width, r.height, r.color, exposure);
+    const std::vector<float>* rgb = &r.color;
+    if (png_layer == "records") rgb = &r.ic_overlay;
+    if (png_layer == "indirect") rgb = &r.indirect;
+    if (rgb->size() != size_t{3} * r.width * r.height)
+      throw std::runtime_error("--png-layer " + png_layer + ": this render has no such layer (records: --method ic)");
+    write_png(path, r.width, r.height, *rgb, exposure);
     return;
   }
   LayeredImage image;
@@ -194,6 +205,10 @@ void write_image(const fs::path& path, OutputFormat format, const Scene& scene, 
     const IcSettings& s = options.ic;
     image.attributes["icvk.ic.accuracy"] = std::to_string(s.accuracy);
     image.attributes["icvk.ic.metric"] = metric_name(s.metric);
+    if (s.metric == IcMetric::Hessian) {
+      image.attributes["icvk.ic.hessian"] = hessian_name(s.hessian);
+      image.attributes["icvk.ic.error"] = std::to_string(r.ic.budget_tries ? r.ic.budget_knob : s.error);
+    }
     // From the settings: a render that only reuses records (--ic-reuse-only) builds none to report them.
     const IcStrata strata = ic_strata(s.rays);
     image.attributes["icvk.ic.rays"] = std::to_string(strata.m) + "x" + std::to_string(strata.n);
@@ -213,9 +228,19 @@ double gpu_ms(const RenderResult& r) {
 void print_ic_stats(const RenderOptions& options, const RenderResult& r) {
   const IcSettings& s = options.ic;
   const IcStats& st = r.ic;
-  std::printf("cache        %s metric, a = %g, %ux%u strata, %s, footprint %g..%g px\n", metric_name(s.metric),
-              double(s.accuracy), st.strata.m, st.strata.n, s.gradients ? "gradients" : "no gradients", double(s.min_px),
-              double(s.max_px));
+  if (s.metric == IcMetric::Hessian)
+    std::printf("cache        hessian metric (%s), eps = %g, aspect <= %g, %ux%u strata, %s%s%s, footprint %g..%g px\n",
+                hessian_name(s.hessian), double(st.budget_tries ? st.budget_knob : s.error), double(s.max_aspect),
+                st.strata.m, st.strata.n, s.gradients ? "gradients" : "no gradients",
+                s.gradient == IcGradient::Triangles ? " (triangles)" : "", s.second_order ? " + second order" : "",
+                double(s.min_px), double(s.max_px));
+  else
+    std::printf("cache        %s metric, a = %g, %ux%u strata, %s%s, footprint %g..%g px\n", metric_name(s.metric),
+                double(st.budget_tries ? st.budget_knob : s.accuracy), st.strata.m, st.strata.n,
+                s.gradients ? "gradients" : "no gradients", s.gradient == IcGradient::Triangles ? " (triangles)" : "",
+                double(s.min_px), double(s.max_px));
+  if (st.budget_tries)
+    std::printf("budget       %u records asked, %u builds to find the threshold\n", s.target_records, st.budget_tries);
   std::printf("%-24s %10s %11s %10s\n", "cache level", "spacing", "candidates", "records");
   for (size_t l = 0; l < st.levels.size(); ++l)
     std::printf("  %-22zu %10u %11u %10u\n", l, st.levels[l].spacing, st.levels[l].candidates, st.levels[l].records);
@@ -301,6 +326,16 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
                {"surface_pixels", r.ic.surface_pixels},
                {"neighbor_clamped", r.ic.neighbor_clamped},
                {"host_passes", host}};
+    if (options.ic.metric == IcMetric::Hessian) {
+      o["ic"]["hessian"] = hessian_name(options.ic.hessian);
+      o["ic"]["error"] = r.ic.budget_tries ? r.ic.budget_knob : options.ic.error;
+      o["ic"]["second_order"] = options.ic.second_order;
+    }
+    o["ic"]["gradient"] = options.ic.gradient == IcGradient::Triangles ? "triangles" : "wh";
+    if (r.ic.budget_tries) {
+      o["ic"]["budget"] = options.ic.target_records;
+      o["ic"]["budget_tries"] = r.ic.budget_tries;
+    }
   }
   const std::string text = out.dump(2) + "\n";
   AtomicFile file(path);
@@ -317,6 +352,9 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
   cmd->footer("Global options --device, --validation and -q/--quiet may be given before or after `render`.");
   cmd->add_option("SCENE", r.scene, "Scene name (e.g. cornell-box) or a .json/.obj file")->required();
   cmd->add_option("-o,--output", r.output, "Output .exr (float, AOV layers) or .png (tone-mapped sRGB); default: <scene name>.exr");
+  cmd->add_option("--png-layer", r.png_layer,
+                  "With a .png output: write this layer instead of the image: indirect, or records (the record overlay, --method ic)")
+      ->check(CLI::IsMember({"image", "indirect", "records"}));
   cmd->add_option("--method", r.method,
                   "pt (path tracer), direct (direct lighting only) or ic (irradiance cache); default: pt")
       ->check(CLI::IsMember({"pt", "direct", "ic"}));
@@ -339,12 +377,29 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
   cmd->add_option("--ic-accuracy", r.ic_accuracy, "Error threshold a in (0, 1]: smaller means more records; default 0.4")
       ->group(ic);
   cmd->add_option("--ic-rays", r.ic_rays, "Gather rays per record (M x N strata); default 1024")->group(ic);
-  cmd->add_option("--ic-metric", r.ic_metric, "ward (split sphere) or tl (Tabellion-Lamorlette); default ward")
-      ->check(CLI::IsMember({"ward", "tl"}))
+  cmd->add_option("--ic-metric", r.ic_metric,
+                  "ward (split sphere), tl (Tabellion-Lamorlette) or hessian (Hessian radii, elliptical records); default ward")
+      ->check(CLI::IsMember({"ward", "tl", "hessian"}))
       ->group(ic);
+  cmd->add_option("--hessian", r.hessian,
+                  "With --ic-metric hessian: occlusion (hit-point triangles), radiometric (occlusion-unaware) or "
+                  "geometric (unit radiance); default occlusion")
+      ->check(CLI::IsMember({"occlusion", "radiometric", "geometric"}))
+      ->group(ic);
+  cmd->add_option("--ic-error", r.ic_error,
+                  "Hessian metric's error threshold eps in (0, 1]: R = (eps S^2 / |lambda|)^(1/4); default 3e-4")
+      ->group(ic);
+  cmd->add_option("--ic-records", r.ic_records, "Record budget: search the threshold (eps, or a) for this many records, +-5 %")
+      ->check(CLI::Range(1u, 1u << 24))
+      ->group(ic);
+  cmd->add_option("--ic-max-aspect", r.ic_max_aspect, "Hessian records' largest ratio of their radii; default 2")->group(ic);
+  cmd->add_option("--ic-gradient", r.ic_gradient, "Translational gradient: wh (Ward-Heckbert) or triangles (hit-point mesh)")
+      ->check(CLI::IsMember({"wh", "triangles"}))
+      ->group(ic);
+  cmd->add_flag("--second-order", r.second_order, "Extrapolate with the Hessian too (needs --ic-metric hessian)")->group(ic);
   cmd->add_flag("--no-gradients", r.no_gradients, "Interpolate without the irradiance gradients")->group(ic);
-  cmd->add_option("--ic-min-px", r.ic_min_px, "Smallest record footprint radius in pixels; default 6")->group(ic);
-  cmd->add_option("--ic-max-px", r.ic_max_px, "Largest record footprint radius in pixels; default 48")->group(ic);
+  cmd->add_option("--ic-min-px", r.ic_min_px, "Smallest record footprint radius in pixels; default 6 (hessian: 1.5)")->group(ic);
+  cmd->add_option("--ic-max-px", r.ic_max_px, "Largest record footprint radius in pixels; default 48 (hessian: 64)")->group(ic);
   cmd->add_option("--ic-coverage", r.ic_coverage,
                   "Weight sum below which a site gets a record (ward: 2 = two records at half their reach; default per metric)")
       ->group(ic);
@@ -406,7 +461,7 @@ int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
   const RenderResult result = render(global, cli, scene, options);
 
   const bool wrote = result.samples_done > 0 || (options.method == RenderMethod::IrradianceCache && !result.color.empty());  // an image of no samples holds nothing worth keeping
-  if (wrote) write_image(output, format, scene, options, result, cli.exposure);
+  if (wrote) write_image(output, format, scene, options, result, cli.exposure, cli.png_layer);
   // A build stopped early still made valid records: they are kept (a later --cache-in completes them).
   const bool save_cache_file = !cli.cache_out.empty() && (!result.interrupted || !result.ic_records.empty());
   if (save_cache_file) save_cache(cli.cache_out, scene, identity, options, result);

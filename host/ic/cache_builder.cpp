@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
+#include "ic/cpu_cache.h"
 #include "shared/pixel_tiles.h"
 #include "shared/ic_common.h"
 #include "shared/layout.h"
@@ -17,6 +20,10 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 // Records per submission: about a second of lavapipe work at 1024 rays each, so progress moves
 // and no submission comes near the fence timeout.
 constexpr uint32_t k_records_per_submission = 512;
+
+// The record-budget search's first Hessian threshold: coarse enough that on the scenes measured
+// (docs/hessian.md) it makes fewer records than any budget above the first level's grid.
+constexpr float k_budget_first_error = 0.05f;
 
 vk::Buffer storage(vk::Context& ctx, size_t bytes, const char* name) {
   return vk::Buffer(ctx, std::max<size_t>(bytes, 16), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
@@ -135,9 +142,32 @@ std::vector<gpu::IcRecord> CacheBuilder::compute_records(const std::vector<uint3
 std::vector<gpu::IcRecord> CacheBuilder::sample_records(const std::vector<uint32_t>& sites, uint32_t level, uint64_t& rays,
                                                         const CacheProgress& progress, uint32_t level_index,
                                                         uint32_t levels) {
+  const bool hessian = push_.metric == gpu::k_ic_metric_hessian;
+  // Hessian records already made at these sites (earlier budget tries) are re-shaped, not traced.
+  std::vector<uint32_t> trace;
+  for (uint32_t site : sites)
+    if (!hessian || !raw_by_site_.count(site)) trace.push_back(site);
+  std::vector<gpu::IcRecord> traced_records = trace_records(trace, level, rays, progress, level_index, levels);
+  if (hessian)
+    for (const gpu::IcRecord& r : traced_records) raw_by_site_[r.site] = r;
+  if (!hessian) return traced_records;
+  std::vector<gpu::IcRecord> out;
+  out.reserve(sites.size());
+  for (uint32_t site : sites) {
+    const auto it = raw_by_site_.find(site);
+    if (it == raw_by_site_.end()) break;  // stopped early: the sites from here on have no record
+    out.push_back(shape_record(it->second, push_));
+  }
+  return out;
+}
+
+std::vector<gpu::IcRecord> CacheBuilder::trace_records(const std::vector<uint32_t>& sites, uint32_t level, uint64_t& rays,
+                                                       const CacheProgress& progress, uint32_t level_index,
+                                                       uint32_t levels) {
+  if (sites.empty()) return {};
   const vk::ComputePipeline& pipeline =
-      render_pipeline(pipelines_, "passes/cache_sample", tables_.feature_mask, binding_types(), sizeof(gpu::IcPush), {},
-                      gpu::k_ic_record_lanes);
+      render_pipeline(pipelines_, "passes/cache_sample", tables_.feature_mask, binding_types(), sizeof(gpu::IcPush),
+                      {{ICVK_SPEC_IC_HESSIAN, push_.hessian}}, gpu::k_ic_record_lanes);
   const uint32_t first = static_cast<uint32_t>(records_.size());
   std::vector<glm::uvec2> site_pairs(sites.size());
   for (size_t i = 0; i < sites.size(); ++i) site_pairs[i] = glm::uvec2(sites[i], 0u);
@@ -166,6 +196,70 @@ std::vector<gpu::IcRecord> CacheBuilder::sample_records(const std::vector<uint32
 
 bool CacheBuilder::build(const RenderAccumulators& g, IcStats& stats, std::vector<PassTime>& host_passes,
                          const CacheProgress& progress) {
+  return settings_.target_records > 0 ? build_to_budget(g, stats, host_passes, progress)
+                                      : build_once(g, stats, host_passes, progress);
+}
+
+bool CacheBuilder::build_to_budget(const RenderAccumulators& g, IcStats& stats, std::vector<PassTime>& host_passes,
+                                   const CacheProgress& progress) {
+  const std::vector<gpu::IcRecord> initial = records_;
+  const uint32_t target = settings_.target_records;
+  const auto within = [&](uint32_t made) {
+    return std::fabs(double(made) / double(target) - 1.0) <= double(settings_.budget_tolerance);
+  };
+  std::vector<std::pair<float, uint32_t>> tried;
+  uint64_t rays = 0;
+  constexpr uint32_t k_max_tries = 12;
+  // Hessian records are traced once per site over all tries, so the search starts coarse (few
+  // records) and works up: each try then traces only the sites it adds. The split sphere traces
+  // every try afresh and starts from the settings' a.
+  const bool hessian = settings_.metric == IcMetric::Hessian;
+  float knob = hessian ? k_budget_first_error : budget_knob(settings_);
+  for (uint32_t attempt = 0;; ++attempt) {
+    set_budget_knob(push_, settings_, knob, scene_size_);
+    set_records(initial);
+    IcStats s;
+    s.initial_records = stats.initial_records;
+    s.gather_rays = rays;
+    const bool finished = build_once(g, s, host_passes, progress);
+    rays = s.gather_rays;
+    const uint32_t made = static_cast<uint32_t>(records_.size() - initial.size());
+    tried.emplace_back(knob, made);
+    s.budget_tries = attempt + 1;
+    s.budget_knob = knob;
+    stats = s;
+    if (!finished) return false;
+    if (within(made)) return true;
+    const float next = next_budget_knob(settings_, tried, target);
+    const bool repeated = std::any_of(tried.begin(), tried.end(), [&](const auto& t) { return t.first == next; });
+    if (attempt + 1 >= k_max_tries || repeated || s.record_limit_reached) {
+      // Out of tries, or the count cannot move further (the clamps or the record limit hold it):
+      // keep the nearest build and say so.
+      const auto best = std::min_element(tried.begin(), tried.end(), [&](const auto& a, const auto& b) {
+        return std::fabs(std::log(double(std::max(a.second, 1u)) / target)) <
+               std::fabs(std::log(double(std::max(b.second, 1u)) / target));
+      });
+      std::fprintf(stderr, "icvk: the record budget %u was not reached within %.0f %% after %u builds; keeping %u records\n",
+                   target, 100.0 * double(settings_.budget_tolerance), attempt + 1, best->second);
+      if (best->first == knob) return true;
+      knob = best->first;
+      set_budget_knob(push_, settings_, knob, scene_size_);
+      set_records(initial);
+      IcStats b;
+      b.initial_records = stats.initial_records;
+      b.gather_rays = rays;
+      const bool ok = build_once(g, b, host_passes, progress);
+      b.budget_tries = attempt + 2;
+      b.budget_knob = knob;
+      stats = b;
+      return ok;
+    }
+    knob = next;
+  }
+}
+
+bool CacheBuilder::build_once(const RenderAccumulators& g, IcStats& stats, std::vector<PassTime>& host_passes,
+                              const CacheProgress& progress) {
   const std::vector<uint32_t> spacings = level_spacings(settings_, frame_.width, frame_.height);
   const float threshold = coverage_threshold(settings_);
   const uint32_t levels = static_cast<uint32_t>(spacings.size());

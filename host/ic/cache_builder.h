@@ -5,7 +5,11 @@
 //   radii are neighbour-clamped and the footprints re-binned into tiles. Repeat to the finest level.
 //   Pass 2, the splat: every pixel interpolates the records of its tile, with gradients.
 // No record is added during the final interpolation, so no seams appear between passes.
+// With a record budget (IcSettings::target_records) pass 1 runs until the count is within the
+// tolerance, searching the knob (ic_settings.h next_budget_knob); Hessian records are kept raw per
+// site across the tries, so a site's rays are traced once and only the radii are re-shaped.
 #pragma once
+#include <unordered_map>
 #include <vector>
 
 #include "ic/cache_build_steps.h"
@@ -44,11 +48,18 @@ class CacheBuilder {
   static const std::vector<VkDescriptorType>& binding_types();
 
  private:
+  bool build_once(const RenderAccumulators& gbuffer, IcStats& stats, std::vector<PassTime>& host_passes,
+                  const CacheProgress& progress);
+  bool build_to_budget(const RenderAccumulators& gbuffer, IcStats& stats, std::vector<PassTime>& host_passes,
+                       const CacheProgress& progress);
   void upload_records();
   // Computes records for `sites` into GPU slots from records_.size() on and returns them; stops
   // early (fewer records) when progress says so.
   std::vector<gpu::IcRecord> sample_records(const std::vector<uint32_t>& sites, uint32_t level, uint64_t& rays,
                                             const CacheProgress& progress, uint32_t level_index, uint32_t levels);
+  // The record kernel on `sites` (records as it writes them: Hessian ones raw).
+  std::vector<gpu::IcRecord> trace_records(const std::vector<uint32_t>& sites, uint32_t level, uint64_t& rays,
+                                           const CacheProgress& progress, uint32_t level_index, uint32_t levels);
 
   vk::Context& ctx_;
   vk::PipelineLibrary& pipelines_;
@@ -62,6 +73,7 @@ class CacheBuilder {
   size_t pixels_;
   uint32_t capacity_;
   std::vector<gpu::IcRecord> records_;
+  std::unordered_map<uint32_t, gpu::IcRecord> raw_by_site_;  // Hessian records as the kernel wrote them
   TileBins bins_;
   vk::Buffer sites_, records_gpu_, tile_ranges_, tile_entries_, result_, direct_, image_;
 };

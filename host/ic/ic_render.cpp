@@ -120,7 +120,7 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
     }
   }
   r.ic_records = builder.records();
-  r.ic_overlay = record_overlay(r.color, w, h, s.accuracy, r.ic_records);
+  r.ic_overlay = record_overlay(r.color, frame, builder.push().accuracy, r.ic_records);
   r.rays += r.ic.gather_rays;
   for (const char* pass : {"ic coverage", "ic records", "ic splat", "ic resolve"}) {
     const vk::PassTiming* t = timings.find(pass);

@@ -53,6 +53,8 @@ Measured measure(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& 
   run.family = method.family == StudyFamily::PathTracer ? "pt" : "cache";
   run.spp = r.samples_done;
   run.accuracy = o.method == RenderMethod::IrradianceCache ? double(o.ic.accuracy) : 0.0;
+  if (o.method == RenderMethod::IrradianceCache && o.ic.metric == IcMetric::Hessian)
+    run.error = r.ic.budget_tries ? double(r.ic.budget_knob) : double(o.ic.error);
   run.records = r.ic.records;
   run.rays = r.rays;
   run.fallback_pixels = r.ic.fallback_pixels;
@@ -133,7 +135,10 @@ std::vector<PlannedRun> plan(const StudyLadders& ladders, bool hard, const std::
       runs.push_back({&m, "accuracy", double(IcSettings{}.accuracy)});
       continue;
     }
-    for (float a : ladders.accuracies) runs.push_back({&m, "accuracy", double(a)});
+    if (m.hessian)
+      for (float e : ladders.errors) runs.push_back({&m, "error", double(e)});
+    else
+      for (float a : ladders.accuracies) runs.push_back({&m, "accuracy", double(a)});
     if (m.budgets)
       for (uint32_t b : ladders.budgets) runs.push_back({&m, "budget", double(b)});
   }
@@ -277,9 +282,15 @@ StudyResults run_study(vk::Context& ctx, vk::PipelineLibrary& pipelines, const s
         m = measure(ctx, pipelines, scene, o, *p.method, ref);
       } else {
         o.spp = ladders.cache_direct_spp;
-        if (p.knob == "accuracy") {
-          o.ic.accuracy = float(p.value);
+        if (p.knob == "accuracy" || p.knob == "error") {
+          (p.knob == "error" ? o.ic.error : o.ic.accuracy) = float(p.value);
           m = measure(ctx, pipelines, scene, o, *p.method, ref);
+        } else if (p.method->hessian) {
+          // The Hessian methods' budget: the cache's own record-budget mode (eps searched within the
+          // build, rays traced once per site), so one render; its time includes the search.
+          o.ic.target_records = uint32_t(p.value);
+          m = measure(ctx, pipelines, scene, o, *p.method, ref);
+          m.run.budget = o.ic.target_records;
         } else {
           // A record budget: the accuracy is searched for (at most three renders); the run kept is
           // the one nearest the budget, and it says how many records it made.

@@ -34,6 +34,8 @@ bool same_records(const RenderOptions& a, const RenderOptions& b) {
   const IcSettings &x = a.ic, &y = b.ic;
   return a.method == b.method && a.seed == b.seed && a.max_depth == b.max_depth && a.rr_start_depth == b.rr_start_depth &&
          x.accuracy == y.accuracy && x.rays == y.rays && x.metric == y.metric && x.bounces == y.bounces &&
+         x.hessian == y.hessian && x.error == y.error && x.max_aspect == y.max_aspect && x.gradient == y.gradient &&
+         x.target_records == y.target_records &&
          x.neighbor_clamp == y.neighbor_clamp && x.behind_test == y.behind_test &&
          x.normal_limit == y.normal_limit && x.gradient_limit == y.gradient_limit && x.gradient_cap == y.gradient_cap &&
          x.world_clamp == y.world_clamp && x.screen_clamp == y.screen_clamp && x.cache_direct == y.cache_direct &&

@@ -48,7 +48,7 @@ RenderOptions job_options(const RenderOptions& base, const PanelControls& c) {
   RenderOptions o = base;
   o.method = c.method;
   o.max_depth = static_cast<uint32_t>(c.max_depth);
-  o.ic.metric = c.metric;
+  if (o.ic.metric != c.metric) use_metric(o.ic, c.metric);
   o.ic.accuracy = c.accuracy;
   o.ic.gradients = c.gradients;
   o.ic.neighbor_clamp = c.neighbor_clamp;

@@ -87,9 +87,9 @@ bool Panel::build(PanelControls& c, const PanelFigures& f) {
     c.method = method == 1 ? RenderMethod::IrradianceCache : RenderMethod::PathTrace;
     changed |= ImGui::SliderInt("bounces", &c.max_depth, 1, 16);
     if (c.method == RenderMethod::IrradianceCache) {
-      int metric = c.metric == IcMetric::TabellionLamorlette ? 1 : 0;
-      changed |= ImGui::Combo("metric", &metric, "ward\0tl\0");
-      c.metric = metric == 1 ? IcMetric::TabellionLamorlette : IcMetric::Ward;
+      int metric = static_cast<int>(c.metric);
+      changed |= ImGui::Combo("metric", &metric, "ward\0tl\0hessian\0");
+      c.metric = static_cast<IcMetric>(metric);
       // Applied on release: every value while dragging would restart the build.
       ImGui::SliderFloat("accuracy", &c.accuracy, 0.05f, 1.0f, "%.2f");
       changed |= ImGui::IsItemDeactivatedAfterEdit();

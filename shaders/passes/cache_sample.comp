@@ -3,12 +3,16 @@
 // every 64th stratum of the M x N hemisphere from the record's G-buffer point (shared/ic_gather.h)
 // and keeps it in shared memory; then each lane adds the wall terms of its strata (the
 // translational gradient needs the neighbours' radiance and distance), and lane 0 sums the
-// lanes in order and finishes the record (shared/ic_gradients.h).
+// lanes in order and finishes the record (shared/ic_gradients.h). With ICVK_SPEC_IC_HESSIAN the
+// lanes also sum the hit-point mesh's edges (shared/ic_hessian_mesh.h) for the record's Hessian
+// and triangle gradient; the record is then written raw and the host shapes its radii
+// (shared/ic_hessian_record.h).
 #extension GL_GOOGLE_include_directive : require
 #include "lib/scene_shading.glsl"
 #include "shared/ic_common.h"
 
 layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
+layout(constant_id = ICVK_SPEC_IC_HESSIAN) const uint c_hessian = 0u;
 layout(push_constant) uniform Push { IcPush pc; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_POSITION) readonly buffer G0 { vec4 g_position[]; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_NORMAL) readonly buffer G1 { vec4 g_normal[]; };
@@ -18,10 +22,23 @@ layout(std430, binding = ICVK_BINDING_IC_RECORDS) writeonly buffer Records { IcR
 
 shared vec4 s_strata[k_ic_max_strata];
 
+// Per lane: luminance sum and sample count of its strata (the relative Hessian's mean).
+shared vec2 s_luminance[k_ic_record_lanes];
+
 vec4 ic_stratum(uint j, uint k) { return s_strata[j * pc.strata_n + k]; }
 
 #include "shared/ic_gradients.h"
 #include "shared/ic_gather.h"
+
+// The record's site and the gather's seed, for ic_stratum_dir (the mesh recomputes each sample's
+// direction rather than keep a second array in shared memory).
+uint g_site;
+uint g_seed;
+vec3 ic_stratum_dir(uint j, uint k) {
+  return sample_cosine_stratum(j, k, pc.strata_m, pc.strata_n, rng_2d(g_site, 0u, j * pc.strata_n + k, g_seed));
+}
+
+#include "shared/ic_hessian_record.h"
 
 // The lanes' sums reuse the strata's shared memory (src/ic/cpu_cache.cpp checks that they fit).
 const uint k_sum_vec4s = 7u;
@@ -35,6 +52,35 @@ void store_sums(uint lane, IcSums s) {
   s_strata[b + 4u] = vec4(s.trans_r, 0.0);
   s_strata[b + 5u] = vec4(s.trans_g, 0.0);
   s_strata[b + 6u] = vec4(s.trans_b, 0.0);
+}
+
+// The mesh sums go after all lanes' IcSums.
+const uint k_mesh_base = k_sum_vec4s * k_ic_record_lanes;
+
+void store_mesh_sums(uint lane, IcMeshSums s) {
+  uint b = k_mesh_base + lane * k_sum_vec4s;
+  s_strata[b] = s.e;
+  s_strata[b + 1u] = vec4(s.grad_r, s.hess_unit.x);
+  s_strata[b + 2u] = vec4(s.grad_g, s.hess_unit.y);
+  s_strata[b + 3u] = vec4(s.grad_b, s.hess_unit.z);
+  s_strata[b + 4u] = vec4(s.hess_r, s.grad_unit.x);
+  s_strata[b + 5u] = vec4(s.hess_g, s.grad_unit.y);
+  s_strata[b + 6u] = vec4(s.hess_b, s.grad_unit.z);
+}
+
+IcMeshSums load_mesh_sums(uint lane) {
+  uint b = k_mesh_base + lane * k_sum_vec4s;
+  IcMeshSums s;
+  s.e = s_strata[b];
+  s.grad_r = s_strata[b + 1u].xyz;
+  s.grad_g = s_strata[b + 2u].xyz;
+  s.grad_b = s_strata[b + 3u].xyz;
+  s.hess_r = s_strata[b + 4u].xyz;
+  s.hess_g = s_strata[b + 5u].xyz;
+  s.hess_b = s_strata[b + 6u].xyz;
+  s.hess_unit = vec3(s_strata[b + 1u].w, s_strata[b + 2u].w, s_strata[b + 3u].w);
+  s.grad_unit = vec3(s_strata[b + 4u].w, s_strata[b + 5u].w, s_strata[b + 6u].w);
+  return s;
 }
 
 IcSums load_sums(uint lane) {
@@ -73,8 +119,11 @@ void main() {
   FrameUniforms g = ic_gather_frame(frame, pc.bounces);
   uint m = pc.strata_m;
   uint n = pc.strata_n;
+  g_site = site;
+  g_seed = g.seed;
 
   IcSums sums = ic_empty_sums();
+  vec2 luminance = vec2(0.0);
   for (uint s = lane; s < m * n; s += lanes) {
     uint j = s / n;
     uint k = s - j * n;
@@ -82,19 +131,55 @@ void main() {
     s_strata[s] = vec4(gs.radiance, gs.distance);
     ic_add_sample(sums, gs.local_dir, gs.radiance, gs.distance, ic_rotation_min_cos(m));
     sums.rays += gs.rays;
+    if (gs.distance != k_ic_no_sample) luminance += vec2(ic_luminance(gs.radiance), 1.0);
   }
+  if (c_hessian != k_ic_hessian_none) s_luminance[lane] = luminance;
   barrier();
   for (uint s = lane; s < m * n; s += lanes) {
     uint j = s / n;
     ic_add_walls(sums, j, s - j * n, m, n);
   }
+  IcMeshSums mesh = ic_mesh_empty();
+  uint mode = c_hessian;
+  float mean_y = 0.0;
+  if (c_hessian != k_ic_hessian_none) {
+    // Every lane sums the lanes' luminance in the same order, so all agree on the mode: a black
+    // hemisphere falls back to the geometric Hessian.
+    vec2 total_y = vec2(0.0);
+    for (uint l = 0u; l < lanes; ++l) total_y += s_luminance[l];
+    mean_y = total_y.y > 0.0 ? total_y.x / total_y.y : 0.0;
+    if (!(mean_y > 0.0)) mode = k_ic_hessian_geometric;
+    uint pole = ic_mesh_pole_sector(n);
+    for (uint s = lane; s < m * n; s += lanes) {
+      uint j = s / n;
+      ic_mesh_add_stratum(mesh, mode, j, s - j * n, m, n, pole, pc.far_distance);
+    }
+  }
   barrier();
   store_sums(lane, sums);
+  if (c_hessian != k_ic_hessian_none) store_mesh_sums(lane, mesh);
   barrier();
   if (lane != 0u) return;
   IcSums total = load_sums(0u);
   for (uint l = 1u; l < lanes; ++l) ic_merge_sums(total, load_sums(l));
   float pixel_width = ic_pixel_width(gg.w, normalize(position - frame.cam_position), ng);
-  records[record] = ic_finish_record(total, m, n, position, ns, t, b, pixel_width, site, pc);
+  IcPush p = pc;
+  if (pc.metric == k_ic_metric_hessian) p.flags &= ~k_ic_gradient_cap;  // the host caps once it has the radii
+  if (c_hessian != k_ic_hessian_none) {
+    IcMeshSums mesh_total = load_mesh_sums(0u);
+    for (uint l = 1u; l < lanes; ++l) ic_mesh_merge(mesh_total, load_mesh_sums(l));
+    // Split-sphere records with triangle gradients: the W&H sums' translational part is replaced
+    // before the radius (and its gradient limit) is computed.
+    if ((pc.flags & k_ic_triangle_gradient) != 0u) {
+      total.trans_r = ic_mesh_tangent_gradient(mesh_total.grad_r);
+      total.trans_g = ic_mesh_tangent_gradient(mesh_total.grad_g);
+      total.trans_b = ic_mesh_tangent_gradient(mesh_total.grad_b);
+    }
+    IcRecord r = ic_finish_record(total, m, n, position, ns, t, b, pixel_width, site, p);
+    if (pc.metric == k_ic_metric_hessian) r = ic_hessian_raw_record(r, mesh_total, mode, mean_y, t, b);
+    records[record] = r;
+  } else {
+    records[record] = ic_finish_record(total, m, n, position, ns, t, b, pixel_width, site, p);
+  }
   sites[record].y = total.rays;
 }

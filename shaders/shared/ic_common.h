@@ -9,6 +9,14 @@ ICVK_BEGIN
 // Error metrics (IcPush::metric).
 const uint k_ic_metric_ward = 0u;  // split sphere, w = 1/eps - 1/a (Ward 1988; Krivanek & Gautron 2009)
 const uint k_ic_metric_tl = 1u;    // Tabellion & Lamorlette 2004, w = 1 - max(eps_p, eps_n)
+const uint k_ic_metric_hessian = 2u;  // Hessian radii, elliptical tent weights (Schwarzhaupt et al. 2012)
+
+// IcPush::hessian, and the record kernel's ICVK_SPEC_IC_HESSIAN: which Hessian sizes the records
+// (shared/ic_hessian_mesh.h). 0 (none) for the split-sphere metrics without triangle gradients.
+const uint k_ic_hessian_none = 0u;
+const uint k_ic_hessian_occlusion = 1u;    // triangles of adjacent hit points, farthest-vertex radiance
+const uint k_ic_hessian_radiometric = 2u;  // every stratum its own patch, occlusion-unaware (Jarosz 2012)
+const uint k_ic_hessian_geometric = 3u;    // the same patches at unit radiance
 
 // IcPush::flags: each fix-up of REFERENCE.md a.3/a.4 can be switched off on its own.
 const uint k_ic_gradients = 1u;         // extrapolate with the rotational and translational gradients
@@ -20,6 +28,8 @@ const uint k_ic_world_clamp = 32u;      // R_i within world-space [min, max] rel
 const uint k_ic_screen_clamp = 64u;     // footprint a R_i within [min_px, max_px] pixels (ray cone)
 const uint k_ic_neighbor_clamp = 128u;  // R_i <= R_j + |x_i - x_j| (host, src/ic/cache_build_steps.cpp)
 const uint k_ic_cache_direct = 256u;    // records hold total irradiance (no per-pixel direct pass)
+const uint k_ic_second_order = 512u;    // extrapolate with the Hessian too (Jarosz et al. 2012)
+const uint k_ic_triangle_gradient = 1024u;  // translational gradient from the hit-point triangles, not W&H
 
 // IcRecord::level_flags: the level in the low 8 bits, and what the fix-ups did to the record.
 const uint k_ic_level_mask = 255u;
@@ -28,6 +38,8 @@ const uint k_ic_record_gradient_capped = 512u;   // the translational gradient w
 const uint k_ic_record_min_clamped = 1024u;      // R raised to its minimum
 const uint k_ic_record_max_clamped = 2048u;      // R lowered to its maximum
 const uint k_ic_record_neighbor_clamped = 4096u; // neighbour clamping shortened R
+const uint k_ic_record_aspect_clamped = 8192u;   // the major radius was cut to max_aspect times the minor
+const uint k_ic_record_geometric = 16384u;       // all-black hemisphere: radii from the geometric Hessian
 
 // Gather rays whose direction is more than 10 degrees above the horizon (cos theta > 0.173) give
 // the record's minimum distance (Mitsuba irrcache.cpp: grazing hits say little about the scale of

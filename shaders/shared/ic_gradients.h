@@ -223,6 +223,15 @@ INLINE IcRecord ic_finish_record(IcSums s, uint m, uint n, vec3 position, vec3 n
   IcRadius rr = ic_radius_bounds(radius, pixel_width, p);
   r.radius = rr.value;
   r.radius_unclamped = rr.unclamped;
+  // A circle: both semi-axes R_i, no Hessian.
+  r.axis_u = t;
+  r.radius_v = rr.value;
+  r.radius_v_unclamped = rr.unclamped;
+  r.hess_r = vec3(0.0f);
+  r.hess_g = vec3(0.0f);
+  r.hess_b = vec3(0.0f);
+  r.lambda_u = 0.0f;
+  r.lambda_v = 0.0f;
   r.radius_min = rr.lo;
   r.radius_max = rr.hi;
   flags |= rr.flags;

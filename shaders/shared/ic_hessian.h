@@ -88,6 +88,114 @@ INLINE IcEdgeIntegrals ic_edge_integrals(vec3 ra, vec3 rb) {
   return k;
 }
 
+// The same quantities in the form the derivatives use, computed without the recurrences'
+// cancellation (docs/hessian.md). With e^ = e/|e|, h = |c|/|e| the distance from x to the edge's
+// line, p^ = e^ x c^ the unit vector from x to the line's nearest point, s = r . e^ and s = h tan phi
+// along the line, Q = h^2 sec^2 phi and
+//   int s^m ds / Q^n = h^(m+1-2n) int sin^m(phi) cos^(2n-2-m)(phi) dphi
+// over [phi_a, phi_b] (phi_b - phi_a = theta, the angle the edge subtends). The antiderivatives'
+// differences are written so that no two terms cancel, whatever theta and wherever the edge lies on
+// its line: with sigma = phi_a + phi_b, delta = pi - |sigma| (0 when the edge lies far out along
+// its line, where cos phi is small all along it) and u = sin^2(delta/2),
+//   int cos^2         = (theta - sin theta)/2 + u sin theta
+//   int sin cos       = sgn(sigma) sin(delta) sin(theta) / 2
+//   int cos^4         = g(theta) + 2 u sin(theta) sin^2(theta/2) + u^2 sin(theta) cos(theta),
+//                       g(theta) = 3 theta/8 - sin(theta)/2 + sin(2 theta)/16
+//   int sin cos^3     = sgn(sigma) sin(delta) sin(theta) (u + cos(delta) sin^2(theta/2)) / 2
+//   int sin^2 cos^2   = (2 theta - sin 2 theta)/16 + u (1 - u) sin(theta) cos(theta)
+// every term non-negative for theta <= pi/2 (the differences theta - sin theta and g by their
+// series below 0.5 rad), so the float result keeps its relative precision where the recurrences
+// lose ~1/theta^2 (I2) and ~1/theta^4 (I3). Then
+//   q = int r / Q^2 dt = (h p^ A20 + e^ A21) / |e|
+//   M = int r r^T / Q^3 dt = (h^2 A30 p^p^T + h A31 sym(p^, e^) + A32 e^e^T) / |e|
+// (A_nm the integrals above), I1 = theta / |c| and I2 = A20 / |e|. c is computed as r x e from
+// the nearer endpoint r (the same vector as r_a x r_b, without its cancellation for short edges).
+struct IcEdgeMoments {
+  vec3 c;  // r_a x r_b
+  float i1;
+  float i2;
+  vec3 q;
+  vec3 p_hat;  // M's parts: M = m_pp p^p^T + m_pe sym(p^, e^) + m_ee e^e^T
+  vec3 e_hat;
+  float m_pp;
+  float m_pe;
+  float m_ee;
+};
+
+// x - sin x, by its series below 0.5 (where the difference would cancel).
+INLINE float ic_x_minus_sin(float x) {
+  if (x >= 0.5f) return x - sin(x);
+  float x2 = x * x;
+  return x * x2 * (1.0f / 6.0f - x2 * (1.0f / 120.0f - x2 * (1.0f / 5040.0f - x2 * (1.0f / 362880.0f))));
+}
+
+// 3x/8 - sin(x)/2 + sin(2x)/16 = x^5/80 - x^7/672 + x^9/11520 - ... (below 0.5).
+INLINE float ic_cos4_tail(float x) {
+  if (x >= 0.5f) return 0.375f * x - 0.5f * sin(x) + 0.0625f * sin(2.0f * x);
+  float x2 = x * x;
+  float x5 = x2 * x2 * x;
+  return x5 * (1.0f / 80.0f - x2 * (1.0f / 672.0f - x2 * (1.0f / 11520.0f - x2 * (127.5f / 39916800.0f))));
+}
+
+INLINE IcEdgeMoments ic_edge_moments(vec3 ra, vec3 rb) {
+  IcEdgeMoments m;
+  m.i1 = 0.0f;
+  m.i2 = 0.0f;
+  m.q = vec3(0.0f);
+  m.p_hat = vec3(0.0f);
+  m.e_hat = vec3(0.0f);
+  m.m_pp = 0.0f;
+  m.m_pe = 0.0f;
+  m.m_ee = 0.0f;
+  vec3 e = rb - ra;
+  float ra2 = dot(ra, ra);
+  float rb2 = dot(rb, rb);
+  vec3 c = cross(ra2 <= rb2 ? ra : rb, e);
+  m.c = c;
+  float c2 = dot(c, c);
+  float e2 = dot(e, e);
+  // A line through x (or a zero-length edge): the terms vanish with n . c, except near it.
+  if (!(e2 > 0.0f) || !(c2 > 1e-12f * min(ra2, rb2) * e2)) return m;
+  float el = sqrt(e2);
+  float cl = sqrt(c2);
+  float h = cl / el;
+  vec3 eh = e / el;
+  vec3 ph = cross(eh, c / cl);
+  float theta = atan(cl, dot(ra, rb));
+  float phi_a = atan(dot(ra, eh), h);
+  float sigma = 2.0f * phi_a + theta;  // phi_a + phi_b
+  float delta = max(k_pi - abs(sigma), 0.0f);
+  float sgn = sigma < 0.0f ? -1.0f : 1.0f;
+  float st = sin(theta);
+  float ct = cos(theta);
+  float sh = sin(0.5f * theta);
+  float sh2 = sh * sh;
+  float sd = sin(delta);
+  float cd = cos(delta);
+  float sq = sin(0.5f * delta);
+  float u = sq * sq;
+  float c2i = 0.5f * ic_x_minus_sin(theta) + u * st;                       // int cos^2
+  float sci = 0.5f * sgn * sd * st;                                         // int sin cos
+  float c4i = ic_cos4_tail(theta) + 2.0f * u * st * sh2 + u * u * st * ct;  // int cos^4
+  float sc3i = 0.5f * sgn * sd * st * (u + cd * sh2);                       // int sin cos^3
+  float s2c2i = 0.0625f * ic_x_minus_sin(2.0f * theta) + u * (1.0f - u) * st * ct;  // int sin^2 cos^2
+  float ih = 1.0f / h;
+  float ih2 = ih * ih;
+  float a20 = c2i * ih2 * ih;
+  float a21 = sci * ih2;
+  m.i1 = theta / cl;
+  m.i2 = a20 / el;
+  m.q = (h * a20 * ph + a21 * eh) / el;
+  m.p_hat = ph;
+  m.e_hat = eh;
+  // h^2 A30 = C4 / h^3, h A31 = SC3 / h^3, A32 = S2C2 / h^3.
+  float k = ih2 * ih / el;
+  m.m_pp = c4i * k;
+  m.m_pe = sc3i * k;
+  m.m_ee = s2c2i * k;
+  return m;
+}
+
 // a b^T + b a^T
 INLINE mat3 ic_sym(vec3 a, vec3 b) { return outerProduct(a, b) + outerProduct(b, a); }
 
@@ -109,17 +217,17 @@ INLINE IcHessianSums ic_hessian_empty() {
 
 // Adds w times edge a -> b's terms f, grad f, hess f (header comment): w = L/2 gives irradiance,
 // w = 1/(2 pi) the form factor, w = (L_T - L_T')/2 a shared edge (a -> b in T).
+// (ic_edge_moments: hess f = 2 [sym(n x e, q) + (n . c)(4 M - I2 1)], the same as the integral form.)
 INLINE void ic_hessian_add_edge(INOUT(IcHessianSums) s, vec3 ra, vec3 rb, vec3 n, float w) {
-  IcEdgeIntegrals k = ic_edge_integrals(ra, rb);
+  IcEdgeMoments k = ic_edge_moments(ra, rb);
   vec3 e = rb - ra;
-  float nc = dot(n, cross(ra, rb));
+  float nc = dot(n, k.c);
   vec3 ne = cross(n, e);
-  vec3 q = k.i2 * ra + k.j2 * e;
   s.e += w * nc * k.i1;
-  s.grad += w * (k.i1 * ne + (2.0f * nc) * q);
-  mat3 m = ic_sym(ne, q) +
-           (2.0f * nc) * (k.i3 * ic_sym(ra, ra) + k.k3 * ic_sym(e, e) + (2.0f * k.j3) * ic_sym(ra, e)) -
-           (nc * k.i2) * mat3(1.0f);
+  s.grad += w * (k.i1 * ne + (2.0f * nc) * k.q);
+  mat3 mm = k.m_pp * outerProduct(k.p_hat, k.p_hat) + k.m_pe * ic_sym(k.p_hat, k.e_hat) +
+            k.m_ee * outerProduct(k.e_hat, k.e_hat);
+  mat3 m = ic_sym(ne, k.q) + nc * (4.0f * mm - k.i2 * mat3(1.0f));
   s.hess += (2.0f * w) * m;
 }
 

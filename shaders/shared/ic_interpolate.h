@@ -14,6 +14,18 @@
 
 ICVK_BEGIN
 
+// Hessian records: the ellipse distance e = |((d.u)/R_u, (d.v)/R_v, (d.n_i)/R_u)| (Radiance's
+// ellipse test, the normal offset measured on the minor radius) and Radiance's tent product
+// w = (1 - e/a)(1 - sqrt(1 - n.n_i) / sqrt(1 - cos_normal_limit)); the host sets a = 1 for this
+// metric, so the footprint is the ellipse of the Hessian radii.
+INLINE float ic_hessian_weight(IcRecord r, vec3 d, float normal_term, IcPush p) {
+  vec3 v = cross(r.normal, r.axis_u);
+  vec3 q = vec3(dot(d, r.axis_u) / r.radius, dot(d, v) / r.radius_v, dot(d, r.normal) / r.radius);
+  float e = length(q) / p.accuracy;
+  float normal_reach = sqrt(max(1e-12f, 1.0f - p.cos_normal_limit));
+  return max(0.0f, 1.0f - e) * max(0.0f, 1.0f - normal_term / normal_reach);
+}
+
 // The weight of record r at point x with unit normal n (0: the record does not apply).
 //   Ward:  eps = |x - x_i| / R_i + sqrt(1 - n.n_i),  w = a / eps - 1  (the K&G form 1/eps - 1/a,
 //          times a: it reaches 0 at the validity boundary eps = a and 1 at eps = a/2).
@@ -31,6 +43,7 @@ INLINE float ic_weight(IcRecord r, vec3 x, vec3 n, IcPush p) {
       0.5f * dot(d, n + r.normal) < -k_ic_behind_tolerance * p.accuracy * r.radius)
     return 0.0f;
   float normal_term = sqrt(max(0.0f, 1.0f - ndot));
+  if (p.metric == k_ic_metric_hessian) return ic_hessian_weight(r, d, normal_term, p);
   if (p.metric == k_ic_metric_tl) {
     float eps = max(dist / (p.accuracy * r.radius), normal_term / (2.0f * p.accuracy * k_ic_tl_normal_scale));
     return max(0.0f, 1.0f - eps);
@@ -40,8 +53,15 @@ INLINE float ic_weight(IcRecord r, vec3 x, vec3 n, IcPush p) {
   return max(0.0f, p.accuracy / eps - 1.0f);
 }
 
-// E_i + (n_i x n).grad_r + (x - x_i).grad_t per channel (Ward & Heckbert 1992, eq. 12), kept
-// within [0.05, 20] E_i.
+// E_i + (n_i x n).grad_r + (x - x_i).grad_t per channel (Ward & Heckbert 1992, eq. 12), with
+// k_ic_second_order also + (1/2) D^T H D for D the offset in the record's axes (Jarosz et al.
+// 2012), that term kept within +-E_i / 2 so that a noisy Hessian cannot swing the value further
+// than the footprint's own error budget allows; the sum kept within [0.05, 20] E_i.
+INLINE float ic_second_order_term(vec3 h, float du, float dv, float e) {
+  float s = 0.5f * (h.x * du * du + 2.0f * h.y * du * dv + h.z * dv * dv);
+  return clamp(s, -0.5f * e, 0.5f * e);
+}
+
 INLINE vec3 ic_extrapolate(IcRecord r, vec3 x, vec3 n, uint flags) {
   vec3 e = r.irradiance;
   if ((flags & k_ic_gradients) == 0u) return e;
@@ -49,6 +69,12 @@ INLINE vec3 ic_extrapolate(IcRecord r, vec3 x, vec3 n, uint flags) {
   vec3 d = x - r.position;
   vec3 delta = vec3(dot(axis, r.rot_grad_r) + dot(d, r.trans_grad_r), dot(axis, r.rot_grad_g) + dot(d, r.trans_grad_g),
                     dot(axis, r.rot_grad_b) + dot(d, r.trans_grad_b));
+  if ((flags & k_ic_second_order) != 0u) {
+    float du = dot(d, r.axis_u);
+    float dv = dot(d, cross(r.normal, r.axis_u));
+    delta += vec3(ic_second_order_term(r.hess_r, du, dv, e.x), ic_second_order_term(r.hess_g, du, dv, e.y),
+                  ic_second_order_term(r.hess_b, du, dv, e.z));
+  }
   return clamp(e + delta, e * k_ic_extrapolation_min, e * k_ic_extrapolation_max);
 }
 

@@ -51,6 +51,9 @@
 #define ICVK_SPEC_HAS_NORMALS 4
 // cache_splat.comp: 0 sums weights only (coverage), 1 interpolates irradiance too.
 #define ICVK_SPEC_IC_SPLAT_VALUE 5
+// cache_sample.comp: which Hessian mesh the records sum (k_ic_hessian_*; 0: none, so the
+// split-sphere kernel carries no Hessian code).
+#define ICVK_SPEC_IC_HESSIAN 6
 
 // Default 1D workgroup size the host specializes kernels with.
 #define ICVK_DEFAULT_LOCAL_SIZE_X 64

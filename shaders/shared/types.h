@@ -129,7 +129,14 @@ ICVK_STRUCT(SamplePush)
 //   radius_min/max    this record's clamp bounds (world and screen-space limits combined)
 // pixel_width is the world size of one pixel at the record (primary ray cone), site the pixel the
 // record was made at, level_flags the coarse-to-fine level (low 8 bits) and k_ic_record_* flags.
-// Room for later issues: anisotropic records replace the scalar radius by two radii and a tangent.
+// Anisotropic (Hessian) records (shared/ic_hessian_record.h) are ellipses in the tangent plane:
+//   axis_u            unit tangent of the minor axis (largest |eigenvalue| of the Hessian)
+//   radius, radius_v  the semi-axes along axis_u and along v = normal x axis_u (radius <= radius_v);
+//                     split-sphere records are circles, radius_v = radius
+//   radius_v_unclamped radius_v before the clamps (radius_unclamped is that of radius)
+//   hess_r/g/b        the irradiance Hessian per channel in the tangent plane, (uu, uv, vv) in the
+//                     axes u, v: for second-order extrapolation (zero in split-sphere records)
+//   lambda_u, lambda_v the eigenvalues of the relative Hessian the radii came from
 #define ICVK_FIELDS_IcRecord(F) \
   F(vec3, position)              \
   F(float, radius)               \
@@ -148,7 +155,15 @@ ICVK_STRUCT(SamplePush)
   F(vec3, trans_grad_g)          \
   F(uint, site)                  \
   F(vec3, trans_grad_b)          \
-  F(uint, level_flags)
+  F(uint, level_flags)           \
+  F(vec3, axis_u)                \
+  F(float, radius_v)             \
+  F(vec3, hess_r)                \
+  F(float, lambda_u)             \
+  F(vec3, hess_g)                \
+  F(float, lambda_v)             \
+  F(vec3, hess_b)                \
+  F(float, radius_v_unclamped)
 ICVK_STRUCT(IcRecord)
 
 // Push constants of the cache kernels (cache_sample, cache_splat, cache_resolve).
@@ -169,6 +184,10 @@ ICVK_STRUCT(IcRecord)
   F(float, cos_normal_limit)  \
   F(float, direct_scale)      \
   F(uint, bounces)            \
+  F(float, error)             \
+  F(float, far_distance)      \
+  F(float, max_aspect)        \
+  F(uint, hessian)            \
   F(vec4, fallback)
 ICVK_STRUCT(IcPush)
 

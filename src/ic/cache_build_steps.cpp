@@ -43,7 +43,14 @@ TileBins bin_records(const gpu::FrameUniforms& frame, float accuracy, const std:
   std::vector<glm::uvec4> rects(records.size());
   std::vector<uint32_t> counts(tiles + 1, 0);
   for (size_t r = 0; r < records.size(); ++r) {
-    const glm::vec4 px = gpu::ic_screen_bounds(frame, records[r].position, accuracy * records[r].radius);
+    const gpu::IcRecord& rec = records[r];
+    // Circles (split sphere) by their sphere, ellipses (Hessian records) by their ellipsoid.
+    const glm::vec4 px =
+        rec.radius_v == rec.radius
+            ? gpu::ic_screen_bounds(frame, rec.position, accuracy * rec.radius)
+            : gpu::ic_screen_bounds_ellipsoid(frame, rec.position, accuracy * rec.radius * rec.axis_u,
+                                              accuracy * rec.radius_v * glm::cross(rec.normal, rec.axis_u),
+                                              accuracy * rec.radius * rec.normal);
     // x1, y1 are exclusive: the last pixel is ceil(x1) - 1.
     const glm::uvec4 t(static_cast<uint32_t>(px.x) / ts, static_cast<uint32_t>(px.y) / ts,
                        std::min(b.tiles_x - 1, static_cast<uint32_t>(std::max(std::ceil(px.z) - 1.0f, 0.0f)) / ts),
@@ -107,6 +114,7 @@ uint32_t neighbor_clamp(std::vector<gpu::IcRecord>& records, float scene_size) {
         }
     const float clamped = std::clamp(ri, r.radius_min, r.radius_max);
     if (clamped < r.radius) {
+      r.radius_v = r.radius_v == r.radius ? clamped : r.radius_v * (clamped / r.radius);  // an ellipse keeps its shape
       r.radius = clamped;
       r.level_flags |= gpu::k_ic_record_neighbor_clamped;
       ++shortened;

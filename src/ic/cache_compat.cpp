@@ -22,7 +22,8 @@ constexpr FlagName k_flag_names[] = {
     {gpu::k_ic_normal_limit, "normal-limit"},     {gpu::k_ic_gradient_limit, "gradient-limit"},
     {gpu::k_ic_gradient_cap, "gradient-cap"},     {gpu::k_ic_world_clamp, "world-clamp"},
     {gpu::k_ic_screen_clamp, "screen-clamp"},     {gpu::k_ic_neighbor_clamp, "neighbor-clamp"},
-    {gpu::k_ic_cache_direct, "cache-direct"},
+    {gpu::k_ic_cache_direct, "cache-direct"},     {gpu::k_ic_second_order, "second-order"},
+    {gpu::k_ic_triangle_gradient, "triangle-gradient"},
 };
 
 void compare(std::vector<std::string>& out, const char* what, const std::string& file, const std::string& render) {
@@ -45,7 +46,11 @@ CacheCompatibility compare_cache_settings(const CacheFileSettings& f, const Cach
   compare(c.errors, "metric", metric_name(f.metric), metric_name(r.metric));
   compare(c.errors, "gather bounces", std::to_string(f.bounces), std::to_string(r.bounces));
   compare(c.errors, "--ic-cache-direct", on_off(f.flags, gpu::k_ic_cache_direct), on_off(r.flags, gpu::k_ic_cache_direct));
+  // The Hessian variant decides what the records' Hessians and axes mean.
+  compare(c.errors, "Hessian", std::to_string(f.hessian), std::to_string(r.hessian));
   compare(c.notes, "--ic-accuracy", num(double(f.accuracy)), num(double(r.accuracy)));
+  compare(c.notes, "--ic-error", num(double(f.error)), num(double(r.error)));
+  compare(c.notes, "--ic-max-aspect", num(double(f.max_aspect)), num(double(r.max_aspect)));
   compare(c.notes, "strata", std::to_string(f.strata_m) + "x" + std::to_string(f.strata_n),
           std::to_string(r.strata_m) + "x" + std::to_string(r.strata_n));
   compare(c.notes, "footprint px", num(double(f.min_px)) + ".." + num(double(f.max_px)),

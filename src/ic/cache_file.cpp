@@ -20,14 +20,20 @@
 namespace icvk {
 namespace {
 
+uint32_t metric_code(IcMetric m) {
+  return m == IcMetric::Ward ? gpu::k_ic_metric_ward
+         : m == IcMetric::TabellionLamorlette ? gpu::k_ic_metric_tl
+                                              : gpu::k_ic_metric_hessian;
+}
+
 constexpr char k_magic[8] = {'I', 'C', 'V', 'K', 'C', 'A', 'C', 'H'};
 
 // Records go to disk word by word: every field is made of 4-byte components and there is no
-// padding, so 36 little-endian words are the record whatever the host's byte order.
+// padding, so 52 little-endian words are the record whatever the host's byte order.
 #define ICVK_CACHE_FIELD_BYTES(type, name) +sizeof(gpu::IcRecord::name)
 constexpr size_t k_record_field_bytes = 0 ICVK_FIELDS_IcRecord(ICVK_CACHE_FIELD_BYTES);
 #undef ICVK_CACHE_FIELD_BYTES
-static_assert(sizeof(gpu::IcRecord) == k_cache_record_bytes, "docs/cache-file.md: a record is 144 bytes");
+static_assert(sizeof(gpu::IcRecord) == k_cache_record_bytes, "docs/cache-file.md: a record is 208 bytes");
 static_assert(k_record_field_bytes == sizeof(gpu::IcRecord), "IcRecord must have no padding");
 constexpr size_t k_record_words = k_cache_record_bytes / 4;
 
@@ -141,6 +147,9 @@ CacheFileSettings cache_file_settings(const IcSettings& s, uint32_t max_depth, u
   c.coverage_threshold = coverage_threshold(s);
   c.world_min_fraction = s.world_min_fraction;
   c.world_max_fraction = s.world_max_fraction;
+  c.hessian = ic_hessian_mode(s);
+  c.error = s.error;
+  c.max_aspect = s.max_aspect;
   return c;
 }
 
@@ -163,9 +172,13 @@ std::vector<uint8_t> encode_cache_file(const CacheFile& f) {
   w.u32(f.camera.height);
   const CacheFileSettings& s = f.settings;
   w.f32(s.accuracy);
-  w.u32(s.metric == IcMetric::Ward ? gpu::k_ic_metric_ward : gpu::k_ic_metric_tl);
+  w.u32(metric_code(s.metric));
   for (uint32_t v : {s.rays, s.strata_m, s.strata_n, s.bounces, s.max_depth, s.rr_start_depth, s.flags}) w.u32(v);
   for (float v : {s.min_px, s.max_px, s.coverage_threshold, s.world_min_fraction, s.world_max_fraction}) w.f32(v);
+  w.u32(s.hessian);
+  w.f32(s.error);
+  w.f32(s.max_aspect);
+  w.u32(0);  // reserved
   char version[k_cache_version_string_bytes] = {};
   std::memcpy(version, f.icvk_version.data(), std::min(f.icvk_version.size(), sizeof version - 1));
   w.bytes(version, sizeof version);
@@ -234,13 +247,20 @@ CacheFile decode_cache_file(const std::vector<uint8_t>& b, const std::filesystem
   CacheFileSettings& s = f.settings;
   s.accuracy = r.f32();
   const uint32_t metric = r.u32();
-  if (metric != gpu::k_ic_metric_ward && metric != gpu::k_ic_metric_tl)
+  if (metric != gpu::k_ic_metric_ward && metric != gpu::k_ic_metric_tl && metric != gpu::k_ic_metric_hessian)
     bad(path, "corrupt header: unknown metric " + std::to_string(metric));
-  s.metric = metric == gpu::k_ic_metric_ward ? IcMetric::Ward : IcMetric::TabellionLamorlette;
+  s.metric = metric == gpu::k_ic_metric_ward ? IcMetric::Ward
+             : metric == gpu::k_ic_metric_tl ? IcMetric::TabellionLamorlette
+                                             : IcMetric::Hessian;
   for (uint32_t* v : {&s.rays, &s.strata_m, &s.strata_n, &s.bounces, &s.max_depth, &s.rr_start_depth, &s.flags})
     *v = r.u32();
   for (float* v : {&s.min_px, &s.max_px, &s.coverage_threshold, &s.world_min_fraction, &s.world_max_fraction})
     *v = r.f32();
+  s.hessian = r.u32();
+  if (s.hessian > gpu::k_ic_hessian_geometric) bad(path, "corrupt header: unknown Hessian variant " + std::to_string(s.hessian));
+  s.error = r.f32();
+  s.max_aspect = r.f32();
+  r.u32();  // reserved
   const char* version = reinterpret_cast<const char*>(b.data() + r.at());
   const size_t length = strnlen(version, k_cache_version_string_bytes);
   if (length == k_cache_version_string_bytes) bad(path, "corrupt header: the icvk version is not terminated");

@@ -18,10 +18,10 @@
 namespace icvk {
 
 // The version this icvk writes and the only one it reads.
-constexpr uint32_t k_cache_file_version = 1;
+constexpr uint32_t k_cache_file_version = 2;
 // Bytes of the header, of one record and of the checksum that ends the file.
-constexpr uint32_t k_cache_header_bytes = 200;
-constexpr uint32_t k_cache_record_bytes = 144;
+constexpr uint32_t k_cache_header_bytes = 216;
+constexpr uint32_t k_cache_record_bytes = 208;
 constexpr uint32_t k_cache_checksum_bytes = 8;
 constexpr size_t k_cache_version_string_bytes = 32;
 
@@ -37,6 +37,9 @@ struct CacheFileSettings {
   float min_px = 0.0f, max_px = 0.0f;
   float coverage_threshold = 0.0f;
   float world_min_fraction = 0.0f, world_max_fraction = 0.0f;
+  uint32_t hessian = 0;            // k_ic_hessian_* the records were sized (or their gradients made) with
+  float error = 0.0f;              // --ic-error (Hessian metric)
+  float max_aspect = 0.0f;
 };
 
 struct CacheFile {

@@ -13,6 +13,7 @@ namespace {
 // The strata of the record being made on this thread (the kernel's shared memory).
 struct StrataView {
   const glm::vec4* strata = nullptr;
+  const glm::vec3* dirs = nullptr;
   uint32_t n = 0;
 };
 thread_local StrataView t_strata;
@@ -30,6 +31,7 @@ thread_local SplatView t_splat;
 
 namespace icvk::gpu {
 inline vec4 ic_stratum(uint j, uint k) { return t_strata.strata[j * t_strata.n + k]; }
+inline vec3 ic_stratum_dir(uint j, uint k) { return t_strata.dirs[j * t_strata.n + k]; }
 inline IcRecord ic_record(uint i) { return t_splat.records[i]; }
 inline uint ic_tile_entry(uint i) { return t_splat.entries[i]; }
 inline uvec2 ic_tile_range(uint tile) { return uvec2(t_splat.offsets[tile], t_splat.offsets[tile + 1]); }
@@ -37,6 +39,7 @@ inline uvec2 ic_tile_range(uint tile) { return uvec2(t_splat.offsets[tile], t_sp
 
 #include "shared/ic_gather.h"
 #include "shared/ic_gradients.h"
+#include "shared/ic_hessian_record.h"
 #include "shared/ic_interpolate.h"
 #include "shared/pixel_tiles.h"
 
@@ -58,30 +61,58 @@ void parallel_for(size_t count, const SceneTables* tables, Body body) {
   for (std::thread& t : pool) t.join();
 }
 
-// cache_sample.comp stores its lanes' sums (7 vec4 each) over the strata in shared memory.
-static_assert(7 * gpu::k_ic_record_lanes <= gpu::k_ic_max_strata, "the record kernel's lane sums must fit its strata");
+// cache_sample.comp stores its lanes' sums (7 vec4 each, and as many for the mesh sums) over the
+// strata in shared memory.
+static_assert(2 * 7 * gpu::k_ic_record_lanes <= gpu::k_ic_max_strata, "the record kernel's lane sums must fit its strata");
 
 // The kernel's reduction: lane l sums strata l, l + lanes, ...; the lanes are merged in order.
+// Hessian records come out raw, as the kernel writes them (the caller shapes them).
 gpu::IcRecord finish_like_kernel(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs,
                                  const std::vector<uint32_t>& rays, uint32_t m, uint32_t n, const glm::vec3& position,
                                  const glm::vec3& ns, const glm::vec3& t, const glm::vec3& b, float pixel_width,
                                  uint32_t site, const gpu::IcPush& push, uint32_t* total_rays) {
   const uint32_t lanes = gpu::k_ic_record_lanes;
   std::vector<gpu::IcSums> lane_sums(lanes, gpu::ic_empty_sums());
+  std::vector<glm::vec2> luminance(lanes, glm::vec2(0.0f));
   for (uint32_t s = 0; s < m * n; ++s) {
     gpu::IcSums& ls = lane_sums[s % lanes];
     gpu::ic_add_sample(ls, dirs[s], glm::vec3(strata[s]), strata[s].w, gpu::ic_rotation_min_cos(m));
     ls.rays += rays[s];
+    if (strata[s].w != gpu::k_ic_no_sample) luminance[s % lanes] += glm::vec2(gpu::ic_luminance(glm::vec3(strata[s])), 1.0f);
   }
-  t_strata = {strata.data(), n};
+  t_strata = {strata.data(), dirs.data(), n};
   for (uint32_t s = 0; s < m * n; ++s) gpu::ic_add_walls(lane_sums[s % lanes], s / n, s % n, m, n);
   gpu::IcSums total = lane_sums[0];
   for (uint32_t l = 1; l < lanes; ++l) gpu::ic_merge_sums(total, lane_sums[l]);
   if (total_rays) *total_rays = total.rays;
-  return gpu::ic_finish_record(total, m, n, position, ns, t, b, pixel_width, site, push);
+  gpu::IcPush p = push;
+  if (push.metric == gpu::k_ic_metric_hessian) p.flags &= ~gpu::k_ic_gradient_cap;
+  if (push.hessian == gpu::k_ic_hessian_none) return gpu::ic_finish_record(total, m, n, position, ns, t, b, pixel_width, site, p);
+  glm::vec2 total_y(0.0f);
+  for (uint32_t l = 0; l < lanes; ++l) total_y += luminance[l];
+  const float mean_y = total_y.y > 0.0f ? total_y.x / total_y.y : 0.0f;
+  const uint32_t mode = mean_y > 0.0f ? push.hessian : gpu::k_ic_hessian_geometric;
+  const uint32_t pole = gpu::ic_mesh_pole_sector(n);
+  std::vector<gpu::IcMeshSums> mesh(lanes, gpu::ic_mesh_empty());
+  for (uint32_t s = 0; s < m * n; ++s)
+    gpu::ic_mesh_add_stratum(mesh[s % lanes], mode, s / n, s % n, m, n, pole, push.far_distance);
+  gpu::IcMeshSums mesh_total = mesh[0];
+  for (uint32_t l = 1; l < lanes; ++l) gpu::ic_mesh_merge(mesh_total, mesh[l]);
+  if (push.flags & gpu::k_ic_triangle_gradient) {
+    total.trans_r = gpu::ic_mesh_tangent_gradient(mesh_total.grad_r);
+    total.trans_g = gpu::ic_mesh_tangent_gradient(mesh_total.grad_g);
+    total.trans_b = gpu::ic_mesh_tangent_gradient(mesh_total.grad_b);
+  }
+  gpu::IcRecord r = gpu::ic_finish_record(total, m, n, position, ns, t, b, pixel_width, site, p);
+  if (push.metric == gpu::k_ic_metric_hessian) r = gpu::ic_hessian_raw_record(r, mesh_total, mode, mean_y, t, b);
+  return r;
 }
 
 }  // namespace
+
+gpu::IcRecord shape_record(const gpu::IcRecord& raw, const gpu::IcPush& push) {
+  return push.metric == gpu::k_ic_metric_hessian ? gpu::ic_shape_hessian_record(raw, push) : raw;
+}
 
 std::vector<gpu::IcRecord> cpu_records(const SceneTables& tables, const gpu::FrameUniforms& frame, const gpu::IcPush& push,
                                        const GBufferView& g, const std::vector<uint32_t>& sites, uint32_t level,
@@ -112,7 +143,7 @@ std::vector<gpu::IcRecord> cpu_records(const SceneTables& tables, const gpu::Fra
     }
     uint32_t total = 0;
     const float pixel_width = gpu::ic_pixel_width(geo.w, glm::normalize(position - frame.cam_position), ng);
-    out[r] = finish_like_kernel(strata, dirs, ray_counts, m, n, position, ns, t, b, pixel_width, site, p, &total);
+    out[r] = shape_record(finish_like_kernel(strata, dirs, ray_counts, m, n, position, ns, t, b, pixel_width, site, p, &total), p);
     if (rays) (*rays)[r] = total;
   });
   return out;
@@ -131,7 +162,7 @@ gpu::IcRecord cpu_record_from(const std::function<glm::vec4(const glm::vec3& loc
     dirs[s] = gpu::sample_cosine_stratum(s / n, s % n, m, n, xi);
     strata[s] = radiance(dirs[s]);
   }
-  return finish_like_kernel(strata, dirs, rays, m, n, position, normal, t, b, 0.0f, site, push, nullptr);
+  return shape_record(finish_like_kernel(strata, dirs, rays, m, n, position, normal, t, b, 0.0f, site, push, nullptr), push);
 }
 
 std::vector<glm::vec4> cpu_splat(const gpu::FrameUniforms& frame, const gpu::IcPush& push, const GBufferView& g,

@@ -22,7 +22,11 @@ struct GBufferView {
   const std::vector<glm::vec4>* geometry_cone = nullptr;
 };
 
-// Records for `sites` (pixel indices), as cache_sample.comp computes them; rays[i] gets record i's ray count.
+// A record as the cache uses it from one as the record kernel writes it: Hessian records are
+// written raw and shaped here (shared/ic_hessian_record.h); split-sphere records are final already.
+gpu::IcRecord shape_record(const gpu::IcRecord& raw, const gpu::IcPush& push);
+
+// Records for `sites` (pixel indices), as cache_sample.comp computes them and shape_record shapes them; rays[i] gets record i's ray count.
 std::vector<gpu::IcRecord> cpu_records(const SceneTables& tables, const gpu::FrameUniforms& frame, const gpu::IcPush& push,
                                        const GBufferView& g, const std::vector<uint32_t>& sites, uint32_t level,
                                        std::vector<uint32_t>* rays = nullptr);

@@ -41,6 +41,64 @@ void validate(const IcSettings& s) {
           "the coarse site spacing must be at least the fine one");
   require(s.max_records >= 1, "the record limit must be at least 1");
   require(std::isfinite(s.coverage_threshold) && s.coverage_threshold >= 0.0f, "the coverage threshold must be >= 0");
+  require(finite_positive(s.error) && s.error <= 1.0f, "--ic-error " + std::to_string(s.error) + " is not in (0, 1]");
+  require(std::isfinite(s.max_aspect) && s.max_aspect >= 1.0f && s.max_aspect <= 64.0f,
+          "--ic-max-aspect " + std::to_string(s.max_aspect) + " is not in [1, 64]");
+  require(finite_positive(s.hessian_max_angle) && s.hessian_max_angle <= 1.5707964f,
+          "the Hessian records' normal reach must be in (0, pi/2] radians");
+  require(s.target_records == 0 || s.target_records <= s.max_records,
+          "--ic-records " + std::to_string(s.target_records) + " is more than --ic-max-records " +
+              std::to_string(s.max_records));
+  require(std::isfinite(s.budget_tolerance) && s.budget_tolerance > 0.0f && s.budget_tolerance < 1.0f,
+          "the record budget's tolerance must be in (0, 1)");
+  require(!s.second_order || s.metric == IcMetric::Hessian, "--second-order needs --ic-metric hessian (the Hessian)");
+}
+
+void use_metric(IcSettings& s, IcMetric m) {
+  s.metric = m;
+  const IcSettings defaults;
+  if (m == IcMetric::Hessian) {
+    s.min_px = 1.5f;
+    s.max_px = 64.0f;
+  } else {
+    s.min_px = defaults.min_px;
+    s.max_px = defaults.max_px;
+  }
+}
+
+IcMetric parse_metric(const std::string& name) {
+  if (name == "ward") return IcMetric::Ward;
+  if (name == "tl") return IcMetric::TabellionLamorlette;
+  if (name == "hessian") return IcMetric::Hessian;
+  throw std::invalid_argument("unknown cache metric '" + name + "' (ward, tl or hessian)");
+}
+
+IcHessian parse_hessian(const std::string& name) {
+  if (name == "occlusion") return IcHessian::Occlusion;
+  if (name == "radiometric") return IcHessian::Radiometric;
+  if (name == "geometric") return IcHessian::Geometric;
+  throw std::invalid_argument("unknown Hessian '" + name + "' (occlusion, radiometric or geometric)");
+}
+
+uint32_t ic_hessian_mode(const IcSettings& s) {
+  if (s.metric == IcMetric::Hessian) {
+    switch (s.hessian) {
+      case IcHessian::Occlusion: return gpu::k_ic_hessian_occlusion;
+      case IcHessian::Radiometric: return gpu::k_ic_hessian_radiometric;
+      case IcHessian::Geometric: return gpu::k_ic_hessian_geometric;
+    }
+  }
+  // Split-sphere records with triangle gradients need the occlusion mesh.
+  return s.gradient == IcGradient::Triangles ? gpu::k_ic_hessian_occlusion : gpu::k_ic_hessian_none;
+}
+
+const char* hessian_name(IcHessian h) {
+  switch (h) {
+    case IcHessian::Occlusion: return "occlusion";
+    case IcHessian::Radiometric: return "radiometric";
+    case IcHessian::Geometric: return "geometric";
+  }
+  return "?";
 }
 
 float coverage_threshold(const IcSettings& s) {
@@ -50,6 +108,7 @@ float coverage_threshold(const IcSettings& s) {
   // reach. Two rather than one: away from crevices record noise, not interpolation, limits the
   // error, so overlap pays (docs/irradiance-cache.md: at a = 0.4 on the Cornell box, 2.48 % instead
   // of 2.9 % relative RMSE for 12 % more records).
+  // The Hessian metric's tent weights are 1 at the record and fall linearly to 0 at its ellipse.
   return s.metric == IcMetric::Ward ? 2.0f : 1.0f;
 }
 
@@ -64,10 +123,19 @@ uint32_t ic_flags(const IcSettings& s) {
   if (s.screen_clamp) f |= gpu::k_ic_screen_clamp;
   if (s.neighbor_clamp) f |= gpu::k_ic_neighbor_clamp;
   if (s.cache_direct) f |= gpu::k_ic_cache_direct;
+  if (s.second_order) f |= gpu::k_ic_second_order;
+  if (s.gradient == IcGradient::Triangles) f |= gpu::k_ic_triangle_gradient;
   return f;
 }
 
-const char* metric_name(IcMetric m) { return m == IcMetric::Ward ? "ward" : "tl"; }
+const char* metric_name(IcMetric m) {
+  switch (m) {
+    case IcMetric::Ward: return "ward";
+    case IcMetric::TabellionLamorlette: return "tl";
+    case IcMetric::Hessian: return "hessian";
+  }
+  return "?";
+}
 
 gpu::IcPush ic_push(const IcSettings& s, float scene_size, uint32_t max_depth) {
   gpu::IcPush p{};
@@ -75,7 +143,9 @@ gpu::IcPush ic_push(const IcSettings& s, float scene_size, uint32_t max_depth) {
   p.strata_m = strata.m;
   p.strata_n = strata.n;
   p.flags = ic_flags(s);
-  p.metric = s.metric == IcMetric::Ward ? gpu::k_ic_metric_ward : gpu::k_ic_metric_tl;
+  p.metric = s.metric == IcMetric::Ward ? gpu::k_ic_metric_ward
+             : s.metric == IcMetric::TabellionLamorlette ? gpu::k_ic_metric_tl
+                                                         : gpu::k_ic_metric_hessian;
   p.accuracy = s.accuracy;
   p.world_min_radius = s.world_min_fraction * scene_size;
   p.world_max_radius = s.world_max_fraction * scene_size;
@@ -85,14 +155,85 @@ gpu::IcPush ic_push(const IcSettings& s, float scene_size, uint32_t max_depth) {
   p.cos_normal_limit = std::cos(0.17453293f + s.accuracy);
   p.bounces = s.bounces > 0 ? s.bounces : std::max<uint32_t>(1, max_depth) - 1;
   p.direct_scale = 1.0f;
+  p.hessian = ic_hessian_mode(s);
+  // Escaped gather rays end on a sphere this far away: far enough that its derivatives vanish
+  // beside any surface in the scene, near enough for float (ic_hessian_mesh.h).
+  p.far_distance = 16.0f * scene_size;
+  p.max_aspect = s.max_aspect;
+  if (s.metric == IcMetric::Hessian) {
+    // The Hessian radii are the footprint (a = 1): eps is the one knob, and the screen clamps
+    // bound the footprint in pixels as they are.
+    p.accuracy = 1.0f;
+    p.error = s.error * scene_size * scene_size;
+    p.cos_normal_limit = std::cos(s.hessian_max_angle);
+  }
   return p;
+}
+
+float budget_knob(const IcSettings& s) { return s.metric == IcMetric::Hessian ? s.error : s.accuracy; }
+
+void set_budget_knob(gpu::IcPush& p, const IcSettings& s, float knob, float scene_size) {
+  IcSettings t = s;
+  (s.metric == IcMetric::Hessian ? t.error : t.accuracy) = knob;
+  const gpu::IcPush q = ic_push(t, scene_size, 1);
+  p.accuracy = q.accuracy;
+  p.error = q.error;
+  p.cos_normal_limit = q.cos_normal_limit;
+}
+
+float next_budget_knob(const IcSettings& s, const std::vector<std::pair<float, uint32_t>>& tried, uint32_t target) {
+  const bool hessian = s.metric == IcMetric::Hessian;
+  // d log(records) / d log(knob) of the model; the measured slope replaces it once two builds bracket the target.
+  const double model_slope = hessian ? -0.5 : -1.5;
+  const double lo = hessian ? 1e-12 : 0.01, hi = 1.0;
+  auto clamp_knob = [&](double k) { return float(std::clamp(k, lo, hi)); };
+  if (tried.empty()) return budget_knob(s);
+  const double lt = std::log(double(target));
+  auto lr = [](uint32_t r) { return std::log(double(std::max<uint32_t>(r, 1))); };
+  // Nearest build below and above the target.
+  const std::pair<float, uint32_t>* below = nullptr;
+  const std::pair<float, uint32_t>* above = nullptr;
+  for (const auto& t : tried) {
+    if (t.second < target && (!below || t.second > below->second)) below = &t;
+    if (t.second >= target && (!above || t.second < above->second)) above = &t;
+  }
+  if (below && above && below->first != above->first) {
+    const double k0 = std::log(double(below->first)), k1 = std::log(double(above->first));
+    const double r0 = lr(below->second), r1 = lr(above->second);
+    // Interpolate in log-log, but stay strictly inside the bracket (a tenth from either end at
+    // worst) so that a step in the count cannot stall the search.
+    double f = r1 > r0 ? (lt - r0) / (r1 - r0) : 0.5;
+    f = std::clamp(f, 0.1, 0.9);
+    return clamp_knob(std::exp(k0 + f * (k1 - k0)));
+  }
+  // Not bracketed yet: step along the slope of the last two builds (the clamps flatten the model's
+  // near the ends), or the model's with one build. Towards more records the Hessian search aims a
+  // little short (0.85 of the target) while it is far below, since records it overshoots by are
+  // traced for nothing.
+  const auto& last = tried.back();
+  double slope = model_slope;
+  if (tried.size() >= 2) {
+    const auto& prev = tried[tried.size() - 2];
+    const double dk = std::log(double(last.first)) - std::log(double(prev.first));
+    // Never flatter than 0.7 of the model's: a flat stretch (where the clamps hold the radii)
+    // would otherwise send the next try far past the target.
+    if (dk != 0.0) slope = std::clamp((lr(last.second) - lr(prev.second)) / dk, -4.0, 0.7 * model_slope);
+  }
+  const bool far_below = hessian && double(last.second) < 0.85 * double(target);
+  const double aim = far_below ? std::log(0.85 * double(target)) : lt;
+  return clamp_knob(double(last.first) * std::exp((aim - lr(last.second)) / slope));
 }
 
 std::vector<uint32_t> level_spacings(const IcSettings& s, uint32_t width, uint32_t height) {
   uint32_t coarse = s.coarse_spacing;
   if (coarse == 0) {
+    // The first level's grid gets a record at every site: ~1/16 of the image for the split sphere;
+    // Hessian records, whose radii span more than an order of magnitude, start from ~1/4 and let
+    // the Hessian decide where the next levels add (a 16-pixel grid alone would spend 256 records
+    // of a 256 x 256 image uniformly).
+    const uint32_t fraction = s.metric == IcMetric::Hessian ? 4u : 16u;
     coarse = 1;
-    while (coarse * 2 <= std::max(width, height) / 16) coarse *= 2;
+    while (coarse * 2 <= std::max(width, height) / fraction) coarse *= 2;
   }
   coarse = std::max(coarse, s.fine_spacing);
   std::vector<uint32_t> out;

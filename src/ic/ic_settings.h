@@ -10,7 +10,14 @@
 
 namespace icvk {
 
-enum class IcMetric { Ward, TabellionLamorlette };
+enum class IcMetric { Ward, TabellionLamorlette, Hessian };
+
+// Which Hessian sizes Hessian records (shared/ic_hessian_mesh.h).
+enum class IcHessian { Occlusion, Radiometric, Geometric };
+
+// Where the translational gradient comes from: Ward & Heckbert's strata walls, or the hit-point
+// triangles of the occlusion mesh.
+enum class IcGradient { WardHeckbert, Triangles };
 
 struct IcSettings {
   float accuracy = 0.4f;   // Ward's a: the footprint is a R_i; smaller is more records and less error
@@ -34,7 +41,31 @@ struct IcSettings {
   uint32_t fine_spacing = 1;     // of the last level
   float coverage_threshold = 0;  // a site becomes a record below this weight sum (0: per metric, ward 2, tl 1)
   uint32_t max_records = 1u << 19;
+  // Hessian error control (metric Hessian): the one quality knob, and its fix-ups.
+  IcHessian hessian = IcHessian::Occlusion;
+  float error = 3e-4f;  // eps: R_k = (eps S^2 / |lambda_k|)^(1/4), S the scene size; 3e-4 makes about the
+                        // split sphere's a = 0.4 record count on the Cornell box (docs/hessian.md)
+  float max_aspect = 2.0f;         // R_v <= max_aspect R_u (Radiance: 2)
+  bool second_order = false;       // extrapolate with the Hessian too
+  IcGradient gradient = IcGradient::WardHeckbert;
+  float hessian_max_angle = 0.35f;  // radians: the tent weight's normal reach (Radiance: 10 deg + a)
+  // Record budget: a target count instead of a threshold (0: off). The build searches the knob
+  // (eps for the Hessian metric, a otherwise) until the count is within budget_tolerance of it.
+  uint32_t target_records = 0;
+  float budget_tolerance = 0.05f;
 };
+
+// Sets the metric and the defaults that go with it: Hessian records get wider pixel clamps
+// ([1.5, 64] px: their radii need no clamping to be sane, Schwarzhaupt et al. 2012), the split
+// sphere keeps IcSettings' [6, 48].
+void use_metric(IcSettings& s, IcMetric m);
+IcMetric parse_metric(const std::string& name);    // ward, tl, hessian; std::invalid_argument otherwise
+IcHessian parse_hessian(const std::string& name);  // occlusion, radiometric, geometric
+
+// The kernel's Hessian mesh for these settings (k_ic_hessian_*; none for the split sphere with
+// W&H gradients).
+uint32_t ic_hessian_mode(const IcSettings& s);
+const char* hessian_name(IcHessian h);
 
 // The M x N stratification for about `rays` rays: N = pi M roughly (Radiance: cells about square
 // in solid angle), M >= 2, N >= 3, M N <= k_ic_max_strata.
@@ -55,6 +86,16 @@ const char* metric_name(IcMetric m);
 // diameter) and a render of `max_depth` bounces.
 gpu::IcPush ic_push(const IcSettings& s, float scene_size, uint32_t max_depth);
 
+// The record-budget mode's knob: eps for the Hessian metric, a otherwise; and the push constants
+// that depend on it, set for `knob` (the rest of `p` stays).
+float budget_knob(const IcSettings& s);
+void set_budget_knob(gpu::IcPush& p, const IcSettings& s, float knob, float scene_size);
+// The next knob to try for `target` records from the (knob, records) builds so far: log-log
+// interpolation between the nearest builds on either side of the target, extrapolation with
+// the model exponent (records ~ eps^-1/2 for the Hessian radii, ~ a^-3/2 for the split sphere)
+// until the target is bracketed; kept within the knob's valid range.
+float next_budget_knob(const IcSettings& s, const std::vector<std::pair<float, uint32_t>>& tried, uint32_t target);
+
 // The coarse-to-fine levels: site spacings from the first level's down to fine_spacing, halving.
 std::vector<uint32_t> level_spacings(const IcSettings& s, uint32_t width, uint32_t height);
 
@@ -74,6 +115,9 @@ struct IcStats {
   uint32_t neighbor_clamped = 0;
   bool record_limit_reached = false;
   IcStrata strata;
+  // Record-budget mode: the builds tried and the knob (eps or a) of the one kept.
+  uint32_t budget_tries = 0;
+  float budget_knob = 0.0f;
 };
 
 }  // namespace icvk

@@ -14,10 +14,22 @@ const glm::vec3 k_level_colors[] = {{1.0f, 0.1f, 0.1f}, {1.0f, 0.6f, 0.0f}, {1.0
                                     {0.1f, 1.0f, 0.1f}, {0.0f, 0.8f, 1.0f}, {0.3f, 0.3f, 1.0f},
                                     {1.0f, 0.2f, 1.0f}, {1.0f, 1.0f, 1.0f}};
 
+// Pixel coordinates of world point p (false behind the eye), as camera_direction inverts.
+bool project(const gpu::FrameUniforms& f, const glm::vec3& p, glm::vec2& px) {
+  const glm::vec3 v = p - f.cam_position;
+  const float z = glm::dot(v, f.cam_forward);
+  if (!(z > 1e-6f)) return false;
+  const float sx = glm::dot(v, f.cam_right) / (z * f.cam_tan_half_fov * f.cam_aspect);
+  const float sy = glm::dot(v, f.cam_up) / (z * f.cam_tan_half_fov);
+  px = glm::vec2((sx + 1.0f) * 0.5f * float(f.width), (1.0f - sy) * 0.5f * float(f.height));
+  return true;
+}
+
 }  // namespace
 
-std::vector<float> record_overlay(const std::vector<float>& rgb, uint32_t width, uint32_t height, float accuracy,
+std::vector<float> record_overlay(const std::vector<float>& rgb, const gpu::FrameUniforms& frame, float accuracy,
                                   const std::vector<gpu::IcRecord>& records) {
+  const uint32_t width = frame.width, height = frame.height;
   std::vector<float> out = rgb;
   auto put = [&](int x, int y, const glm::vec3& c) {
     if (x < 0 || y < 0 || x >= int(width) || y >= int(height)) return;
@@ -31,15 +43,18 @@ std::vector<float> record_overlay(const std::vector<float>& rgb, uint32_t width,
     const int cx = int(r.site % width), cy = int(r.site / width);
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) put(cx + dx, cy + dy, c);
-    // The footprint's radius in pixels at the record's depth; at most the image's diagonal.
-    const float px = r.pixel_width > 0.0f ? accuracy * r.radius / r.pixel_width : 0.0f;
-    const float radius = std::min(px, float(width + height));
-    if (!(radius >= 2.0f)) continue;
-    const int steps = std::clamp(int(radius * 6.3f), 8, 4096);
+    // About one step per pixel of the larger semi-axis at the record's depth.
+    const float px = r.pixel_width > 0.0f ? accuracy * r.radius_v / r.pixel_width : 0.0f;
+    const float reach = std::min(px, float(width + height));
+    if (!(reach >= 2.0f)) continue;
+    const glm::vec3 u = accuracy * r.radius * r.axis_u;
+    const glm::vec3 v = accuracy * r.radius_v * glm::cross(r.normal, r.axis_u);
+    const int steps = std::clamp(int(reach * 6.3f), 8, 4096);
     for (int k = 0; k < steps; ++k) {
       const float a = 6.2831853f * float(k) / float(steps);
-      put(int(std::lround(float(cx) + 0.5f + radius * std::cos(a) - 0.5f)),
-          int(std::lround(float(cy) + 0.5f + radius * std::sin(a) - 0.5f)), c * 0.6f);
+      glm::vec2 p;
+      if (!project(frame, r.position + std::cos(a) * u + std::sin(a) * v, p)) continue;
+      put(int(std::floor(p.x)), int(std::floor(p.y)), c * 0.6f);
     }
   }
   return out;

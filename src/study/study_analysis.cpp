@@ -85,6 +85,7 @@ std::string describe(const StudyRun& r) {
   if (r.knob == "spp") return std::to_string(r.spp) + " spp";
   if (r.knob == "budget")
     return "a budget of " + std::to_string(r.budget) + " records (" + std::to_string(r.records) + " made)";
+  if (r.knob == "error") return format("eps = %.2g", r.error) + " (" + std::to_string(r.records) + " records)";
   return format("a = %.2f", r.accuracy) + " (" + std::to_string(r.records) + " records)";
 }
 

@@ -19,12 +19,51 @@ StudyMethod cache(std::string id, std::string label, IcMetric metric, bool gradi
           budgets, headline};
 }
 
+// The split sphere without its bounds: no gradient limit and no screen-space clamps, the records
+// sized by the harmonic mean distance alone (Schwarzhaupt et al.'s "pure split-sphere"; the world
+// clamp stays, or records in corners would shrink to nothing).
+StudyMethod pure_split_sphere() {
+  StudyMethod m = cache("ic-ward-pure", "IC pure split sphere + gradients", IcMetric::Ward, true, false, true);
+  m.configure = [](RenderOptions& o) {
+    o.method = RenderMethod::IrradianceCache;
+    o.ic.metric = IcMetric::Ward;
+    o.ic.gradient_limit = false;
+    o.ic.screen_clamp = false;
+  };
+  return m;
+}
+
+// Hessian error control with one of the three Hessians (triangle gradients with the occlusion one).
+StudyMethod hessian(std::string id, std::string label, IcHessian h, IcGradient g, bool second_order = false) {
+  StudyMethod m{std::move(id), std::move(label), StudyFamily::Cache,
+                [=](RenderOptions& o) {
+                  o.method = RenderMethod::IrradianceCache;
+                  use_metric(o.ic, IcMetric::Hessian);
+                  o.ic.hessian = h;
+                  o.ic.gradient = g;
+                  o.ic.second_order = second_order;
+                },
+                true, false};
+  m.hessian = true;
+  return m;
+}
+
 }  // namespace
 
 const std::vector<StudyMethod>& study_methods() {
   static const std::vector<StudyMethod> methods = {
       {"pt", "path tracer", StudyFamily::PathTracer, [](RenderOptions& o) { o.method = RenderMethod::PathTrace; }},
       cache("ic-ward-grad", "IC split sphere + gradients", IcMetric::Ward, true, false, true, true),
+      pure_split_sphere(),
+      hessian("ic-hessian-occlusion", "IC occlusion Hessian + triangle gradients", IcHessian::Occlusion,
+              IcGradient::Triangles),
+      hessian("ic-hessian-occlusion-wh", "IC occlusion Hessian + W&H gradients", IcHessian::Occlusion,
+              IcGradient::WardHeckbert),
+      hessian("ic-hessian-radiometric", "IC radiometric Hessian (occlusion-unaware)", IcHessian::Radiometric,
+              IcGradient::WardHeckbert),
+      hessian("ic-hessian-geometric", "IC geometric Hessian", IcHessian::Geometric, IcGradient::WardHeckbert),
+      hessian("ic-hessian-occlusion-2nd", "IC occlusion Hessian + second-order extrapolation", IcHessian::Occlusion,
+              IcGradient::Triangles, true),
       cache("ic-ward", "IC split sphere, no gradients", IcMetric::Ward, false, false, true),
       cache("ic-ward-grad-nc", "IC split sphere + gradients + neighbour clamp", IcMetric::Ward, true, true, false),
       cache("ic-ward-nc", "IC split sphere + neighbour clamp, no gradients", IcMetric::Ward, false, true, false),
@@ -49,10 +88,12 @@ StudyLadders study_ladders(bool quick) {
   if (quick) {
     l.spp = {4, 8, 16, 32, 64, 128};
     l.accuracies = {0.6f, 0.4f, 0.25f};
-    l.budgets = {500, 1000, 2000};
+    l.errors = {1e-3f, 2.5e-4f, 6e-5f};
+    l.budgets = {500, 1000, 2000, 4000};
   } else {
     l.spp = {4, 8, 16, 32, 64, 128, 256, 512, 1024};
     l.accuracies = {0.8f, 0.6f, 0.5f, 0.4f, 0.3f, 0.2f, 0.15f};
+    l.errors = {4e-3f, 1e-3f, 5e-4f, 2.5e-4f, 1.2e-4f, 6e-5f, 3e-5f};
     l.budgets = {500, 1000, 2000, 4000, 8000};
   }
   return l;

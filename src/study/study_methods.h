@@ -21,6 +21,7 @@ struct StudyMethod {
   std::function<void(RenderOptions&)> configure;  // from the scene's defaults to this method
   bool budgets = false;                           // also swept over record budgets
   bool headline = false;                          // the method the report's headline speaks of
+  bool hessian = false;  // swept over the error threshold eps (StudyLadders::errors), not a
 };
 
 // Every method, the path tracer first.
@@ -29,7 +30,8 @@ const StudyMethod* find_study_method(const std::string& id);
 
 struct StudyLadders {
   std::vector<uint32_t> spp;            // path tracer
-  std::vector<float> accuracies;        // caches
+  std::vector<float> accuracies;        // split-sphere caches
+  std::vector<float> errors;            // Hessian caches (eps)
   std::vector<uint32_t> budgets;        // caches with `budgets`
   uint32_t cache_direct_spp = 16;       // the cache's per-pixel direct pass
 };

@@ -79,7 +79,7 @@ void write_study_csv(const std::filesystem::path& path, const StudyResults& resu
     }
   std::ostringstream out;
   out.precision(9);
-  out << "scene,method,label,knob,value,spp,accuracy,budget,records,rays,fallback_pixels,wall_ms,gpu_ms,compile_ms";
+  out << "scene,method,label,knob,value,spp,accuracy,eps,budget,records,rays,fallback_pixels,wall_ms,gpu_ms,compile_ms";
   for (const char* part : {"full", "indirect"})
     for (const char* m : {"mse", "rmse", "rel_rmse", "rel_rmse_corrected", "rel_mse", "smape", "bias", "rel_bias",
                           "max_error", "z_fraction"})
@@ -89,7 +89,7 @@ void write_study_csv(const std::filesystem::path& path, const StudyResults& resu
   for (const StudyScene& s : results.scenes) {
     for (const StudyRun& r : s.runs) {
       out << csv_field(s.name) << "," << r.method << "," << csv_field(r.label) << "," << r.knob << "," << r.knob_value
-          << "," << r.spp << "," << r.accuracy << "," << r.budget << "," << r.records << "," << r.rays << ","
+          << "," << r.spp << "," << r.accuracy << "," << r.error << "," << r.budget << "," << r.records << "," << r.rays << ","
           << r.fallback_pixels << "," << r.wall_ms << "," << r.gpu_ms << "," << r.compile_ms;
       for (const ImageMetrics* m : {&r.full, &r.indirect})
         out << "," << m->mse << "," << m->rmse << "," << m->nrmse << "," << m->nrmse_corrected << "," << m->rel_mse
@@ -130,7 +130,7 @@ void write_study_json(const std::filesystem::path& path, const StudyResults& res
     js["runs"] = nlohmann::json::array();
     for (const StudyRun& r : s.runs) {
       js["runs"].push_back({{"method", r.method}, {"label", r.label}, {"family", r.family}, {"knob", r.knob},
-                            {"value", r.knob_value}, {"spp", r.spp}, {"accuracy", r.accuracy},
+                            {"value", r.knob_value}, {"spp", r.spp}, {"accuracy", r.accuracy}, {"eps", r.error},
                             {"budget", r.budget}, {"records", r.records}, {"rays", r.rays},
                             {"fallback_pixels", r.fallback_pixels}, {"surface_pixels", r.surface_pixels},
                             {"wall_ms", r.wall_ms}, {"gpu_ms", r.gpu_ms}, {"compile_ms", r.compile_ms},

@@ -12,10 +12,11 @@ namespace icvk {
 
 struct StudyRun {
   std::string method, label, family;  // family: "pt" or "cache"
-  std::string knob;                   // "spp", "accuracy" or "budget"
+  std::string knob;                   // "spp", "accuracy", "error" (Hessian eps) or "budget"
   double knob_value = 0;
   uint32_t spp = 0;
   double accuracy = 0;
+  double error = 0;                   // Hessian methods: the eps the records were sized with
   uint32_t budget = 0;                // asked records ("budget" runs)
   uint64_t records = 0, rays = 0, fallback_pixels = 0, surface_pixels = 0;
   double wall_ms = 0, gpu_ms = 0, compile_ms = 0;

@@ -31,7 +31,7 @@ records=$(python3 -c "import json; print(json.load(open('a.json'))['ic']['record
 python3 - "$records" <<'PY' || fail "cache file size"
 import os, sys
 n = int(sys.argv[1])
-assert os.path.getsize("box.icc") == 208 + 144 * n, (os.path.getsize("box.icc"), n)
+assert os.path.getsize("box.icc") == 224 + 208 * n, (os.path.getsize("box.icc"), n)
 PY
 
 # The loaded records only, the same seed: the same bits in every layer (the EXR files are equal).
@@ -73,8 +73,9 @@ PY
 
 # info and dump.
 "$icvk" cache info box.icc > info.txt
-for word in "format       version 1" "scene hash" "camera" "ward metric, a = 0.4" "records      $records" "level 0" \
-            "radius" "irradiance (luminance)" "translational gradient" "zero irradiance"; do
+for word in "format       version 2" "scene hash" "camera" "ward metric, a = 0.4" "records      $records" "level 0" \
+            "radius" "radius_v" "aspect (radius_v/radius)" "aspect-clamped" "geometric-Hessian" \
+            "irradiance (luminance)" "translational gradient" "zero irradiance"; do
   grep -qF "$word" info.txt || fail "cache info printed no '$word': $(cat info.txt)"
 done
 "$icvk" cache dump box.icc --csv -o records.csv
@@ -85,13 +86,15 @@ import csv, math, sys
 rows = list(csv.DictReader(open("records.csv")))
 assert len(rows) == int(sys.argv[1]), len(rows)
 for col in ["index", "position_x", "position_z", "radius", "normal_y", "irradiance_x", "rot_grad_b_z", "trans_grad_r_x",
-            "pixel_width", "site", "level_flags", "level"]:
+            "pixel_width", "site", "level_flags", "axis_u_x", "axis_u_z", "radius_v", "hess_r_x", "hess_b_z",
+            "lambda_u", "lambda_v", "radius_v_unclamped", "level"]:
     assert col in rows[0], (col, list(rows[0]))
-assert len(rows[0]) == 1 + 36 + 1, len(rows[0])
+assert len(rows[0]) == 1 + 52 + 1, len(rows[0])
 for r in rows:
     assert float(r["radius"]) > 0 and math.isfinite(float(r["irradiance_y"])), r
     assert abs(math.hypot(float(r["normal_x"]), float(r["normal_y"]), float(r["normal_z"])) - 1) < 1e-3, r
     assert int(r["level"]) == int(r["level_flags"]) & 255, r
+    assert float(r["radius_v"]) == float(r["radius"]), r  # split-sphere records are circles
 assert [int(r["index"]) for r in rows] == list(range(len(rows)))
 PY
 
@@ -111,7 +114,7 @@ expect_error "box.icc: made for another scene \(scene hash [0-9a-f]{16} in the f
 
 # Damaged files: truncated at a few lengths, a flipped byte, not a cache file at all.
 size=$(stat -c %s box.icc)
-for n in 0 7 100 207 $((size - 1)) $((size - 145)); do
+for n in 0 7 100 223 $((size - 1)) $((size - 209)); do
   head -c "$n" box.icc > cut.icc
   expect_error "cut.icc: (truncated|empty)" render "${box[@]}" -o g.exr --cache-in cut.icc
   expect_error "cut.icc: (truncated|empty)" cache info cut.icc
@@ -131,7 +134,42 @@ b = bytearray(open("box.icc", "rb").read())
 b[8] = 9
 open("v9.icc", "wb").write(bytes(b))
 PY
-expect_error "v9.icc: cache file format version 9, but this icvk reads only version 1" cache info v9.icc
+expect_error "v9.icc: cache file format version 9, but this icvk reads only version 2" cache info v9.icc
+# A version 1 file (the format before Hessian records: 200-byte header, 144-byte records): refused
+# by its version, both named.
+python3 - <<'PY'
+import struct
+b = bytearray(b"ICVKCACH" + struct.pack("<IIII", 1, 200, 144, 0) + struct.pack("<Q", 1))
+b += bytes(200 + 144 - len(b))
+h = 0xcbf29ce484222325
+for x in b:
+    h = ((h ^ x) * 0x100000001b3) & 0xffffffffffffffff
+open("v1.icc", "wb").write(bytes(b) + struct.pack("<Q", h))
+PY
+expect_error "v1.icc: cache file format version 1, but this icvk reads only version 2 \(write the cache again" cache info v1.icc
+expect_error "v1.icc: cache file format version 1" render "${box[@]}" -o g.exr --cache-in v1.icc
+
+# Hessian records: info shows the Hessian settings and the ellipses, the CSV their fields.
+hess=(cornell-box --method ic --ic-metric hessian --hessian radiometric --ic-error 4e-6 --ic-max-aspect 3 \
+      --ic-rays 64 --resolution 32x32 --seed 7 --spp 1)
+"$icvk" -q render "${hess[@]}" -o hess.exr --cache-out hess.icc
+"$icvk" cache info hess.icc > hinfo.txt
+for word in "hessian metric" "hessian radiometric, error 4e-06, max aspect 3" "aspect-clamped" "radius_v" \
+            "aspect (radius_v/radius)"; do
+  grep -qF "$word" hinfo.txt || fail "cache info of Hessian records printed no '$word': $(cat hinfo.txt)"
+done
+"$icvk" cache dump hess.icc --csv -o hess.csv
+python3 - <<'PY' || fail "dump --csv of Hessian records"
+import csv, math
+rows = list(csv.DictReader(open("hess.csv")))
+assert rows and len(rows[0]) == 1 + 52 + 1, len(rows[0]) if rows else 0
+for r in rows:
+    ru, rv = float(r["radius"]), float(r["radius_v"])
+    assert 0 < ru <= rv <= 3 * ru * (1 + 1e-6), r
+    u = [float(r["axis_u_" + a]) for a in "xyz"]
+    n = [float(r["normal_" + a]) for a in "xyz"]
+    assert abs(math.hypot(*u) - 1) < 1e-3 and abs(sum(a * b for a, b in zip(u, n))) < 1e-3, r
+PY
 
 # Misused options, all before anything renders.
 expect_error "need --method ic" render cornell-box --resolution 32x32 -o h.exr --cache-out h.icc

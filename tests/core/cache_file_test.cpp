@@ -80,7 +80,15 @@ IcRecord record(uint32_t i) {
   r.trans_grad_g = glm::vec3(-next(), next(), next());
   r.site = 1000u + i;
   r.trans_grad_b = glm::vec3(next(), next(), -next());
-  r.level_flags = (i % 5u) | icvk::gpu::k_ic_record_min_clamped;
+  r.level_flags = (i % 5u) | icvk::gpu::k_ic_record_min_clamped | icvk::gpu::k_ic_record_aspect_clamped;
+  r.axis_u = glm::normalize(glm::vec3(2.0f, -1.0f, 0.0f) + glm::vec3(0.0f, 0.0f, float(i)));
+  r.radius_v = next();
+  r.hess_r = glm::vec3(-next(), next(), next());
+  r.lambda_u = -next();
+  r.hess_g = glm::vec3(next(), -next(), next());
+  r.lambda_v = next();
+  r.hess_b = glm::vec3(next(), next(), -next());
+  r.radius_v_unclamped = next();
   return r;
 }
 
@@ -102,6 +110,8 @@ CacheFile sample_file(uint32_t records) {
   s.min_px = 3.5f;
   s.max_px = 40.0f;
   s.cache_direct = true;
+  s.error = 5e-6f;       // Hessian settings: stored whatever the metric
+  s.max_aspect = 2.5f;
   f.settings = icvk::cache_file_settings(s, 6, 2);
   f.icvk_version = "9.8.7-test";
   for (uint32_t i = 0; i < records; ++i) f.records.push_back(record(i));
@@ -138,16 +148,61 @@ TEST_F(CacheFileTest, RoundTripKeepsEveryFieldExactly) {
   EXPECT_EQ(b.coverage_threshold, a.coverage_threshold);
   EXPECT_EQ(b.world_min_fraction, a.world_min_fraction);
   EXPECT_EQ(b.world_max_fraction, a.world_max_fraction);
+  EXPECT_EQ(b.hessian, icvk::gpu::k_ic_hessian_none);  // tl with Ward & Heckbert gradients
+  EXPECT_EQ(b.error, 5e-6f);
+  EXPECT_EQ(b.max_aspect, 2.5f);
   EXPECT_EQ(out.icvk_version, "9.8.7-test");
   ASSERT_EQ(out.records.size(), in.records.size());
-  for (size_t i = 0; i < in.records.size(); ++i)
+  for (size_t i = 0; i < in.records.size(); ++i) {
     EXPECT_EQ(std::memcmp(&out.records[i], &in.records[i], sizeof(IcRecord)), 0) << "record " << i;
+    // The Hessian fields by name too (memcmp would pass a struct that lost them both sides).
+    const IcRecord &x = in.records[i], &y = out.records[i];
+    EXPECT_EQ(y.axis_u, x.axis_u);
+    EXPECT_EQ(y.radius_v, x.radius_v);
+    EXPECT_EQ(y.hess_r, x.hess_r);
+    EXPECT_EQ(y.hess_g, x.hess_g);
+    EXPECT_EQ(y.hess_b, x.hess_b);
+    EXPECT_EQ(y.lambda_u, x.lambda_u);
+    EXPECT_EQ(y.lambda_v, x.lambda_v);
+    EXPECT_EQ(y.radius_v_unclamped, x.radius_v_unclamped);
+    EXPECT_NE(y.level_flags & icvk::gpu::k_ic_record_aspect_clamped, 0u);
+  }
+}
+
+TEST_F(CacheFileTest, RoundTripKeepsTheHessianSettings) {
+  CacheFile in = sample_file(2);
+  icvk::IcSettings s;
+  icvk::use_metric(s, icvk::IcMetric::Hessian);
+  s.hessian = icvk::IcHessian::Radiometric;
+  s.error = 3e-6f;
+  s.max_aspect = 3.5f;
+  s.second_order = true;
+  in.settings = icvk::cache_file_settings(s, 8, 3);
+  icvk::write_cache_file(file("h.icc"), in);
+  const CacheFile out = icvk::read_cache_file(file("h.icc"));
+  const icvk::CacheFileSettings& b = out.settings;
+  EXPECT_EQ(b.metric, icvk::IcMetric::Hessian);
+  EXPECT_EQ(b.hessian, icvk::gpu::k_ic_hessian_radiometric);
+  EXPECT_EQ(b.error, 3e-6f);
+  EXPECT_EQ(b.max_aspect, 3.5f);
+  EXPECT_EQ(b.min_px, 1.5f);  // the Hessian metric's pixel clamps
+  EXPECT_EQ(b.max_px, 64.0f);
+  EXPECT_NE(b.flags & icvk::gpu::k_ic_second_order, 0u);
+  for (icvk::IcHessian h : {icvk::IcHessian::Occlusion, icvk::IcHessian::Geometric}) {
+    s.hessian = h;
+    in.settings = icvk::cache_file_settings(s, 8, 3);
+    EXPECT_EQ(icvk::decode_cache_file(icvk::encode_cache_file(in), "x.icc").settings.hessian, in.settings.hessian);
+  }
+  // An unknown variant is a corrupt header.
+  in.settings.hessian = 7;
+  icvk::write_cache_file(file("h7.icc"), in);
+  EXPECT_NE(read_error(file("h7.icc")).find("unknown Hessian variant 7"), std::string::npos) << read_error(file("h7.icc"));
 }
 
 TEST_F(CacheFileTest, BytesSitWhereTheFormatDocumentSays) {
   const CacheFile in = sample_file(2);
   const std::vector<uint8_t> b = icvk::encode_cache_file(in);
-  ASSERT_EQ(b.size(), 200u + 2u * 144u + 8u);
+  ASSERT_EQ(b.size(), 216u + 2u * 208u + 8u);
   auto u32 = [&b](size_t at) {
     uint32_t v = 0;
     for (size_t i = 0; i < 4; ++i) v |= uint32_t{b[at + i]} << (8 * i);
@@ -155,9 +210,10 @@ TEST_F(CacheFileTest, BytesSitWhereTheFormatDocumentSays) {
   };
   auto u64 = [&](size_t at) { return uint64_t{u32(at)} | (uint64_t{u32(at + 4)} << 32); };
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data()), 8), "ICVKCACH");
-  EXPECT_EQ(u32(8), 1u);
-  EXPECT_EQ(u32(12), 200u);
-  EXPECT_EQ(u32(16), 144u);
+  EXPECT_EQ(u32(8), 2u);
+  EXPECT_EQ(u32(12), 216u);
+  EXPECT_EQ(u32(16), 208u);
+  EXPECT_EQ(u32(20), 0u);
   EXPECT_EQ(u64(24), 2u);
   EXPECT_EQ(u64(32), in.scene_hash);
   EXPECT_EQ(std::bit_cast<double>(u64(40)), 1e6);
@@ -166,19 +222,46 @@ TEST_F(CacheFileTest, BytesSitWhereTheFormatDocumentSays) {
   EXPECT_EQ(std::bit_cast<float>(u32(112)), 0.3f);
   EXPECT_EQ(u32(116), 1u);  // tl
   EXPECT_EQ(u32(120), 800u);
+  EXPECT_EQ(u32(144), in.settings.flags);
   EXPECT_EQ(std::bit_cast<float>(u32(148)), 3.5f);
-  EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data() + 168)), "9.8.7-test");
+  EXPECT_EQ(std::bit_cast<float>(u32(152)), 40.0f);
+  EXPECT_EQ(std::bit_cast<float>(u32(164)), in.settings.world_max_fraction);
+  // Version 2's Hessian settings after world_max_fraction, then a reserved word.
+  EXPECT_EQ(u32(168), icvk::gpu::k_ic_hessian_none);
+  EXPECT_EQ(std::bit_cast<float>(u32(172)), 5e-6f);
+  EXPECT_EQ(std::bit_cast<float>(u32(176)), 2.5f);
+  EXPECT_EQ(u32(180), 0u);
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data() + 184)), "9.8.7-test");
   // Records: the fields in types.h order, one 32-bit word per component.
-  EXPECT_EQ(std::bit_cast<float>(u32(200)), in.records[0].position.x);
-  EXPECT_EQ(std::bit_cast<float>(u32(200 + 12)), in.records[0].radius);
-  EXPECT_EQ(u32(200 + 124), in.records[0].site);
-  EXPECT_EQ(u32(200 + 144 + 140), in.records[1].level_flags);
+  const size_t r0 = 216, r1 = 216 + 208;
+  const IcRecord &a = in.records[0], &c = in.records[1];
+  EXPECT_EQ(std::bit_cast<float>(u32(r0)), a.position.x);
+  EXPECT_EQ(std::bit_cast<float>(u32(r0 + 12)), a.radius);
+  EXPECT_EQ(std::bit_cast<float>(u32(r0 + 16 + 4)), a.normal.y);
+  EXPECT_EQ(std::bit_cast<float>(u32(r0 + 60)), a.radius_unclamped);
+  EXPECT_EQ(std::bit_cast<float>(u32(r0 + 108)), a.pixel_width);
+  EXPECT_EQ(u32(r0 + 124), a.site);
+  EXPECT_EQ(u32(r1 + 124), c.site);
+  EXPECT_EQ(u32(r1 + 140), c.level_flags);
+  for (const size_t at : {r0, r1}) {
+    const IcRecord& r = at == r0 ? a : c;
+    EXPECT_EQ(std::bit_cast<float>(u32(at + 144)), r.axis_u.x);
+    EXPECT_EQ(std::bit_cast<float>(u32(at + 152)), r.axis_u.z);
+    EXPECT_EQ(std::bit_cast<float>(u32(at + 156)), r.radius_v);
+    EXPECT_EQ(std::bit_cast<float>(u32(at + 160)), r.hess_r.x);
+    EXPECT_EQ(std::bit_cast<float>(u32(at + 168)), r.hess_r.z);
+    EXPECT_EQ(std::bit_cast<float>(u32(at + 172)), r.lambda_u);
+    EXPECT_EQ(std::bit_cast<float>(u32(at + 176 + 4)), r.hess_g.y);
+    EXPECT_EQ(std::bit_cast<float>(u32(at + 188)), r.lambda_v);
+    EXPECT_EQ(std::bit_cast<float>(u32(at + 192)), r.hess_b.x);
+    EXPECT_EQ(std::bit_cast<float>(u32(at + 204)), r.radius_v_unclamped);
+  }
   EXPECT_EQ(u64(b.size() - 8), icvk::fnv1a(b.data(), b.size() - 8));
 }
 
 TEST_F(CacheFileTest, EmptyCacheIsAllowed) {
   icvk::write_cache_file(file("empty.icc"), sample_file(0));
-  EXPECT_EQ(fs::file_size(file("empty.icc")), 208u);
+  EXPECT_EQ(fs::file_size(file("empty.icc")), 224u);
   EXPECT_TRUE(icvk::read_cache_file(file("empty.icc")).records.empty());
 }
 
@@ -224,11 +307,32 @@ TEST_F(CacheFileTest, WrongMagicAndOtherVersionsAreNamed) {
   write_bytes(path, c, c.size());
   EXPECT_NE(read_error(path).find("not an icvk cache file"), std::string::npos) << read_error(path);
   c = b;
-  c[8] = 2;
+  c[8] = 3;
   write_bytes(path, c, c.size());
-  const std::string e = read_error(path);
-  EXPECT_NE(e.find("version 2"), std::string::npos) << e;
-  EXPECT_NE(e.find("only version 1"), std::string::npos) << e;
+  std::string e = read_error(path);
+  EXPECT_NE(e.find("version 3"), std::string::npos) << e;
+  EXPECT_NE(e.find("only version 2"), std::string::npos) << e;
+  // A version 1 file as the icvk before Hessian records wrote it: a 200-byte header, 144-byte
+  // records, the checksum. Refused by its version, both named, with what to do.
+  std::vector<uint8_t> v1(b.begin(), b.begin() + 8);
+  auto put = [&v1](uint32_t v) {
+    for (int i = 0; i < 4; ++i) v1.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  };
+  put(1);
+  put(200);
+  put(144);
+  put(0);
+  put(1);
+  put(0);
+  v1.resize(200 + 144, 0);
+  const uint64_t sum = icvk::fnv1a(v1.data(), v1.size());
+  put(static_cast<uint32_t>(sum));
+  put(static_cast<uint32_t>(sum >> 32));
+  write_bytes(path, v1, v1.size());
+  e = read_error(path);
+  EXPECT_NE(e.find(path.string() + ": cache file format version 1, but this icvk reads only version 2"), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("write the cache again"), std::string::npos) << e;
   // Another kind of file altogether.
   const std::string png = "\x89PNG\r\n\x1a\n";
   write_bytes(path, std::vector<uint8_t>(png.begin(), png.end()), png.size());

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "ic/cache_builder.h"
@@ -163,6 +164,207 @@ TEST_F(Cache, GpuSplatMatchesCpuInterpolationOfTheSameRecords) {
       }
     }
   }
+}
+
+// Hessian records (issue #6): elliptical records on the GPU against the CPU reference, their
+// footprint in the splat, and a render.
+
+RenderOptions hessian_options(const Scene& scene, uint32_t size, IcHessian variant = IcHessian::Occlusion) {
+  RenderOptions o = ic_options(scene, size);
+  IcSettings s;
+  use_metric(s, IcMetric::Hessian);
+  s.rays = 256;
+  s.hessian = variant;
+  o.ic = s;
+  return o;
+}
+
+// An ellipse's geometry independent of how its axes are named: the tangent quadratic form
+// u u^T / R_u^2 + v v^T / R_v^2 (a sign flip of axis_u, or axes that turn in a near-circle, leave
+// it alone), and a channel's Hessian as a 3x3 world-space matrix.
+glm::mat3 ellipse_form(const gpu::IcRecord& r) {
+  const glm::vec3 u = r.axis_u, v = glm::cross(r.normal, r.axis_u);
+  return glm::outerProduct(u, u) / (r.radius * r.radius) + glm::outerProduct(v, v) / (r.radius_v * r.radius_v);
+}
+glm::mat3 world_hessian(const gpu::IcRecord& r, const glm::vec3& h) {
+  const glm::vec3 u = r.axis_u, v = glm::cross(r.normal, r.axis_u);
+  return h.x * glm::outerProduct(u, u) + h.y * (glm::outerProduct(u, v) + glm::outerProduct(v, u)) +
+         h.z * glm::outerProduct(v, v);
+}
+float frobenius(const glm::mat3& m) {
+  float s = 0.0f;
+  for (int i = 0; i < 3; ++i) s += glm::dot(m[i], m[i]);
+  return std::sqrt(s);
+}
+
+TEST_F(Cache, GpuHessianRecordsMatchTheCpuReference) {
+  const Scene scene = builtin("cornell-box");
+  for (IcHessian variant : {IcHessian::Occlusion, IcHessian::Radiometric}) {
+    SCOPED_TRACE(hessian_name(variant));
+    // 80 x 80: pixels small enough that many records keep their Hessian radii (at 40 x 40 nearly
+    // all are raised to the minimum radius, which makes them circles).
+    const RenderOptions o = hessian_options(scene, 80, variant);
+    Build b(ctx(), pipelines(), scene, o);
+    std::vector<uint32_t> sites;
+    for (uint32_t i = 0; i < 80u * 80u; i += 113)
+      if (std::bit_cast<uint32_t>(b.g.normal_material[i].w) != gpu::k_no_hit) sites.push_back(i);
+    const std::vector<gpu::IcRecord> gpu_records = b.builder.compute_records(sites, 2);
+    const gpu::IcPush p = ic_push(o.ic, 2.0f * b.tables.scene_radius, o.max_depth);
+    ASSERT_EQ(p.metric, gpu::k_ic_metric_hessian);
+    const std::vector<gpu::IcRecord> cpu = cpu_records(b.tables, b.frame, p, b.view(), sites, 2);
+    ASSERT_EQ(gpu_records.size(), cpu.size());
+    // Worst relative differences over the records that match, per quantity (measured, for the record).
+    float worst_e = 0, worst_radius = 0, worst_unclamped = 0, worst_form = 0, worst_hessian = 0, worst_lambda = 0;
+    size_t mismatched = 0, anisotropic = 0, flipped = 0;
+    for (size_t i = 0; i < cpu.size(); ++i) {
+      const gpu::IcRecord &g = gpu_records[i], &c = cpu[i];
+      const float e = glm::length(c.irradiance);
+      const float d_e = glm::length(g.irradiance - c.irradiance) / std::max(e, 1e-6f);
+      const float d_radius = std::max(std::fabs(g.radius - c.radius) / c.radius, std::fabs(g.radius_v - c.radius_v) / c.radius_v);
+      // Before the clamps: (eps / |lambda|)^(1/4) of an eigenvalue near 0 is large and moves most.
+      const float d_unclamped = std::max(std::fabs(g.radius_unclamped - c.radius_unclamped) / c.radius_unclamped,
+                                         std::fabs(g.radius_v_unclamped - c.radius_v_unclamped) / c.radius_v_unclamped);
+      const float d_form = frobenius(ellipse_form(g) - ellipse_form(c)) / frobenius(ellipse_form(c));
+      float d_hessian = 0.0f;
+      const glm::vec3 gh[3] = {g.hess_r, g.hess_g, g.hess_b}, ch[3] = {c.hess_r, c.hess_g, c.hess_b};
+      for (int k = 0; k < 3; ++k) {
+        const float scale = std::max(frobenius(world_hessian(c, ch[k])), 1e-6f * e);
+        d_hessian = std::max(d_hessian, frobenius(world_hessian(g, gh[k]) - world_hessian(c, ch[k])) / scale);
+      }
+      const float lscale = std::max({std::fabs(c.lambda_u), std::fabs(c.lambda_v), 1e-12f});
+      const float d_lambda = std::max(std::fabs(g.lambda_u - c.lambda_u), std::fabs(g.lambda_v - c.lambda_v)) / lscale;
+      const bool same = d_e <= 1e-3f && d_radius <= 1e-3f && d_unclamped <= 1e-2f && d_form <= 2e-3f && d_hessian <= 1e-3f && d_lambda <= 1e-3f &&
+                        g.level_flags == c.level_flags && g.site == c.site && std::fabs(glm::dot(g.axis_u, c.normal)) < 1e-4f;
+      if (!same) {
+        ++mismatched;
+        std::printf("  %s record %zu (site %u) differs: E %.3g, radii %.3g (unclamped %.3g), ellipse %.3g, Hessian %.3g, "
+                    "lambda %.3g, flags %u/%u\n",
+                    hessian_name(variant), i, c.site, double(d_e), double(d_radius), double(d_unclamped), double(d_form),
+                    double(d_hessian),
+                    double(d_lambda), g.level_flags, c.level_flags);
+        continue;
+      }
+      worst_e = std::max(worst_e, d_e);
+      worst_radius = std::max(worst_radius, d_radius);
+      worst_unclamped = std::max(worst_unclamped, d_unclamped);
+      worst_form = std::max(worst_form, d_form);
+      worst_hessian = std::max(worst_hessian, d_hessian);
+      worst_lambda = std::max(worst_lambda, d_lambda);
+      anisotropic += c.radius_v > 1.05f * c.radius;
+      flipped += glm::dot(g.axis_u, c.axis_u) < 0.0f;
+      EXPECT_GE(g.radius_v, g.radius) << "record " << i;
+    }
+    std::printf("%s: %zu records, %zu mismatched, %zu anisotropic, %zu axis_u flipped; worst relative E %.3g, radii %.3g "
+                "(unclamped %.3g), ellipse %.3g, Hessian %.3g, lambda %.3g\n",
+                hessian_name(variant), cpu.size(), mismatched, anisotropic, flipped, double(worst_e), double(worst_radius),
+                double(worst_unclamped),
+                double(worst_form), double(worst_hessian), double(worst_lambda));
+    EXPECT_GE(cpu.size(), 20u);
+    EXPECT_GT(anisotropic, 0u) << "no elliptical record to compare";
+    // A path that grazes an edge may go another way on the GPU (fused multiply-adds): allow one in 20.
+    EXPECT_LE(mismatched, cpu.size() / 20) << "of " << cpu.size();
+  }
+}
+
+TEST_F(Cache, HessianSplatSeesTheSameEllipsesAsTheCpu) {
+  const Scene scene = builtin("cornell-box");
+  const uint32_t size = 48;
+  for (bool second_order : {false, true}) {
+    SCOPED_TRACE(second_order ? "second order" : "first order");
+    RenderOptions o = hessian_options(scene, size);
+    o.ic.rays = 64;
+    o.ic.second_order = second_order;
+    Build b(ctx(), pipelines(), scene, o);
+    ASSERT_EQ((b.builder.push().flags & gpu::k_ic_second_order) != 0, second_order);
+    IcStats stats;
+    std::vector<PassTime> host;
+    ASSERT_TRUE(b.builder.build(b.g, stats, host, {}));
+    ASSERT_GT(stats.records, 10u);
+    // The records the build made, then the same records with every third one stretched to an
+    // aspect of 3 and its axes turned in the tangent plane: strongly elliptical footprints.
+    const std::vector<gpu::IcRecord> built = b.builder.records();
+    std::vector<gpu::IcRecord> stretched(built.begin(), built.end());
+    for (size_t i = 0; i < stretched.size(); i += 3) {
+      gpu::IcRecord& r = stretched[i];
+      const float angle = 0.7f * float(i);
+      r.axis_u = glm::normalize(std::cos(angle) * r.axis_u + std::sin(angle) * glm::cross(r.normal, r.axis_u));
+      r.radius_v = 3.0f * r.radius;
+    }
+    const std::vector<gpu::IcRecord>& stretched_c = stretched;
+    for (const std::vector<gpu::IcRecord>* records : {&built, &stretched_c}) {
+      const char* which = records == &built ? "built" : "stretched";
+      b.builder.set_records(*records);
+      size_t anisotropic = 0;
+      for (const gpu::IcRecord& r : *records) anisotropic += r.radius_v > 1.05f * r.radius;
+      ASSERT_GT(anisotropic, 0u) << "no elliptical record among " << records->size();
+      for (bool with_value : {false, true}) {
+        b.builder.splat(with_value, glm::vec3(0.25f));
+        const std::vector<glm::vec4> gpu_result = b.builder.result().download<glm::vec4>(ctx(), size_t{size} * size);
+        const std::vector<glm::vec4> cpu =
+            cpu_splat(b.frame, b.builder.push(), b.view(), b.builder.records(), b.builder.bins(), with_value);
+        size_t covered = 0, only_gpu = 0, only_cpu = 0;
+        float worst = 0.0f;
+        for (size_t i = 0; i < cpu.size(); ++i) {
+          const bool g = gpu_result[i].w > 0.0f, c = cpu[i].w > 0.0f;
+          covered += c;
+          only_gpu += g && !c;
+          only_cpu += c && !g;
+          EXPECT_EQ(g, c) << which << " pixel " << i << ": weight sum " << gpu_result[i].w << " on the GPU, " << cpu[i].w
+                          << " on the CPU";
+          for (int k = with_value ? 0 : 3; k < 4; ++k) {
+            const float want = cpu[i][k], got = gpu_result[i][k];
+            worst = std::max(worst, std::fabs(got - want) / std::max(1.0f, std::fabs(want)));
+            ASSERT_NEAR(got, want, 1e-5f * std::max(1.0f, std::fabs(want))) << which << " pixel " << i << " channel " << k;
+          }
+        }
+        std::printf("hessian splat (%s, %s records, %s): %zu records (%zu anisotropic), %zu covered pixels, %zu GPU-only, "
+                    "%zu CPU-only, worst relative difference %.3g\n",
+                    second_order ? "second order" : "first order", which, with_value ? "value" : "coverage",
+                    records->size(), anisotropic, covered, only_gpu, only_cpu, double(worst));
+        EXPECT_GT(covered, size_t{size} * size / 2);
+        if (with_value) continue;
+        // The tiles lose no weight: every record in every tile gives the same sums (the records
+        // beyond a tile's list weigh exactly 0 there; the entries stay in record order).
+        TileBins all;
+        all.tiles_x = b.builder.bins().tiles_x;
+        all.tiles_y = b.builder.bins().tiles_y;
+        const uint32_t n = static_cast<uint32_t>(records->size());
+        for (uint32_t t = 0; t <= all.tiles_x * all.tiles_y; ++t) all.offsets.push_back(t * n);
+        for (uint32_t t = 0; t < all.tiles_x * all.tiles_y; ++t)
+          for (uint32_t r = 0; r < n; ++r) all.entries.push_back(r);
+        const std::vector<glm::vec4> unbinned = cpu_splat(b.frame, b.builder.push(), b.view(), *records, all, false);
+        for (size_t i = 0; i < cpu.size(); ++i)
+          ASSERT_EQ(unbinned[i].w, cpu[i].w) << which << " pixel " << i << ": a record with weight there is not in its tile";
+      }
+    }
+  }
+}
+
+TEST_F(Cache, CornellHessianRenderIsFiniteWithEllipticalRecords) {
+  const Scene scene = builtin("cornell-box");
+  RenderOptions o = hessian_options(scene, 64);
+  o.ic.rays = 64;
+  o.spp = 1;
+  const RenderResult r = render(scene, o);
+  ASSERT_GT(r.ic.records, 0u);
+  expect_finite_records(r.ic_records);
+  for (float v : r.color) ASSERT_TRUE(std::isfinite(v));
+  for (float v : r.ic_irradiance) ASSERT_TRUE(std::isfinite(v) && v >= 0.0f);
+  size_t anisotropic = 0, aspect_clamped = 0;
+  for (const gpu::IcRecord& rec : r.ic_records) {
+    ASSERT_TRUE(std::isfinite(rec.radius_v) && finite(rec.axis_u) && finite(rec.hess_r) && finite(rec.hess_g) &&
+                finite(rec.hess_b) && std::isfinite(rec.lambda_u) && std::isfinite(rec.lambda_v))
+        << "record at pixel " << rec.site;
+    EXPECT_GE(rec.radius_v, rec.radius) << "record at pixel " << rec.site;
+    EXPECT_LE(rec.radius_v, o.ic.max_aspect * rec.radius * 1.0001f) << "record at pixel " << rec.site;
+    EXPECT_NEAR(glm::length(rec.axis_u), 1.0f, 1e-3f) << "record at pixel " << rec.site;
+    EXPECT_NEAR(glm::dot(rec.axis_u, rec.normal), 0.0f, 1e-3f) << "record at pixel " << rec.site;
+    anisotropic += rec.radius_v > 1.05f * rec.radius;
+    aspect_clamped += (rec.level_flags & gpu::k_ic_record_aspect_clamped) != 0;
+  }
+  std::printf("cornell hessian 64x64: %u records, %zu anisotropic, %zu aspect-clamped, %u fallback pixels\n", r.ic.records,
+              anisotropic, aspect_clamped, r.ic.fallback_pixels);
+  EXPECT_GT(anisotropic, 0u);
 }
 
 TEST_F(Cache, SameSeedGivesTheSameBitsAndAnotherSeedDoesNot) {
