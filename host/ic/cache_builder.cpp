@@ -156,7 +156,10 @@ std::vector<gpu::IcRecord> CacheBuilder::sample_records(const std::vector<uint32
   for (uint32_t site : sites) {
     const auto it = raw_by_site_.find(site);
     if (it == raw_by_site_.end()) break;  // stopped early: the sites from here on have no record
-    out.push_back(shape_record(it->second, push_));
+    gpu::IcRecord r = shape_record(it->second, push_);
+    // Traced in an earlier try, perhaps at another level: it belongs to this one now.
+    r.level_flags = (r.level_flags & ~gpu::k_ic_level_mask) | (level & gpu::k_ic_level_mask);
+    out.push_back(r);
   }
   return out;
 }

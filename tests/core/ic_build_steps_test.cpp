@@ -403,3 +403,24 @@ TEST(IcBuildSteps, StrataAreAboutTheRaysAskedWithNAboutPiM) {
 
 }  // namespace
 }  // namespace icvk::test
+
+// The record-budget search's next knob: the model's step with one build, interpolation strictly
+// inside a bracket, and the valid range.
+TEST(IcBudgetKnob, StepsByTheModelThenStaysInsideTheBracket) {
+  icvk::IcSettings h;
+  icvk::use_metric(h, icvk::IcMetric::Hessian);
+  // One build at eps 1e-3 made 250 of 1000: records ~ eps^-1/2 aims at 0.85 * 1000 -> eps (250/850)^2 1e-3.
+  const float first = icvk::next_budget_knob(h, {{1e-3f, 250u}}, 1000);
+  EXPECT_NEAR(first, 1e-3 * std::pow(250.0 / 850.0, 2.0), 1e-6);
+  // Bracketed: strictly between the two knobs, nearer the one whose count is nearer.
+  const float inside = icvk::next_budget_knob(h, {{1e-3f, 800u}, {1e-4f, 1400u}}, 1000);
+  EXPECT_LT(inside, 1e-3f);
+  EXPECT_GT(inside, 1e-4f);
+  EXPECT_GT(std::log(inside), 0.5 * (std::log(1e-3) + std::log(1e-4)));
+  // Too many records: a larger threshold; the split sphere's a stays within (0.01, 1].
+  EXPECT_GT(icvk::next_budget_knob(h, {{1e-3f, 4000u}}, 1000), 1e-3f);
+  icvk::IcSettings w;
+  EXPECT_LE(icvk::next_budget_knob(w, {{0.9f, 10u}}, 100000), 1.0f);
+  EXPECT_GE(icvk::next_budget_knob(w, {{0.02f, 100000u}}, 10), 0.01f);
+  EXPECT_EQ(icvk::next_budget_knob(w, {}, 1000), w.accuracy);
+}

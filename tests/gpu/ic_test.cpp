@@ -367,6 +367,36 @@ TEST_F(Cache, CornellHessianRenderIsFiniteWithEllipticalRecords) {
   EXPECT_GT(anisotropic, 0u);
 }
 
+// The record-budget mode hits its target within the tolerance, for the Hessian threshold and for
+// the split sphere's a, and the Hessian search traces each site once: its gather rays are those of
+// one build at the threshold it settled on, plus the sites earlier tries had and it has not.
+TEST_F(Cache, RecordBudgetIsHitWithinFivePercentAndHessianSitesAreTracedOnce) {
+  const Scene scene = builtin("cornell-box");
+  for (const bool hessian : {true, false}) {
+    RenderOptions o = hessian ? hessian_options(scene, 64) : ic_options(scene, 64);
+    o.ic.rays = 64;
+    o.spp = 1;
+    o.ic.target_records = hessian ? 400 : 700;  // the split sphere's first level alone has 256 sites at 64 x 64
+    const RenderResult r = render(scene, o);
+    const double off = std::fabs(double(r.ic.records) / o.ic.target_records - 1.0);
+    std::printf("%s budget %u: %u records after %u builds (knob %g), %llu gather rays\n", hessian ? "hessian" : "ward",
+                o.ic.target_records, r.ic.records, r.ic.budget_tries, double(r.ic.budget_knob),
+                static_cast<unsigned long long>(r.ic.gather_rays));
+    EXPECT_LE(off, 0.05) << (hessian ? "hessian" : "ward");
+    EXPECT_GE(r.ic.budget_tries, 1u);
+    if (!hessian) continue;
+    // The same records made directly at the knob found.
+    RenderOptions d = o;
+    d.ic.target_records = 0;
+    d.ic.error = r.ic.budget_knob;
+    const RenderResult once = render(scene, d);
+    EXPECT_EQ(once.ic.records, r.ic.records);
+    EXPECT_EQ(once.ic_irradiance, r.ic_irradiance);  // the same records, so the same image
+    EXPECT_GE(r.ic.gather_rays, once.ic.gather_rays);
+    EXPECT_LE(double(r.ic.gather_rays), 1.5 * double(once.ic.gather_rays));
+  }
+}
+
 TEST_F(Cache, SameSeedGivesTheSameBitsAndAnotherSeedDoesNot) {
   const Scene scene = builtin("cornell-box");
   const RenderResult a = render(scene, ic_options(scene, 32, 5));
