@@ -89,6 +89,7 @@ struct StudyCliOptions {
   std::vector<std::string> methods;  // subset of the method table (ids); empty: all
   std::vector<uint32_t> spp, budgets;
   std::vector<float> accuracies;
+  std::vector<float> errors;  // Hessian methods' eps ladder
 };
 
 // `icvk view`: the interactive preview (host/view/); unset values keep the scene's own settings.

@@ -77,7 +77,10 @@ CLI::App* add_study_command(CLI::App& app, StudyCliOptions& s) {
         return find_study_method(id) ? std::string() : "unknown method '" + id + "' (see docs/study.md)";
       });
   cmd->add_option("--spp", s.spp, "The path tracer's spp ladder (e.g. 4,16,64)")->delimiter(',')->check(CLI::Range(1u, 1u << 20));
-  cmd->add_option("--accuracies", s.accuracies, "The caches' accuracy ladder")->delimiter(',')->check(CLI::Range(0.01f, 1.0f));
+  cmd->add_option("--accuracies", s.accuracies, "The split-sphere caches' accuracy ladder")->delimiter(',')->check(CLI::Range(0.01f, 1.0f));
+  cmd->add_option("--errors", s.errors, "The Hessian caches' error-threshold (eps) ladder")
+      ->delimiter(',')
+      ->check(CLI::Range(1e-9f, 1.0f));
   cmd->add_option("--budgets", s.budgets, "The caches' record budgets")->delimiter(',')->check(CLI::Range(10u, 1u << 22));
   cmd->add_flag("--no-plots", s.no_plots, "Skip the plots (no python3/matplotlib needed)");
   return cmd;
@@ -107,6 +110,7 @@ int run_study(const GlobalOptions& global, const StudyCliOptions& cli) {
   settings.ladders = study_ladders(cli.quick);
   if (!cli.spp.empty()) settings.ladders.spp = cli.spp;
   if (!cli.accuracies.empty()) settings.ladders.accuracies = cli.accuracies;
+  if (!cli.errors.empty()) settings.ladders.errors = cli.errors;
   if (!cli.budgets.empty()) settings.ladders.budgets = cli.budgets;
   if (!cli.resolution.empty()) std::tie(settings.width, settings.height) = *parse_resolution(cli.resolution);
   settings.reference.rel_error = cli.reference_error.value_or(cli.quick ? 0.02 : 0.005);

@@ -190,7 +190,7 @@ double relative_bias(double ic, double pt, double floor) { return std::fabs(ic -
 
 class HardCaseTest : public GpuTest, public ::testing::WithParamInterface<HardCase> {
  protected:
-  RenderResult render(const Scene& scene, RenderMethod method, uint32_t spp, uint32_t seed) {
+  RenderResult render(const Scene& scene, RenderMethod method, uint32_t spp, uint32_t seed, bool hessian = false) {
     const HardCase& c = GetParam();
     RenderOptions o = default_render_options(scene);
     o.method = method;
@@ -199,19 +199,23 @@ class HardCaseTest : public GpuTest, public ::testing::WithParamInterface<HardCa
     o.spp = spp;
     o.seed = seed;
     o.ic = c.ic;
+    // Hessian records (issue #6): the case's settings with the Hessian metric and its own defaults
+    // (its pixel clamps replace a case's split-sphere ones).
+    if (hessian) use_metric(o.ic, IcMetric::Hessian);
     // The cache's direct pass sees pixel centres (the G-buffer's points): so does the reference, or
     // the anti-aliasing at edges (of a lamp in view: 3 % of the image) would count as cache bias.
     o.pixel_centres = true;
     return render_gpu(ctx(), pipelines(), scene, o);
   }
+  void check_case(bool hessian);
 };
 
-TEST_P(HardCaseTest, FiniteBoundedAndNearThePathTracer) {
+void HardCaseTest::check_case(bool hessian) {
   const HardCase& c = GetParam();
   const Scene scene = load_scene(k_hard_dir / c.scene);
   const uint32_t seed = 1 + 2 * seed_offset();
   const RenderResult pt = render(scene, RenderMethod::PathTrace, c.pt_spp, seed);
-  const RenderResult ic = render(scene, RenderMethod::IrradianceCache, c.ic_spp, seed + 1);
+  const RenderResult ic = render(scene, RenderMethod::IrradianceCache, c.ic_spp, seed + 1, hessian);
 
   expect_finite_aovs(pt, "pt");
   expect_finite_aovs(ic, "ic");
@@ -224,9 +228,9 @@ TEST_P(HardCaseTest, FiniteBoundedAndNearThePathTracer) {
   const double pt_indirect = image_mean(pt.indirect), ic_indirect = image_mean(ic.indirect);
   const double image_bias = relative_bias(ic_image, pt_image, c.floor);
   const double indirect_bias = relative_bias(ic_indirect, pt_indirect, c.floor);
-  std::printf("[hard] %-22s records %5u  fallback %4u / %4u (%.4f)  image pt %.5g ic %.5g bias %.4f  "
+  std::printf("[hard%s] %-22s records %5u  fallback %4u / %4u (%.4f)  image pt %.5g ic %.5g bias %.4f  "
               "indirect pt %.5g ic %.5g bias %.4f  ms pt %.0f ic %.0f\n",
-              c.name.c_str(), ic.ic.records, ic.ic.fallback_pixels, ic.ic.surface_pixels, fallback, pt_image,
+              hessian ? " hessian" : "", c.name.c_str(), ic.ic.records, ic.ic.fallback_pixels, ic.ic.surface_pixels, fallback, pt_image,
               ic_image, image_bias, pt_indirect, ic_indirect, indirect_bias, pt.wall_ms, ic.wall_ms);
   RecordProperty("records", std::to_string(ic.ic.records));
   RecordProperty("fallback_fraction", std::to_string(fallback));
@@ -264,6 +268,11 @@ TEST_P(HardCaseTest, FiniteBoundedAndNearThePathTracer) {
     for (const gpu::IcRecord& r : ic.ic_records) ASSERT_EQ(glm::length(r.irradiance), 0.0f) << "record " << r.site;
   }
 }
+
+TEST_P(HardCaseTest, FiniteBoundedAndNearThePathTracer) { check_case(false); }
+
+// The same cases and bounds with Hessian records: finite, ellipses, and as near the path tracer.
+TEST_P(HardCaseTest, HessianRecordsFiniteBoundedAndNearThePathTracer) { check_case(true); }
 
 std::string case_test_name(const ::testing::TestParamInfo<HardCase>& info) {
   std::string n = info.param.name;
