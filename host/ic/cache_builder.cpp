@@ -218,24 +218,28 @@ bool CacheBuilder::build_to_budget(const RenderAccumulators& g, IcStats& stats, 
   // every try afresh and starts from the settings' a.
   const bool hessian = settings_.metric == IcMetric::Hessian;
   float knob = hessian ? k_budget_first_error : budget_knob(settings_);
-  for (uint32_t attempt = 0;; ++attempt) {
-    set_budget_knob(push_, settings_, knob, scene_size_);
+  // One build at `k` from the initial records; the stats say which try it was.
+  const auto build_at = [&](float k, uint32_t tries) {
+    set_budget_knob(push_, settings_, k, scene_size_);
     set_records(initial);
     IcStats s;
     s.initial_records = stats.initial_records;
     s.gather_rays = rays;
     const bool finished = build_once(g, s, host_passes, progress);
     rays = s.gather_rays;
+    s.budget_tries = tries;
+    s.budget_knob = k;
+    stats = s;
+    return finished;
+  };
+  for (uint32_t attempt = 0;; ++attempt) {
+    if (!build_at(knob, attempt + 1)) return false;
     const uint32_t made = static_cast<uint32_t>(records_.size() - initial.size());
     tried.emplace_back(knob, made);
-    s.budget_tries = attempt + 1;
-    s.budget_knob = knob;
-    stats = s;
-    if (!finished) return false;
     if (within(made)) return true;
     const float next = next_budget_knob(settings_, tried, target);
     const bool repeated = std::any_of(tried.begin(), tried.end(), [&](const auto& t) { return t.first == next; });
-    if (attempt + 1 >= k_max_tries || repeated || s.record_limit_reached) {
+    if (attempt + 1 >= k_max_tries || repeated || stats.record_limit_reached) {
       // Out of tries, or the count cannot move further (the clamps or the record limit hold it):
       // keep the nearest build and say so.
       const auto best = std::min_element(tried.begin(), tried.end(), [&](const auto& a, const auto& b) {
@@ -244,18 +248,7 @@ bool CacheBuilder::build_to_budget(const RenderAccumulators& g, IcStats& stats, 
       });
       std::fprintf(stderr, "icvk: the record budget %u was not reached within %.0f %% after %u builds; keeping %u records\n",
                    target, 100.0 * double(settings_.budget_tolerance), attempt + 1, best->second);
-      if (best->first == knob) return true;
-      knob = best->first;
-      set_budget_knob(push_, settings_, knob, scene_size_);
-      set_records(initial);
-      IcStats b;
-      b.initial_records = stats.initial_records;
-      b.gather_rays = rays;
-      const bool ok = build_once(g, b, host_passes, progress);
-      b.budget_tries = attempt + 2;
-      b.budget_knob = knob;
-      stats = b;
-      return ok;
+      return best->first == knob || build_at(best->first, attempt + 2);
     }
     knob = next;
   }

@@ -38,9 +38,14 @@
 #include "ic/cpu_cache.h"
 #include "shared/frame.h"
 #include "shared/types.h"
+#include "support/analytic_quads.h"
 
 namespace {
 using glm::dvec3;
+using icvk::test::Quad;
+using icvk::test::horizontal_square;
+using icvk::test::intersect;
+using icvk::test::projected_solid_angle;
 
 // ---------------------------------------------------------------------------------------------
 // Tolerances. The errors measured when they were set (16 seeds averaged, the finest stratification
@@ -105,44 +110,6 @@ constexpr std::array<Strata, 5> k_strata = {{{8, 25}, {16, 50}, {40, 40}, {32, 1
 // ---------------------------------------------------------------------------------------------
 // Geometry.
 
-struct Quad {
-  std::array<dvec3, 4> v;  // convex, planar, in order
-};
-
-Quad horizontal_square(const dvec3& centre, double side) {
-  const double h = 0.5 * side;
-  return {{{centre + dvec3(-h, -h, 0.0), centre + dvec3(h, -h, 0.0), centre + dvec3(h, h, 0.0),
-            centre + dvec3(-h, h, 0.0)}}};
-}
-
-// Lambert's formula: the projected solid angle of q seen from x with unit normal n (q entirely above
-// x's horizon).
-double projected_solid_angle(const Quad& q, const dvec3& x, const dvec3& n) {
-  double sum = 0.0;
-  for (size_t i = 0; i < q.v.size(); ++i) {
-    const dvec3 a = glm::normalize(q.v[i] - x);
-    const dvec3 b = glm::normalize(q.v[(i + 1) % q.v.size()] - x);
-    const double beta = std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0));
-    sum += beta * glm::dot(n, glm::normalize(glm::cross(a, b)));
-  }
-  return std::abs(0.5 * sum);
-}
-
-// Ray from x along unit w against a convex planar quad: the distance, or < 0 for a miss.
-double intersect(const Quad& q, const dvec3& x, const dvec3& w) {
-  const dvec3 nq = glm::cross(q.v[1] - q.v[0], q.v[2] - q.v[0]);
-  const double denom = glm::dot(w, nq);
-  if (denom == 0.0) return -1.0;
-  const double s = glm::dot(q.v[0] - x, nq) / denom;
-  if (s <= 0.0) return -1.0;
-  const dvec3 p = x + s * w;
-  for (size_t i = 0; i < q.v.size(); ++i) {
-    const dvec3& a = q.v[i];
-    const dvec3& b = q.v[(i + 1) % q.v.size()];
-    if (glm::dot(glm::cross(b - a, p - a), nq) < 0.0) return -1.0;
-  }
-  return s;
-}
 
 // Distance from x along w to the plane of q (no bounds).
 double plane_distance(const Quad& q, const dvec3& x, const dvec3& w) {

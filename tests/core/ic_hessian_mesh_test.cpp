@@ -33,6 +33,7 @@
 #include "shared/sampling.h"
 #include "shared/trig.h"
 #include "shared/types.h"
+#include "support/analytic_quads.h"
 
 // The mesh and record headers call the includer's ic_stratum / ic_stratum_dir. They are included
 // here inside a namespace of this test's own (their dependencies above are already included, so
@@ -55,6 +56,10 @@ namespace {
 using glm::dmat3;
 using glm::dvec2;
 using glm::dvec3;
+using icvk::test::Quad;
+using icvk::test::horizontal_square;
+using icvk::test::intersect;
+using icvk::test::projected_solid_angle;
 using icvk::gpu::IcPush;
 using icvk::gpu::IcRecord;
 namespace hm = mesh_test::icvk::gpu;
@@ -383,41 +388,6 @@ constexpr uint32_t k_mesh_seeds = 4;
 // Central-difference step of the truth (truncation ~h^2 ~ 1e-6, rounding ~1e-16 / h^2 ~ 1e-10).
 constexpr double k_fd_step = 1e-3;
 
-struct Quad {
-  std::array<dvec3, 4> v;  // convex, planar, counter-clockwise about +z seen from below
-};
-
-Quad horizontal_square(const dvec3& centre, double side) {
-  const double h = 0.5 * side;
-  return {{{centre + dvec3(-h, -h, 0.0), centre + dvec3(h, -h, 0.0), centre + dvec3(h, h, 0.0),
-            centre + dvec3(-h, h, 0.0)}}};
-}
-
-// Lambert: the projected solid angle of q seen from x with unit normal n (q above x's horizon).
-double projected_solid_angle(const Quad& q, const dvec3& x, const dvec3& n) {
-  double sum = 0.0;
-  for (size_t i = 0; i < q.v.size(); ++i) {
-    const dvec3 a = glm::normalize(q.v[i] - x);
-    const dvec3 b = glm::normalize(q.v[(i + 1) % q.v.size()] - x);
-    const dvec3 c = glm::cross(a, b);
-    sum += std::atan2(glm::length(c), glm::dot(a, b)) * glm::dot(n, glm::normalize(c));
-  }
-  return std::abs(0.5 * sum);
-}
-
-// Ray from x along unit w against a convex planar quad: the distance, or < 0 for a miss.
-double intersect(const Quad& q, const dvec3& x, const dvec3& w) {
-  const dvec3 nq = glm::cross(q.v[1] - q.v[0], q.v[2] - q.v[0]);
-  const double denom = glm::dot(w, nq);
-  if (denom == 0.0) return -1.0;
-  const double s = glm::dot(q.v[0] - x, nq) / denom;
-  if (s <= 0.0) return -1.0;
-  const dvec3 p = x + s * w;
-  for (size_t i = 0; i < q.v.size(); ++i) {
-    if (glm::dot(glm::cross(q.v[(i + 1) % q.v.size()] - q.v[i], p - q.v[i]), nq) < 0.0) return -1.0;
-  }
-  return s;
-}
 
 // The emitter (side 1 at height 1) and the occluder (side 0.2 at height 0.5): the occluder's
 // silhouette from the origin is the square of side 0.4 about (0.4, 0.2, 1), 0.3 inside the
