@@ -96,7 +96,7 @@ struct StudyCliOptions {
 struct ViewCliOptions {
   std::string scene, method, resolution, camera_path, screenshot, stats_json, reference, ic_metric;
   std::optional<uint32_t> spp, seed, max_depth, frames;
-  std::optional<float> ic_accuracy;
+  std::optional<float> ic_accuracy, ic_error;
   float exposure = 0.0f;
   bool no_gradients = false, neighbor_clamp = false, no_panel = false;
 };

@@ -50,6 +50,7 @@ RenderOptions job_options(const RenderOptions& base, const PanelControls& c) {
   o.max_depth = static_cast<uint32_t>(c.max_depth);
   if (o.ic.metric != c.metric) use_metric(o.ic, c.metric);
   o.ic.accuracy = c.accuracy;
+  o.ic.error = c.error;
   o.ic.gradients = c.gradients;
   o.ic.neighbor_clamp = c.neighbor_clamp;
   o.ic_initial_records.reset();
@@ -117,6 +118,7 @@ int run_view(const ViewSettings& settings) {
   c.method = settings.options.method;
   c.metric = settings.options.ic.metric;
   c.accuracy = settings.options.ic.accuracy;
+  c.error = settings.options.ic.error;
   c.gradients = settings.options.ic.gradients;
   c.neighbor_clamp = settings.options.ic.neighbor_clamp;
   c.max_depth = static_cast<int>(settings.options.max_depth);

@@ -91,7 +91,10 @@ bool Panel::build(PanelControls& c, const PanelFigures& f) {
       changed |= ImGui::Combo("metric", &metric, "ward\0tl\0hessian\0");
       c.metric = static_cast<IcMetric>(metric);
       // Applied on release: every value while dragging would restart the build.
-      ImGui::SliderFloat("accuracy", &c.accuracy, 0.05f, 1.0f, "%.2f");
+      if (c.metric == IcMetric::Hessian)
+        ImGui::SliderFloat("eps", &c.error, 1e-6f, 1e-2f, "%.1e", ImGuiSliderFlags_Logarithmic);
+      else
+        ImGui::SliderFloat("accuracy", &c.accuracy, 0.05f, 1.0f, "%.2f");
       changed |= ImGui::IsItemDeactivatedAfterEdit();
       changed |= ImGui::Checkbox("gradients", &c.gradients);
       changed |= ImGui::Checkbox("neighbour clamping", &c.neighbor_clamp);

@@ -20,6 +20,7 @@ struct PanelControls {
   RenderMethod method = RenderMethod::PathTrace;
   IcMetric metric = IcMetric::Ward;
   float accuracy = 0.4f;
+  float error = 3e-4f;  // the Hessian metric's eps
   bool gradients = true;
   bool neighbor_clamp = false;
   int max_depth = 8;  // bounces of the render (the cache's gather paths follow max depth - 1)
