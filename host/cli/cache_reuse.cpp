@@ -68,7 +68,10 @@ void save_cache(const std::filesystem::path& path, const Scene& scene, const Sce
   file.camera = scene.camera;
   file.camera.width = options.width;
   file.camera.height = options.height;
-  file.settings = cache_file_settings(options.ic, effective_max_depth(options), options.rr_start_depth);
+  // A record-budget render states the threshold its search settled on.
+  IcSettings made = options.ic;
+  if (r.ic.budget_tries) (made.metric == IcMetric::Hessian ? made.error : made.accuracy) = r.ic.budget_knob;
+  file.settings = cache_file_settings(made, effective_max_depth(options), options.rr_start_depth);
   file.icvk_version = std::string(version());
   file.records = r.ic_records;
   write_cache_file(path, file);

@@ -59,6 +59,10 @@ IcSettings ic_settings(const RenderCliOptions& cli) {
   if (cli.ic_max_aspect) s.max_aspect = *cli.ic_max_aspect;
   if (cli.ic_records) s.target_records = *cli.ic_records;
   s.second_order = cli.second_order;
+  if (s.metric != IcMetric::Hessian && (!cli.hessian.empty() || cli.ic_error || cli.ic_max_aspect))
+    throw std::invalid_argument("--hessian, --ic-error and --ic-max-aspect need --ic-metric hessian");
+  if (cli.ic_error && cli.ic_records)
+    std::fprintf(stderr, "icvk: --ic-records searches the error threshold itself; --ic-error is not used\n");
   if (cli.ic_accuracy) s.accuracy = *cli.ic_accuracy;
   if (cli.ic_rays) s.rays = *cli.ic_rays;
   if (cli.ic_min_px) s.min_px = *cli.ic_min_px;
@@ -203,7 +207,8 @@ void write_image(const fs::path& path, OutputFormat format, const Scene& scene, 
                       {"icvk.resolution", std::to_string(r.width) + "x" + std::to_string(r.height)}};
   if (options.method == RenderMethod::IrradianceCache) {
     const IcSettings& s = options.ic;
-    image.attributes["icvk.ic.accuracy"] = std::to_string(s.accuracy);
+    const bool searched_a = r.ic.budget_tries && s.metric != IcMetric::Hessian;  // --ic-records searched a
+    image.attributes["icvk.ic.accuracy"] = std::to_string(searched_a ? r.ic.budget_knob : s.accuracy);
     image.attributes["icvk.ic.metric"] = metric_name(s.metric);
     if (s.metric == IcMetric::Hessian) {
       image.attributes["icvk.ic.hessian"] = hessian_name(s.hessian);
@@ -439,6 +444,10 @@ int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
   // output path fails before a long load and render rather than after.
   const fs::path output = cli.output.empty() ? fs::path(scene_path.stem().string() + ".exr") : fs::path(cli.output);
   const OutputFormat format = output_format(output);
+  if (cli.png_layer != "image" && format != OutputFormat::Png)
+    throw std::invalid_argument("--png-layer " + cli.png_layer + " needs a .png output (an .exr holds every layer)");
+  if (cli.png_layer == "records" && (cli.method == "pt" || cli.method == "direct"))
+    throw std::invalid_argument("--png-layer records needs --method ic (the record overlay)");
   check_writable(output);
   if (!cli.stats_json.empty()) check_writable(cli.stats_json);
   check_cache_options(cli);

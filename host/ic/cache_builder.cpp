@@ -64,7 +64,8 @@ CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, con
       direct_(image_buffer(ctx, pixels_, "ic direct")),
       image_(image_buffer(ctx, pixels_, "ic image")) {
   // The record kernel keeps its strata in shared memory (Vulkan guarantees only 16 KB).
-  const uint32_t shared_bytes = gpu::k_ic_max_strata * 16u;
+  // (and the lanes' luminance sums, a vec2 each)
+  const uint32_t shared_bytes = gpu::k_ic_max_strata * 16u + gpu::k_ic_record_lanes * 8u;
   if (ctx.info().max_shared_memory < shared_bytes)
     throw std::runtime_error(ctx.info().name + " has " + std::to_string(ctx.info().max_shared_memory) +
                              " bytes of compute shared memory; the irradiance cache's record kernel needs " +
@@ -74,6 +75,9 @@ CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, con
     throw std::runtime_error("the irradiance cache's " + std::to_string(capacity_) + " records need " +
                              std::to_string(record_bytes >> 20) + " MiB, more than a storage buffer may span on " +
                              ctx.info().name);
+  if (settings.target_records > capacity_)
+    throw std::invalid_argument("--ic-records " + std::to_string(settings.target_records) + " is more than this render can make (" +
+                                std::to_string(capacity_) + ": one record per pixel at most, and --ic-max-records)");
   set_records({});
 }
 
@@ -239,9 +243,10 @@ bool CacheBuilder::build_to_budget(const RenderAccumulators& g, IcStats& stats, 
     if (within(made)) return true;
     const float next = next_budget_knob(settings_, tried, target);
     const bool repeated = std::any_of(tried.begin(), tried.end(), [&](const auto& t) { return t.first == next; });
-    if (attempt + 1 >= k_max_tries || repeated || stats.record_limit_reached) {
-      // Out of tries, or the count cannot move further (the clamps or the record limit hold it):
-      // keep the nearest build and say so.
+    // A try cut off by the record limit counts as one above the target: the search goes on.
+    if (attempt + 1 >= k_max_tries || repeated) {
+      // Out of tries, or the count cannot move further (the clamps hold it): keep the nearest
+      // build and say so.
       const auto best = std::min_element(tried.begin(), tried.end(), [&](const auto& a, const auto& b) {
         return std::fabs(std::log(double(std::max(a.second, 1u)) / target)) <
                std::fabs(std::log(double(std::max(b.second, 1u)) / target));

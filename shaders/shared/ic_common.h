@@ -39,7 +39,7 @@ const uint k_ic_record_min_clamped = 1024u;      // R raised to its minimum
 const uint k_ic_record_max_clamped = 2048u;      // R lowered to its maximum
 const uint k_ic_record_neighbor_clamped = 4096u; // neighbour clamping shortened R
 const uint k_ic_record_aspect_clamped = 8192u;   // the major radius was cut to max_aspect times the minor
-const uint k_ic_record_geometric = 16384u;       // all-black hemisphere: radii from the geometric Hessian
+const uint k_ic_record_geometric = 16384u;       // radii from the geometric Hessian (--hessian geometric, or a black hemisphere)
 
 // Gather rays whose direction is more than 10 degrees above the horizon (cos theta > 0.173) give
 // the record's minimum distance (Mitsuba irrcache.cpp: grazing hits say little about the scale of

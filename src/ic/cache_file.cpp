@@ -113,6 +113,13 @@ void check_record(const gpu::IcRecord& r, size_t i, const std::filesystem::path&
   if (!(r.radius > 0.0f)) bad(path, which + "radius " + num(double(r.radius)) + " is not positive");
   const float n = glm::length(r.normal);
   if (std::fabs(n - 1.0f) > 1e-3f) bad(path, which + "normal has length " + num(double(n)) + ", not 1");
+  // The footprint: radius_v < radius would bin a record into fewer tiles than its weight reaches,
+  // and an axis off the tangent plane skews the ellipse distance.
+  if (!(r.radius_v >= r.radius))
+    bad(path, which + "radius_v " + num(double(r.radius_v)) + " is below radius " + num(double(r.radius)));
+  const float u = glm::length(r.axis_u);
+  if (std::fabs(u - 1.0f) > 1e-3f) bad(path, which + "axis_u has length " + num(double(u)) + ", not 1");
+  if (std::fabs(glm::dot(r.axis_u, r.normal)) > 1e-3f) bad(path, which + "axis_u is not in the tangent plane");
 }
 
 void check_header(const CacheFile& f, const std::filesystem::path& path) {

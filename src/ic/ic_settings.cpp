@@ -52,6 +52,10 @@ void validate(const IcSettings& s) {
   require(std::isfinite(s.budget_tolerance) && s.budget_tolerance > 0.0f && s.budget_tolerance < 1.0f,
           "the record budget's tolerance must be in (0, 1)");
   require(!s.second_order || s.metric == IcMetric::Hessian, "--second-order needs --ic-metric hessian (the Hessian)");
+  require(!s.second_order || s.gradients, "--second-order extrapolates with the gradients: it cannot go with --no-gradients");
+  // The triangle gradient is the occlusion mesh's; the other Hessians' patches are no surface.
+  require(s.gradient != IcGradient::Triangles || s.metric != IcMetric::Hessian || s.hessian == IcHessian::Occlusion,
+          "--ic-gradient triangles needs the occlusion Hessian (--hessian occlusion) or a split-sphere metric");
 }
 
 void use_metric(IcSettings& s, IcMetric m) {

@@ -239,6 +239,20 @@ icvk_render_rejects(cli.render.ic_min_above_max "--ic-min-px 10.000000 is larger
 icvk_render_rejects(cli.render.ic_cpu_backend "--method ic runs on the GPU only" ${icvk_ic} --backend cpu -o out.exr)
 icvk_render_usage_error(cli.render.ic_metric_unknown "--ic-metric: bogus not in .ward,tl." ${icvk_ic} --ic-metric bogus)
 icvk_render_usage_error(cli.render.ic_bounces_zero "--bounces: Value 0 not in range 1 to 64" ${icvk_ic} --bounces 0)
+# Hessian error control (issue #6): a budget render states what it searched; misused options are errors.
+icvk_render_test(cli.render.ic_hessian_budget_json ARGS ${icvk_ic} --ic-metric hessian --ic-records 150 --stats -o out.png
+                 --png-layer records --stats-json s.json FILES out.png s.json JSON s.json
+                 STDOUT_REGEX "budget +150 records asked"
+                 JSON_CHECKS ic.metric=hessian ic.hessian=occlusion ic.budget=150 ic.budget_tries:NUMBER ic.error:NUMBER)
+icvk_render_rejects(cli.render.ic_hessian_options_need_the_metric "--hessian, --ic-error and --ic-max-aspect need --ic-metric hessian"
+                    ${icvk_ic} --ic-error 1e-3 -o out.exr)
+icvk_render_rejects(cli.render.ic_triangles_need_the_occlusion_mesh "--ic-gradient triangles needs the occlusion Hessian"
+                    ${icvk_ic} --ic-metric hessian --hessian geometric --ic-gradient triangles -o out.exr)
+icvk_render_rejects(cli.render.ic_second_order_needs_gradients "--second-order extrapolates with the gradients"
+                    ${icvk_ic} --ic-metric hessian --second-order --no-gradients -o out.exr)
+icvk_render_test(cli.render.ic_budget_beyond_the_image RC 1 REGEX "--ic-records 1000 is more than this render can make \\(576"
+                 ARGS ${icvk_ic} --ic-records 1000 -o out.exr)
+icvk_render_rejects(cli.render.png_layer_needs_png "--png-layer records needs a .png output" ${icvk_ic} --png-layer records -o out.exr)
 add_test(NAME cli.render.ic_interrupt_writes_partial_cache
          COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/interrupt_ic_render.sh $<TARGET_FILE:icvk>
                  ${icvk_render_dir}/cli.render.ic_interrupt_writes_partial_cache)

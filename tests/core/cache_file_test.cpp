@@ -58,7 +58,8 @@ class CacheFileTest : public ::testing::Test {
   fs::path dir_;
 };
 
-// A record whose every field has its own value (radius > 0, unit normal: a valid record).
+// A record whose every field has its own value (radius > 0, unit normal, radius_v >= radius, a
+// unit tangent axis_u: a valid record).
 IcRecord record(uint32_t i) {
   IcRecord r{};
   float v = 0.25f + float(i);
@@ -81,7 +82,7 @@ IcRecord record(uint32_t i) {
   r.site = 1000u + i;
   r.trans_grad_b = glm::vec3(next(), next(), -next());
   r.level_flags = (i % 5u) | icvk::gpu::k_ic_record_min_clamped | icvk::gpu::k_ic_record_aspect_clamped;
-  r.axis_u = glm::normalize(glm::vec3(2.0f, -1.0f, 0.0f) + glm::vec3(0.0f, 0.0f, float(i)));
+  r.axis_u = glm::normalize(glm::cross(r.normal, glm::vec3(0.0f, 0.0f, 1.0f)));  // a unit tangent
   r.radius_v = next();
   r.hess_r = glm::vec3(-next(), next(), next());
   r.lambda_u = -next();
