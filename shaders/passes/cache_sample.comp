@@ -140,7 +140,7 @@ void main() {
     ic_add_walls(sums, j, s - j * n, m, n);
   }
   IcMeshSums mesh = ic_mesh_empty();
-  uint mode = c_hessian;
+  uint mode = k_ic_hessian_none;
   float mean_y = 0.0;
   if (c_hessian != k_ic_hessian_none) {
     // Every lane sums the lanes' luminance in the same order, so all agree on the mode: a black
@@ -148,7 +148,7 @@ void main() {
     vec2 total_y = vec2(0.0);
     for (uint l = 0u; l < lanes; ++l) total_y += s_luminance[l];
     mean_y = total_y.y > 0.0 ? total_y.x / total_y.y : 0.0;
-    if (!(mean_y > 0.0)) mode = k_ic_hessian_geometric;
+    mode = ic_mesh_mode(c_hessian, mean_y);
     uint pole = ic_mesh_pole_sector(n);
     for (uint s = lane; s < m * n; s += lanes) {
       uint j = s / n;
@@ -163,23 +163,11 @@ void main() {
   IcSums total = load_sums(0u);
   for (uint l = 1u; l < lanes; ++l) ic_merge_sums(total, load_sums(l));
   float pixel_width = ic_pixel_width(gg.w, normalize(position - frame.cam_position), ng);
-  IcPush p = pc;
-  if (pc.metric == k_ic_metric_hessian) p.flags &= ~k_ic_gradient_cap;  // the host caps once it has the radii
+  IcMeshSums mesh_total = ic_mesh_empty();
   if (c_hessian != k_ic_hessian_none) {
-    IcMeshSums mesh_total = load_mesh_sums(0u);
+    mesh_total = load_mesh_sums(0u);
     for (uint l = 1u; l < lanes; ++l) ic_mesh_merge(mesh_total, load_mesh_sums(l));
-    // Split-sphere records with triangle gradients: the W&H sums' translational part is replaced
-    // before the radius (and its gradient limit) is computed.
-    if ((pc.flags & k_ic_triangle_gradient) != 0u) {
-      total.trans_r = ic_mesh_tangent_gradient(mesh_total.grad_r);
-      total.trans_g = ic_mesh_tangent_gradient(mesh_total.grad_g);
-      total.trans_b = ic_mesh_tangent_gradient(mesh_total.grad_b);
-    }
-    IcRecord r = ic_finish_record(total, m, n, position, ns, t, b, pixel_width, site, p);
-    if (pc.metric == k_ic_metric_hessian) r = ic_hessian_raw_record(r, mesh_total, mode, mean_y, t, b);
-    records[record] = r;
-  } else {
-    records[record] = ic_finish_record(total, m, n, position, ns, t, b, pixel_width, site, p);
   }
+  records[record] = ic_record_from_sums(total, mesh_total, mode, mean_y, m, n, position, ns, t, b, pixel_width, site, pc);
   sites[record].y = total.rays;
 }

@@ -60,6 +60,33 @@ INLINE IcRecord ic_hessian_raw_record(IcRecord r, IcMeshSums s, uint mode, float
   return r;
 }
 
+// The mesh variant a record sums: `hessian` (k_ic_hessian_*, none for the split sphere with W&H
+// gradients), the geometric one when the hemisphere is black (mean luminance 0).
+INLINE uint ic_mesh_mode(uint hessian, float mean_y) {
+  if (hessian == k_ic_hessian_none) return k_ic_hessian_none;
+  return mean_y > 0.0f ? hessian : k_ic_hessian_geometric;
+}
+
+// A record from the kernel's merged sums, as cache_sample.comp writes it and cpu_cache.cpp
+// reproduces it: split-sphere records final (with triangle gradients when asked, replacing the
+// W&H translational sums before the radius and its gradient limit), Hessian records raw (their
+// gradients uncapped: the host caps them once it has the radii). `mesh` is read only when
+// mode != k_ic_hessian_none.
+INLINE IcRecord ic_record_from_sums(IcSums total, IcMeshSums mesh, uint mode, float mean_y, uint m, uint n,
+                                    vec3 position, vec3 normal, vec3 t, vec3 b, float pixel_width, uint site,
+                                    IcPush p) {
+  if (p.metric == k_ic_metric_hessian) p.flags &= ~k_ic_gradient_cap;
+  if (mode == k_ic_hessian_none) return ic_finish_record(total, m, n, position, normal, t, b, pixel_width, site, p);
+  if ((p.flags & k_ic_triangle_gradient) != 0u) {
+    total.trans_r = ic_mesh_tangent_gradient(mesh.grad_r);
+    total.trans_g = ic_mesh_tangent_gradient(mesh.grad_g);
+    total.trans_b = ic_mesh_tangent_gradient(mesh.grad_b);
+  }
+  IcRecord r = ic_finish_record(total, m, n, position, normal, t, b, pixel_width, site, p);
+  if (p.metric == k_ic_metric_hessian) r = ic_hessian_raw_record(r, mesh, mode, mean_y, t, b);
+  return r;
+}
+
 // R_k <= e / |g . axis| for one channel with light.
 INLINE float ic_axis_gradient_limit(float radius, float e, vec3 g, vec3 axis) {
   float slope = abs(dot(g, axis));

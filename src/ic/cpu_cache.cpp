@@ -85,27 +85,20 @@ gpu::IcRecord finish_like_kernel(const std::vector<glm::vec4>& strata, const std
   gpu::IcSums total = lane_sums[0];
   for (uint32_t l = 1; l < lanes; ++l) gpu::ic_merge_sums(total, lane_sums[l]);
   if (total_rays) *total_rays = total.rays;
-  gpu::IcPush p = push;
-  if (push.metric == gpu::k_ic_metric_hessian) p.flags &= ~gpu::k_ic_gradient_cap;
-  if (push.hessian == gpu::k_ic_hessian_none) return gpu::ic_finish_record(total, m, n, position, ns, t, b, pixel_width, site, p);
   glm::vec2 total_y(0.0f);
   for (uint32_t l = 0; l < lanes; ++l) total_y += luminance[l];
   const float mean_y = total_y.y > 0.0f ? total_y.x / total_y.y : 0.0f;
-  const uint32_t mode = mean_y > 0.0f ? push.hessian : gpu::k_ic_hessian_geometric;
-  const uint32_t pole = gpu::ic_mesh_pole_sector(n);
-  std::vector<gpu::IcMeshSums> mesh(lanes, gpu::ic_mesh_empty());
-  for (uint32_t s = 0; s < m * n; ++s)
-    gpu::ic_mesh_add_stratum(mesh[s % lanes], mode, s / n, s % n, m, n, pole, push.far_distance);
-  gpu::IcMeshSums mesh_total = mesh[0];
-  for (uint32_t l = 1; l < lanes; ++l) gpu::ic_mesh_merge(mesh_total, mesh[l]);
-  if (push.flags & gpu::k_ic_triangle_gradient) {
-    total.trans_r = gpu::ic_mesh_tangent_gradient(mesh_total.grad_r);
-    total.trans_g = gpu::ic_mesh_tangent_gradient(mesh_total.grad_g);
-    total.trans_b = gpu::ic_mesh_tangent_gradient(mesh_total.grad_b);
+  const uint32_t mode = gpu::ic_mesh_mode(push.hessian, mean_y);
+  gpu::IcMeshSums mesh_total = gpu::ic_mesh_empty();
+  if (mode != gpu::k_ic_hessian_none) {
+    const uint32_t pole = gpu::ic_mesh_pole_sector(n);
+    std::vector<gpu::IcMeshSums> mesh(lanes, gpu::ic_mesh_empty());
+    for (uint32_t s = 0; s < m * n; ++s)
+      gpu::ic_mesh_add_stratum(mesh[s % lanes], mode, s / n, s % n, m, n, pole, push.far_distance);
+    mesh_total = mesh[0];
+    for (uint32_t l = 1; l < lanes; ++l) gpu::ic_mesh_merge(mesh_total, mesh[l]);
   }
-  gpu::IcRecord r = gpu::ic_finish_record(total, m, n, position, ns, t, b, pixel_width, site, p);
-  if (push.metric == gpu::k_ic_metric_hessian) r = gpu::ic_hessian_raw_record(r, mesh_total, mode, mean_y, t, b);
-  return r;
+  return gpu::ic_record_from_sums(total, mesh_total, mode, mean_y, m, n, position, ns, t, b, pixel_width, site, push);
 }
 
 }  // namespace
