@@ -5,6 +5,7 @@
 
 #include <glm/glm.hpp>
 
+#include "shared/camera.h"
 #include "shared/ic_common.h"
 
 namespace icvk {
@@ -13,17 +14,6 @@ namespace {
 const glm::vec3 k_level_colors[] = {{1.0f, 0.1f, 0.1f}, {1.0f, 0.6f, 0.0f}, {1.0f, 1.0f, 0.0f},
                                     {0.1f, 1.0f, 0.1f}, {0.0f, 0.8f, 1.0f}, {0.3f, 0.3f, 1.0f},
                                     {1.0f, 0.2f, 1.0f}, {1.0f, 1.0f, 1.0f}};
-
-// Pixel coordinates of world point p (false behind the eye), as camera_direction inverts.
-bool project(const gpu::FrameUniforms& f, const glm::vec3& p, glm::vec2& px) {
-  const glm::vec3 v = p - f.cam_position;
-  const float z = glm::dot(v, f.cam_forward);
-  if (!(z > 1e-6f)) return false;
-  const float sx = glm::dot(v, f.cam_right) / (z * f.cam_tan_half_fov * f.cam_aspect);
-  const float sy = glm::dot(v, f.cam_up) / (z * f.cam_tan_half_fov);
-  px = glm::vec2((sx + 1.0f) * 0.5f * float(f.width), (1.0f - sy) * 0.5f * float(f.height));
-  return true;
-}
 
 }  // namespace
 
@@ -53,7 +43,7 @@ std::vector<float> record_overlay(const std::vector<float>& rgb, const gpu::Fram
     for (int k = 0; k < steps; ++k) {
       const float a = 6.2831853f * float(k) / float(steps);
       glm::vec2 p;
-      if (!project(frame, r.position + std::cos(a) * u + std::sin(a) * v, p)) continue;
+      if (!gpu::camera_project(frame, r.position + std::cos(a) * u + std::sin(a) * v, p)) continue;
       put(int(std::floor(p.x)), int(std::floor(p.y)), c * 0.6f);
     }
   }

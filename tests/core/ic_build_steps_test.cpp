@@ -401,6 +401,24 @@ TEST(IcBuildSteps, StrataAreAboutTheRaysAskedWithNAboutPiM) {
   EXPECT_EQ(ic_strata(1024).n, 57u);
 }
 
+// camera_project (the record overlay's projection) inverts camera_direction.
+TEST(IcBuildSteps, CameraProjectInvertsCameraDirection) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  float worst = 0.0f;
+  for (int i = 0; i < 200; ++i) {
+    const gpu::FrameUniforms f = camera_looking(glm::vec3(u01(rng), u01(rng), u01(rng)) * 4.0f - 2.0f, random_unit(rng),
+                                                0.2f + u01(rng), 160, 120);
+    const glm::vec2 px(u01(rng) * 160.0f, u01(rng) * 120.0f);
+    glm::vec2 back;
+    ASSERT_TRUE(gpu::camera_project(f, f.cam_position + (0.5f + 4.0f * u01(rng)) * gpu::camera_direction(f, px.x, px.y), back));
+    worst = std::max(worst, glm::length(back - px));
+    EXPECT_FALSE(gpu::camera_project(f, f.cam_position - f.cam_forward, back)) << "behind the eye";
+  }
+  std::printf("camera_project(camera_direction(px)): worst %.3g px\n", double(worst));
+  EXPECT_LT(worst, 1e-2f);
+}
+
 }  // namespace
 }  // namespace icvk::test
 
