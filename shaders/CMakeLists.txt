@@ -16,7 +16,11 @@ set(ICVK_PASS_SHADERS
   passes/pathtrace.comp
   passes/cache_sample.comp
   passes/cache_splat.comp
-  passes/cache_resolve.comp)
+  passes/cache_resolve.comp
+  passes/cache_select.comp
+  passes/cache_scan.comp
+  passes/cache_bin.comp
+  passes/cache_shape.comp)
 
 # Kernels used only by tests: embedded into the test binaries, never into icvk.
 set(ICVK_TEST_SHADERS

@@ -234,6 +234,8 @@ IcBenchResult bench_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const S
       if (p.name != "direct") row.cache_ms += p.ms;
     for (const PassTime& p : r.host_passes) row.cache_ms += p.ms;
     row.wall_ms = r.wall_ms;
+    row.cache_wall_ms = r.ic_wall_ms;
+    row.cache_gpu_ms = r.ic_gpu_ms;
     double err2 = 0;
     for (size_t i = 0; i < ref.sites.size(); ++i) {
       const uint32_t p = ref.sites[i];

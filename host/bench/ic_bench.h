@@ -33,6 +33,8 @@ struct IcBenchRow {
   std::vector<PassTime> host_passes;  // CPU ms
   double cache_ms = 0;   // G-buffer + every cache pass (GPU) + the host steps: the indirect light's cost
   double wall_ms = 0;    // the whole render call, direct pass (1 spp) and transfers included
+  double cache_wall_ms = 0;  // wall time of the cache alone (build, splat, resolve)
+  double cache_gpu_ms = 0;   // the GPU time of its passes: the rest is what the GPU waited for
   double rel_rmse = 0;   // of the indirect irradiance (luminance), reference noise removed
   double pt_ms = 0;      // the path tracer's time to the same relative RMSE
   uint32_t fallback_pixels = 0;

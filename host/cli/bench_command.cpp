@@ -1,4 +1,5 @@
 // `icvk bench traversal`: traversal speed on the default benchmark scenes (or the given ones).
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -109,6 +110,8 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
                     {"pass_ms", passes},
                     {"cache_ms", row.cache_ms},
                     {"wall_ms", row.wall_ms},
+                    {"cache_wall_ms", row.cache_wall_ms},
+                    {"cache_gpu_ms", row.cache_gpu_ms},
                     {"rel_rmse", row.rel_rmse},
                     {"pt_ms_same_error", row.pt_ms},
                     {"speedup", speedup},
@@ -118,6 +121,9 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
     std::printf("         fallback pixels %u; the worst 1 %% of sites hold %.0f %% of the squared error; the other\n"
                 "         99 %% have %.2f %% relative RMSE\n",
                 row.fallback_pixels, 100.0 * row.worst_share, 100.0 * row.rel_rmse_99);
+    const double idle = row.cache_wall_ms > 0 ? std::max(0.0, row.cache_wall_ms - row.cache_gpu_ms) : 0.0;
+    std::printf("         cache wall %.1f ms, of which GPU passes %.1f ms: the GPU waited %.1f ms (%.0f %%) between them\n",
+                row.cache_wall_ms, row.cache_gpu_ms, idle, row.cache_wall_ms > 0 ? 100.0 * idle / row.cache_wall_ms : 0.0);
   }
   std::printf("cache ms = G-buffer + coverage + records + splat + resolve (GPU) + host steps; the direct pass is\n"
               "left out of both sides (the error is of the indirect irradiance). PT ms = spp needed x ms per spp.\n");

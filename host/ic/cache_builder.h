@@ -1,19 +1,25 @@
-// cache_builder.h: the two-pass irradiance-cache build on the GPU (REFERENCE.md a.9, e.3 S3).
-//   Pass 1, sparse records, coarse to fine: at each level (a screen grid of halving spacing) the
-//   coverage kernel sums every pixel's record weight from the G-buffer; grid pixels below the
-//   threshold become sites; their records are computed in one batch (one workgroup each); the
-//   radii are neighbour-clamped and the footprints re-binned into tiles. Repeat to the finest level.
+// cache_builder.h: the two-pass cache build on the GPU (REFERENCE.md a.9, e.3 S3), generic over
+// the kind of record (record_kind.h).
+//   Pass 1, sparse records, coarse to fine. Each level is one submission that stays on the GPU:
+//     coverage (every pixel's weight sum from the records so far)
+//     -> select sites (grid points below the threshold, a deterministic stream compaction)
+//     -> sample records (one workgroup per site, dispatched from the GPU's own count)
+//     -> shape (Hessian radii from the raw records)
+//     -> bin (footprints into screen tiles, sorted per tile)
+//   and the host reads back the level's counts, never an image. Neighbour clamping, when asked
+//   for, runs on the host between levels (an exact grid search; see docs/irradiance-cache.md).
 //   Pass 2, the splat: every pixel interpolates the records of its tile, with gradients.
 // No record is added during the final interpolation, so no seams appear between passes.
-// With a record budget (IcSettings::target_records) pass 1 runs until the count is within the
-// tolerance, searching the knob (ic_settings.h next_budget_knob); Hessian records are kept raw per
-// site across the tries, so a site's rays are traced once and only the radii are re-shaped.
+// build_to_budget (below) searches the knob for a record count: Hessian records are kept raw per
+// site on the GPU across its tries (a per-pixel memo), so a site's rays are traced once and only
+// the radii are re-shaped.
 #pragma once
-#include <unordered_map>
+#include <cstdint>
 #include <vector>
 
 #include "ic/cache_build_steps.h"
 #include "ic/ic_settings.h"
+#include "ic/record_kind.h"
 #include "render/render_passes.h"
 
 namespace icvk {
@@ -22,48 +28,67 @@ class CacheBuilder {
  public:
   CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables,
                const gpu::FrameUniforms& frame, const RenderBuffers& buffers, const IcSettings& settings,
-               const gpu::IcPush& push, vk::TimingTable& timings);
+               const gpu::IcPush& push, vk::TimingTable& timings, const RecordKind& kind = irradiance_records());
 
-  // Pass 1. `gbuffer` holds the downloaded G-buffer (for choosing sites). Returns false when
-  // progress asked to stop (the records made so far stay).
-  bool build(const RenderAccumulators& gbuffer, IcStats& stats, std::vector<PassTime>& host_passes,
-             const CacheProgress& progress);
+  // Pass 1 (with a record budget, build_to_budget). Returns false when progress asked to stop
+  // (the records made so far stay).
+  bool build(IcStats& stats, std::vector<PassTime>& host_passes, const CacheProgress& progress);
+  // One coarse-to-fine build at the current knob, adding to the records there are.
+  bool build_levels(IcStats& stats, std::vector<PassTime>& host_passes, const CacheProgress& progress);
 
   // Pass 2 (with_value) or the coverage alone into result(): xyz E, w the weight sum.
   void splat(bool with_value, const glm::vec3& fallback);
 
   const std::vector<gpu::IcRecord>& records() const { return records_; }
-  // Replaces the records (tests: splat given records) and re-bins them.
+  // Replaces the records (tests: splat given records; the budget search's tries) and bins them.
   void set_records(const std::vector<gpu::IcRecord>& records);
-  const TileBins& bins() const { return bins_; }
+  // The tile lists the GPU made (downloaded: for tests and the CPU reference).
+  TileBins bins() const;
   // Records for `sites` (pixel indices) computed on the GPU but not added to the cache (the
   // reference and tests). At most the cache's capacity of sites.
   std::vector<gpu::IcRecord> compute_records(const std::vector<uint32_t>& sites, uint32_t level, uint64_t* rays = nullptr);
   const gpu::IcPush& push() const { return push_; }
+  const IcSettings& settings() const { return settings_; }
+  // The budget search's knob: eps for the Hessian metric, a otherwise (ic_settings.h).
+  void set_knob(float knob);
 
   vk::Buffer& result() { return result_; }
   vk::Buffer& direct() { return direct_; }
   vk::Buffer& image() { return image_; }
   std::vector<vk::Binding> bindings() const;
   static const std::vector<VkDescriptorType>& binding_types();
+  // The pipeline of one of the kind's kernels, specialized with the scene's features, the cache
+  // switches in `switches` and `extra` constants.
+  const vk::ComputePipeline& kernel(const char* shader, uint32_t switches, const std::vector<vk::SpecConstant>& extra = {},
+                                    uint32_t push_size = sizeof(gpu::IcPush),
+                                    uint32_t local_size = ICVK_DEFAULT_LOCAL_SIZE_X) const;
 
  private:
-  bool build_once(const RenderAccumulators& gbuffer, IcStats& stats, std::vector<PassTime>& host_passes,
-                  const CacheProgress& progress);
-  bool build_to_budget(const RenderAccumulators& gbuffer, IcStats& stats, std::vector<PassTime>& host_passes,
-                       const CacheProgress& progress);
-  void upload_records();
-  // Computes records for `sites` into GPU slots from records_.size() on and returns them; stops
-  // early (fewer records) when progress says so.
-  std::vector<gpu::IcRecord> sample_records(const std::vector<uint32_t>& sites, uint32_t level, uint64_t& rays,
-                                            const CacheProgress& progress, uint32_t level_index, uint32_t levels);
-  // The record kernel on `sites` (records as it writes them: Hessian ones raw).
-  std::vector<gpu::IcRecord> trace_records(const std::vector<uint32_t>& sites, uint32_t level, uint64_t& rays,
-                                           const CacheProgress& progress, uint32_t level_index, uint32_t levels);
+  // One level's grid of candidate sites.
+  struct Level {
+    uint32_t index = 0, spacing = 0, offset = 0, grid_x = 0, grid_y = 0;
+    uint32_t points() const { return grid_x * grid_y; }
+  };
+  // The steps of a level, each recording into the caller's batch.
+  void record_coverage(vk::CommandBatch& batch);
+  void record_select_sites(vk::CommandBatch& batch, const Level& level);
+  void record_sample(vk::CommandBatch& batch, const Level& level);
+  void record_shape(vk::CommandBatch& batch, const Level& level);
+  void record_bin(vk::CommandBatch& batch, uint32_t max_records);
+  gpu::IcStepPush step_push(const Level& level) const;
+
+  // Bins the records on the GPU (its own submission), growing the tile lists until they fit.
+  void bin_all();
+  gpu::IcCounters counters() const;
+  void write_counters(const gpu::IcCounters& c);
+  // After a level cut short by a cancel: keeps the records that were finished.
+  void keep_finished_records(const gpu::IcCounters& c);
+  std::vector<gpu::IcRecord> download_records(uint32_t count) const;
 
   vk::Context& ctx_;
   vk::PipelineLibrary& pipelines_;
   const SceneTables& tables_;
+  const RecordKind& kind_;
   gpu::FrameUniforms frame_;
   const RenderBuffers& buffers_;
   IcSettings settings_;
@@ -72,10 +97,16 @@ class CacheBuilder {
   float scene_size_;
   size_t pixels_;
   uint32_t capacity_;
+  uint32_t raw_capacity_ = 0;  // the budget search's memo store (0: no memo)
+  uint32_t tiles_x_, tiles_y_;
   std::vector<gpu::IcRecord> records_;
-  std::unordered_map<uint32_t, gpu::IcRecord> raw_by_site_;  // Hessian records as the kernel wrote them
-  TileBins bins_;
   vk::Buffer sites_, records_gpu_, tile_ranges_, tile_entries_, result_, direct_, image_;
+  vk::Buffer counters_, taken_, memo_, select_, groups_, raw_, tile_rects_, tile_cursor_;
 };
+
+// The record-budget search (IcSettings::target_records): builds until the record count is within
+// the tolerance of the target, searching the knob (ic_settings.h next_budget_knob).
+bool build_to_budget(CacheBuilder& builder, IcStats& stats, std::vector<PassTime>& host_passes,
+                     const CacheProgress& progress);
 
 }  // namespace icvk

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <limits>
 
 #include "ic/cache_builder.h"
 #include "ic/record_overlay.h"
 #include "shared/bvh_layout.h"
-#include "shared/features.h"
 #include "shared/ic_common.h"
 #include "shared/layout.h"
 
@@ -50,6 +50,7 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
   finish_images(acc, w, h, samples, r);  // colour and direct = the direct pass's mean, the AOVs
   if (r.interrupted) return;
 
+  const auto cache_start = std::chrono::steady_clock::now();
   CacheBuilder builder(ctx, pipelines, tables, frame, buffers, s, push, timings);
   if (options.ic_initial_records) {
     builder.set_records(*options.ic_initial_records);
@@ -58,7 +59,7 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
   if (options.ic_records_only) {
     r.ic.records = static_cast<uint32_t>(builder.records().size());
     r.ic.strata = ic_strata(s.rays);  // the settings' (the build, skipped here, would set it)
-  } else if (!builder.build(acc, r.ic, r.host_passes, cache_progress)) {
+  } else if (!builder.build(r.ic, r.host_passes, cache_progress)) {
     r.interrupted = true;
   }
   builder.splat(true, mean_irradiance(builder.records()));
@@ -69,8 +70,8 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
     direct_mean[i] = glm::vec4(r.direct[3 * i], r.direct[3 * i + 1], r.direct[3 * i + 2], 0.0f);
   builder.direct().upload(ctx, std::span<const glm::vec4>(direct_mean));
   {
-    const vk::ComputePipeline& resolve = render_pipeline(pipelines, "passes/cache_resolve", tables.feature_mask,
-                                                         CacheBuilder::binding_types(), sizeof(gpu::IcPush));
+    const RecordKind& kind = irradiance_records();
+    const vk::ComputePipeline& resolve = builder.kernel(kind.resolve_kernel, kind.resolve_switches);
     gpu::IcPush p = builder.push();
     p.direct_scale = 1.0f;
     const std::vector<vk::Binding> b = builder.bindings();
@@ -83,6 +84,7 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
   }
   const std::vector<glm::vec4> image = builder.image().download<glm::vec4>(ctx, pixels);
   const std::vector<glm::vec4> result = builder.result().download<glm::vec4>(ctx, pixels);
+  r.ic_wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cache_start).count();
 
   r.ic_irradiance.assign(3 * pixels, 0.0f);
   r.ic_coverage.assign(pixels, 0.0f);
@@ -104,27 +106,22 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
   }
   if (s.cache_direct) {
     // No direct pass: "direct" is exactly what the resolve added for the pixel itself (the emission
-    // of a front face, or the sky), and "indirect" all the reflected light the cache gave.
-    const bool sky = (tables.feature_mask & gpu::k_feature_sky) != 0u;
-    for (size_t i = 0; i < pixels; ++i) {
-      const uint32_t material = std::bit_cast<uint32_t>(acc.normal_material[i].w);
-      glm::vec3 own(0.0f);
-      if (material == gpu::k_no_hit)
-        own = sky ? frame.sky_radiance : glm::vec3(0.0f);
-      else if (acc.albedo_emission[i].w > 0.0f)
-        own = tables.materials[material].emission;
+    // of a front face, or the sky; cache_resolve.comp wrote it back), and "indirect" all the
+    // reflected light the cache gave.
+    const std::vector<glm::vec4> own = builder.direct().download<glm::vec4>(ctx, pixels);
+    for (size_t i = 0; i < pixels; ++i)
       for (int c = 0; c < 3; ++c) {
-        r.direct[3 * i + c] = own[c];
-        r.indirect[3 * i + c] = r.color[3 * i + c] - own[c];
+        r.direct[3 * i + c] = own[i][c];
+        r.indirect[3 * i + c] = r.color[3 * i + c] - own[i][c];
       }
-    }
   }
   r.ic_records = builder.records();
   r.ic_overlay = record_overlay(r.color, frame, builder.push().accuracy, r.ic_records);
   r.rays += r.ic.gather_rays;
-  for (const char* pass : {"ic coverage", "ic records", "ic splat", "ic resolve"}) {
+  for (const char* pass : {"ic coverage", "ic select", "ic records", "ic shape", "ic bin", "ic splat", "ic resolve"}) {
     const vk::PassTiming* t = timings.find(pass);
     add_pass_time(r.passes, timings, pass, t ? t->count : 0);
+    if (t) r.ic_gpu_ms += t->total_ms;
   }
   r.samples_done = samples;
 }

@@ -23,15 +23,21 @@ constexpr uint32_t k_max_samples_per_batch = 64;
 constexpr uint32_t k_min_variance_batches = 16;
 constexpr uint32_t k_target_check_samples = 8;
 
-// The scene's features as specialization constants: a kernel carries code only for what the
-// scene has (no sky sampling without a sky, no light list without emitters).
-std::vector<vk::SpecConstant> feature_constants(uint32_t mask) {
-  return {{ICVK_SPEC_HAS_SKY, (mask & gpu::k_feature_sky) ? 1u : 0u},
-          {ICVK_SPEC_HAS_LIGHTS, (mask & gpu::k_feature_lights) ? 1u : 0u},
-          {ICVK_SPEC_HAS_NORMALS, (mask & gpu::k_feature_normals) ? 1u : 0u}};
-}
-
 }  // namespace
+
+std::vector<vk::SpecConstant> switch_constants(const KernelSwitches& s) {
+  // The scene's features: a kernel carries code only for what the scene has (no sky sampling
+  // without a sky, no light list without emitters).
+  std::vector<vk::SpecConstant> c = {{ICVK_SPEC_HAS_SKY, (s.features & gpu::k_feature_sky) ? 1u : 0u},
+                                     {ICVK_SPEC_HAS_LIGHTS, (s.features & gpu::k_feature_lights) ? 1u : 0u},
+                                     {ICVK_SPEC_HAS_NORMALS, (s.features & gpu::k_feature_normals) ? 1u : 0u}};
+  // The cache switches the kernel branches on (lib/ic_switches.glsl).
+  if (s.ic_mask != 0u) {
+    c.push_back({ICVK_SPEC_IC_FLAGS, s.ic_flags & s.ic_mask});
+    c.push_back({ICVK_SPEC_IC_METRIC, s.ic_metric});
+  }
+  return c;
+}
 
 const std::vector<VkDescriptorType> k_render_bindings = {
     VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
@@ -94,14 +100,36 @@ void check_image_fits(const vk::Context& ctx, uint32_t w, uint32_t h) {
 const vk::ComputePipeline& render_pipeline(vk::PipelineLibrary& pipelines, const char* shader, uint32_t features,
                                            const std::vector<VkDescriptorType>& bindings, uint32_t push_size,
                                            const std::vector<vk::SpecConstant>& extra, uint32_t local_size_x) {
+  return render_pipeline(pipelines, shader, KernelSwitches{features}, bindings, push_size, extra, local_size_x);
+}
+
+const vk::ComputePipeline& render_pipeline(vk::PipelineLibrary& pipelines, const char* shader, const KernelSwitches& switches,
+                                           const std::vector<VkDescriptorType>& bindings, uint32_t push_size,
+                                           const std::vector<vk::SpecConstant>& extra, uint32_t local_size_x) {
   vk::PipelineDesc desc;
   desc.shader = &pass_shader(shader);
   desc.bindings = bindings;
   desc.push_constant_size = push_size;
   desc.local_size_x = local_size_x;
-  desc.constants = feature_constants(features);
+  desc.constants = switch_constants(switches);
   desc.constants.insert(desc.constants.end(), extra.begin(), extra.end());
   return pipelines.get(desc);
+}
+
+std::vector<const vk::ComputePipeline*> dispatched_pipelines(const vk::PipelineLibrary& pipelines) {
+  std::vector<const vk::ComputePipeline*> out;
+  for (const vk::ComputePipeline* p : pipelines.all())
+    if (p->dispatched()) out.push_back(p);
+  return out;
+}
+
+std::vector<CompiledPipeline> compiled_since(const vk::PipelineLibrary& pipelines,
+                                             const std::vector<const vk::ComputePipeline*>& before) {
+  std::vector<CompiledPipeline> out;
+  for (const vk::ComputePipeline* p : dispatched_pipelines(pipelines))
+    if (std::find(before.begin(), before.end(), p) == before.end())
+      out.push_back({p->name(), p->constants(), p->first_dispatch_ms()});
+  return out;
 }
 
 void add_pass_time(std::vector<PassTime>& passes, const vk::TimingTable& timings, const std::string& name,

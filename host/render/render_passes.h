@@ -41,12 +41,34 @@ vk::Buffer image_buffer(vk::Context& ctx, size_t pixels, const char* name);
 // storage-buffer range.
 void check_image_fits(const vk::Context& ctx, uint32_t width, uint32_t height);
 
+// Every switch a kernel folds at pipeline creation, made in one place: the scene's features
+// (k_feature_*: code for what the scene has, nothing else) and, for the cache kernels, the cache
+// switches within `ic_mask` (k_ic_*_switches, shared/ic_common.h) and the metric. Pipelines are
+// keyed by these constants (vk::PipelineLibrary), so each combination compiles once per process.
+struct KernelSwitches {
+  uint32_t features = 0;
+  uint32_t ic_flags = 0;
+  uint32_t ic_mask = 0;  // 0: not a cache kernel
+  uint32_t ic_metric = 0;
+};
+std::vector<vk::SpecConstant> switch_constants(const KernelSwitches& s);
+
 // The kernel `shader` specialized for the scene's features (k_feature_* mask) plus `extra` constants.
 const vk::ComputePipeline& render_pipeline(vk::PipelineLibrary& pipelines, const char* shader, uint32_t features,
                                            const std::vector<VkDescriptorType>& bindings = k_render_bindings,
                                            uint32_t push_size = sizeof(gpu::SamplePush),
                                            const std::vector<vk::SpecConstant>& extra = {},
                                            uint32_t local_size_x = ICVK_DEFAULT_LOCAL_SIZE_X);
+// The same with the cache switches too (a cache kernel: `switches.ic_mask` non-zero).
+const vk::ComputePipeline& render_pipeline(vk::PipelineLibrary& pipelines, const char* shader, const KernelSwitches& switches,
+                                           const std::vector<VkDescriptorType>& bindings, uint32_t push_size,
+                                           const std::vector<vk::SpecConstant>& extra, uint32_t local_size_x);
+
+// The pipelines of `pipelines` dispatched so far, and those dispatched since `before` as the
+// render statistics list them (kernel, constants, first-dispatch cost).
+std::vector<const vk::ComputePipeline*> dispatched_pipelines(const vk::PipelineLibrary& pipelines);
+std::vector<CompiledPipeline> compiled_since(const vk::PipelineLibrary& pipelines,
+                                             const std::vector<const vk::ComputePipeline*>& before);
 
 // Appends the timing table's total for `name` to `passes`.
 void add_pass_time(std::vector<PassTime>& passes, const vk::TimingTable& timings, const std::string& name,

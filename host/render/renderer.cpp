@@ -12,6 +12,7 @@ namespace icvk {
 RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& scene, const RenderOptions& options,
                         const RenderProgress& progress, const CacheProgress& cache_progress) {
   const auto start = std::chrono::steady_clock::now();
+  const std::vector<const vk::ComputePipeline*> dispatched_before = dispatched_pipelines(pipelines);
   const SceneTables tables = build_scene_tables(scene);
   const gpu::FrameUniforms frame = frame_uniforms(scene, tables, options);
   const uint32_t w = options.width, h = options.height;
@@ -43,6 +44,8 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
   }
   r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   r.device = ctx.info().name;
+  r.compiled = compiled_since(pipelines, dispatched_before);
+  r.gpu_idle_ms = timings.idle_ms();
   return r;
 }
 

@@ -168,6 +168,23 @@ CommandBatch::GroupGrid CommandBatch::groups_2d_for(const ComputePipeline& pipel
 
 void CommandBatch::dispatch(const ComputePipeline& pipeline, std::span<const Binding> bindings, const void* push,
                             uint32_t push_size, uint32_t gx, uint32_t gy, uint32_t gz) {
+  const uint32_t groups[3] = {gx, gy, gz};
+  for (int axis = 0; axis < 3; ++axis)
+    if (groups[axis] > ctx_.info().max_workgroup_count[axis])
+      throw std::invalid_argument("dispatch of '" + pipeline.name() + "': " + std::to_string(groups[axis]) + " workgroups along " +
+                                  std::string(1, "xyz"[axis]) + " (device limit " + std::to_string(ctx_.info().max_workgroup_count[axis]) + ")");
+  bind(pipeline, bindings, push, push_size);
+  vkCmdDispatch(cmd_, gx, gy, gz);
+}
+
+void CommandBatch::dispatch_indirect_bound(const Buffer& args, VkDeviceSize offset) {
+  if (offset % 4 != 0 || offset + sizeof(VkDispatchIndirectCommand) > args.size())
+    throw std::invalid_argument("indirect dispatch: arguments at " + std::to_string(offset) + " do not fit '" + args.name() + "'");
+  vkCmdDispatchIndirect(cmd_, args.handle(), offset);
+}
+
+void CommandBatch::bind(const ComputePipeline& pipeline, std::span<const Binding> bindings, const void* push,
+                        uint32_t push_size) {
   const auto& declared = pipeline.bindings();
   if (bindings.size() != declared.size())
     throw std::invalid_argument("dispatch of '" + pipeline.name() + "': " + std::to_string(bindings.size()) +
@@ -207,26 +224,24 @@ void CommandBatch::dispatch(const ComputePipeline& pipeline, std::span<const Bin
     writes.push_back(w);
     ++i;
   }
-  const uint32_t groups[3] = {gx, gy, gz};
-  for (int axis = 0; axis < 3; ++axis)
-    if (groups[axis] > ctx_.info().max_workgroup_count[axis])
-      throw std::invalid_argument("dispatch of '" + pipeline.name() + "': " + std::to_string(groups[axis]) + " workgroups along " +
-                                  std::string(1, "xyz"[axis]) + " (device limit " + std::to_string(ctx_.info().max_workgroup_count[axis]) + ")");
+  if (!pipeline.dispatched()) {
+    pipeline.mark_dispatched();
+    if (open_pass_ >= 0) passes_[size_t(open_pass_)].first_dispatches.push_back(&pipeline);
+  }
   vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
   if (!writes.empty())
     ctx_.cmd_push_descriptor_set(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout(), 0,
                                  static_cast<uint32_t>(writes.size()), writes.data());
   if (push_size) vkCmdPushConstants(cmd_, pipeline.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_size, push);
-  vkCmdDispatch(cmd_, gx, gy, gz);
 }
 
 void CommandBatch::barrier() {
   VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
   mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_UNIFORM_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
-                     VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+                     VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
   VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
-  vkCmdPipelineBarrier(cmd_, stages, stages, 0, 1, &mb, 0, nullptr, 0, nullptr);
+  vkCmdPipelineBarrier(cmd_, stages, stages | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
 }
 
 void CommandBatch::copy_buffer(const Buffer& src, const Buffer& dst, VkDeviceSize bytes, VkDeviceSize src_offset,
@@ -268,7 +283,10 @@ void CommandBatch::copy_image_to_buffer(const StorageImage& image, const Buffer&
                 k_any_access, VK_PIPELINE_STAGE_TRANSFER_BIT, k_compute_and_transfer);
 }
 
-void CommandBatch::submit_and_wait(std::chrono::milliseconds timeout) {
+void CommandBatch::submit_and_wait(std::chrono::milliseconds timeout) { submit_and_wait(timeout, {}, timeout); }
+
+void CommandBatch::submit_and_wait(std::chrono::milliseconds timeout, const std::function<void()>& poll,
+                                   std::chrono::milliseconds every) {
   if (submitted_) throw std::logic_error("batch '" + name_ + "' submitted twice");
   if (open_pass_ >= 0) end_pass();
   // Make the results visible to the host once the fence signals.
@@ -282,14 +300,37 @@ void CommandBatch::submit_and_wait(std::chrono::milliseconds timeout) {
   VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   si.commandBufferCount = 1;
   si.pCommandBuffers = &cmd_;
+  const auto start = std::chrono::steady_clock::now();
   VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, fence_.get()));
   submitted_ = true;
 
-  long long ms = std::clamp<long long>(timeout.count(), 0, 1'000'000'000LL);
-  VkResult r = vkWaitForFences(ctx_.device(), 1, &fence_.get_ref(), VK_TRUE, static_cast<uint64_t>(ms) * 1000000ull);
+  // A pass that dispatches a pipeline for the first time may compile it (lavapipe compiles at the
+  // first dispatch): the host then watches the passes' events every millisecond, so that each
+  // pass's wall time, less its GPU time, says what its first dispatches cost.
+  const bool watch = std::any_of(passes_.begin(), passes_.end(), [](const Pass& p) { return !p.first_dispatches.empty(); });
+  const long long limit_ms = std::clamp<long long>(timeout.count(), 0, 1'000'000'000LL);
+  long long slice_ms = limit_ms;
+  if (poll) slice_ms = std::min<long long>(slice_ms, std::max<long long>(1, every.count()));
+  if (watch) slice_ms = std::min<long long>(slice_ms, 1);
+  const auto since_start = [&] {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  };
+  VkResult r = VK_TIMEOUT;
+  double last_poll = 0.0;
+  for (;;) {
+    r = vkWaitForFences(ctx_.device(), 1, &fence_.get_ref(), VK_TRUE, static_cast<uint64_t>(slice_ms) * 1000000ull);
+    if (r != VK_TIMEOUT) break;
+    const double now = since_start();
+    if (now >= double(limit_ms)) break;
+    if (watch) watch_passes(now);
+    if (poll && now - last_poll >= double(every.count())) {
+      last_poll = now;
+      poll();
+    }
+  }
   if (r == VK_TIMEOUT) {
     stuck_ = stuck_pass_description();
-    throw GpuTimeoutError("GPU work in batch '" + name_ + "' did not finish within " + std::to_string(ms / 1000.0) + " s (" +
+    throw GpuTimeoutError("GPU work in batch '" + name_ + "' did not finish within " + std::to_string(limit_ms / 1000.0) + " s (" +
                           stuck_ + "). The kernel may be stuck in a loop, or the work is too large for this device; "
                           "ICVK_GPU_TIMEOUT_S raises the limit.");
   }
@@ -299,7 +340,29 @@ void CommandBatch::submit_and_wait(std::chrono::milliseconds timeout) {
   }
   VK_CHECK(r);
   finished_ = true;
+  if (watch) watch_passes(since_start());
   collect_timings();
+}
+
+void CommandBatch::watch_passes(double since_submit_ms) {
+  for (Pass& p : passes_)
+    if (p.seen_done_ms < 0.0 && vkGetEventStatus(ctx_.device(), p.done.get()) == VK_EVENT_SET) p.seen_done_ms = since_submit_ms;
+}
+
+// Each pass with first dispatches: its wall time (from the previous pass's end, as the host saw
+// the events) beyond its GPU time, shared by the pipelines it dispatched first.
+void CommandBatch::attribute_compile_times(const std::vector<double>& gpu_ms) {
+  double previous = 0.0;
+  for (size_t i = 0; i < passes_.size(); ++i) {
+    const Pass& p = passes_[i];
+    const double end = p.seen_done_ms >= 0.0 ? p.seen_done_ms : previous;
+    if (!p.first_dispatches.empty()) {
+      const double overhead = std::max(0.0, end - previous - (i < gpu_ms.size() ? gpu_ms[i] : 0.0));
+      for (const ComputePipeline* pipeline : p.first_dispatches)
+        pipeline->set_first_dispatch_ms(overhead / double(p.first_dispatches.size()));
+    }
+    previous = std::max(previous, end);
+  }
 }
 
 // Which pass the GPU was in when the wait gave up. Events, not timestamp queries: lavapipe's
@@ -314,18 +377,28 @@ std::string CommandBatch::stuck_pass_description() {
 }
 
 void CommandBatch::collect_timings() {
-  if (!timings_ || !timestamps_ || passes_.empty()) return;
-  std::vector<uint64_t> ticks(2 * passes_.size());
-  VK_CHECK(vkGetQueryPoolResults(ctx_.device(), queries_.get(), 0, static_cast<uint32_t>(ticks.size()),
-                                 ticks.size() * sizeof(uint64_t), ticks.data(), sizeof(uint64_t),
-                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-  uint32_t bits = ctx_.info().timestamp_valid_bits;
-  uint64_t mask = bits >= 64 ? ~0ull : ((1ull << bits) - 1);
-  for (const Pass& p : passes_) {
-    uint64_t t0 = ticks[p.query] & mask, t1 = ticks[p.query + 1] & mask;
-    uint64_t dt = (t1 - t0) & mask;  // wraps correctly within the valid bits
-    timings_->add(p.name, static_cast<double>(dt) * static_cast<double>(ctx_.info().timestamp_period_ns) * 1e-6);
+  std::vector<double> gpu_ms;
+  if (timestamps_ && !passes_.empty()) {
+    std::vector<uint64_t> ticks(2 * passes_.size());
+    VK_CHECK(vkGetQueryPoolResults(ctx_.device(), queries_.get(), 0, static_cast<uint32_t>(ticks.size()),
+                                   ticks.size() * sizeof(uint64_t), ticks.data(), sizeof(uint64_t),
+                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    uint32_t bits = ctx_.info().timestamp_valid_bits;
+    uint64_t mask = bits >= 64 ? ~0ull : ((1ull << bits) - 1);
+    const double ms_per_tick = static_cast<double>(ctx_.info().timestamp_period_ns) * 1e-6;
+    double idle = 0.0;
+    for (size_t i = 0; i < passes_.size(); ++i) {
+      const Pass& p = passes_[i];
+      uint64_t t0 = ticks[p.query] & mask, t1 = ticks[p.query + 1] & mask;
+      uint64_t dt = (t1 - t0) & mask;  // wraps correctly within the valid bits
+      gpu_ms.push_back(static_cast<double>(dt) * ms_per_tick);
+      if (timings_) timings_->add(p.name, gpu_ms.back());
+      // The gap from the previous pass's end to this one's start: barriers, and what the GPU waits for.
+      if (i > 0) idle += static_cast<double>((t0 - (ticks[passes_[i - 1].query + 1] & mask)) & mask) * ms_per_tick;
+    }
+    if (timings_) timings_->add_idle(idle);
   }
+  attribute_compile_times(gpu_ms);
 }
 
 }  // namespace icvk::vk

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <span>
 #include <string>
@@ -75,6 +76,15 @@ class CommandBatch {
                 uint32_t groups_y = 1, uint32_t groups_z = 1) {
     dispatch(pipeline, bindings, &push, sizeof(Push), groups_x, groups_y, groups_z);
   }
+  // The same with the workgroup counts read by the GPU from `args` at `offset` (a
+  // VkDispatchIndirectCommand the kernels wrote; the buffer needs VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT).
+  template <class Push>
+    requires(!std::is_pointer_v<Push>)
+  void dispatch_indirect(const ComputePipeline& pipeline, std::span<const Binding> bindings, const Push& push,
+                         const Buffer& args, VkDeviceSize offset) {
+    bind(pipeline, bindings, &push, sizeof(Push));
+    dispatch_indirect_bound(args, offset);
+  }
   // Enough workgroups of the pipeline's size to cover `invocations` threads in x (throws past the
   // device's maxComputeWorkGroupCount).
   uint32_t groups_for(const ComputePipeline& pipeline, uint64_t invocations) const;
@@ -87,7 +97,7 @@ class CommandBatch {
 
   // Every shader and transfer write recorded before is visible to every shader (storage, uniform,
   // texel) and transfer access recorded after. Passes that depend on each other need one between them.
-  void barrier();
+  void barrier();  // also makes kernel-written dispatch arguments visible to dispatch_indirect
   void copy_buffer(const Buffer& src, const Buffer& dst, VkDeviceSize bytes, VkDeviceSize src_offset = 0,
                    VkDeviceSize dst_offset = 0);
   void fill_buffer(const Buffer& dst, uint32_t value);
@@ -99,13 +109,22 @@ class CommandBatch {
   // still run: resources it uses must outlive the batch (create them before it); the batch's
   // destructor waits a grace period and, if the GPU is still busy, reports a hang to the context.
   void submit_and_wait(std::chrono::milliseconds timeout = default_gpu_timeout());
+  // The same, calling `poll` about every `every` while the GPU works (progress, cancellation).
+  void submit_and_wait(std::chrono::milliseconds timeout, const std::function<void()>& poll,
+                       std::chrono::milliseconds every);
 
  private:
   struct Pass {
     std::string name;
     uint32_t query = 0;  // start timestamp; end is query + 1
     UniqueEvent done;    // set by the GPU when the pass ends: tells a timeout where work stopped
+    std::vector<const ComputePipeline*> first_dispatches;  // pipelines dispatched for the first time here
+    double seen_done_ms = -1.0;  // host time (since submit) its event was first seen set
   };
+  void bind(const ComputePipeline& pipeline, std::span<const Binding> bindings, const void* push, uint32_t push_size);
+  void dispatch_indirect_bound(const Buffer& args, VkDeviceSize offset);
+  void watch_passes(double since_submit_ms);
+  void attribute_compile_times(const std::vector<double>& gpu_ms);
   void collect_timings();
   std::string stuck_pass_description();
 

@@ -70,6 +70,7 @@ ComputePipeline::ComputePipeline(Context& ctx, VkPipelineCache cache, const Pipe
       local_size_x_(desc.local_size_x),
       bindings_(desc.bindings),
       push_size_(desc.push_constant_size) {
+  for (const SpecConstant& c : desc.constants) key_ += (key_.empty() ? "" : ",") + std::to_string(c.id) + "=" + std::to_string(c.value);
   if (!desc.shader) throw std::invalid_argument("pipeline without a shader");
   const DeviceInfo& info = ctx.info();
   if (desc.local_size_x == 0 || desc.local_size_x > info.max_workgroup_invocations)
@@ -172,6 +173,12 @@ const ComputePipeline& PipelineLibrary::get(const PipelineDesc& desc) {
   }
   auto p = std::make_unique<ComputePipeline>(ctx_, cache_.get(), desc);
   return *pipelines_.emplace(key, std::move(p)).first->second;
+}
+
+std::vector<const ComputePipeline*> PipelineLibrary::all() const {
+  std::vector<const ComputePipeline*> out;
+  for (const auto& [key, p] : pipelines_) out.push_back(p.get());
+  return out;
 }
 
 bool PipelineLibrary::save() const {

@@ -48,12 +48,22 @@ class ComputePipeline {
   uint32_t local_size_x() const { return local_size_x_; }
   const std::vector<VkDescriptorType>& bindings() const { return bindings_; }
   uint32_t push_constant_size() const { return push_size_; }
+  const std::string& constants() const { return key_; }  // "id=value,..." of its specialization
+  // First-dispatch bookkeeping (CommandBatch): whether it was dispatched, and what its first
+  // dispatch cost beyond its GPU time (lavapipe compiles there; -1 until measured).
+  bool dispatched() const { return dispatched_; }
+  void mark_dispatched() const { dispatched_ = true; }
+  double first_dispatch_ms() const { return first_dispatch_ms_; }
+  void set_first_dispatch_ms(double ms) const { first_dispatch_ms_ = ms; }
 
  private:
   std::string name_;
   uint32_t local_size_x_;
   std::vector<VkDescriptorType> bindings_;
   uint32_t push_size_;
+  std::string key_;
+  mutable bool dispatched_ = false;
+  mutable double first_dispatch_ms_ = -1.0;
   UniqueDescriptorSetLayout set_layout_;
   UniquePipelineLayout layout_;
   UniquePipeline pipeline_;
@@ -70,6 +80,8 @@ class PipelineLibrary {
 
   const ComputePipeline& get(const PipelineDesc& desc);
   size_t created() const { return pipelines_.size(); }
+  // Every pipeline made so far, in key order.
+  std::vector<const ComputePipeline*> all() const;
   size_t reused() const { return reused_; }
   bool loaded_from_disk() const { return loaded_bytes_ > 0; }
   const std::filesystem::path& cache_file() const { return cache_file_; }

@@ -6,19 +6,31 @@
 // lanes in order and finishes the record (shared/ic_gradients.h). With ICVK_SPEC_IC_HESSIAN the
 // lanes also sum the hit-point mesh's edges (shared/ic_hessian_mesh.h) for the record's Hessian
 // and triangle gradient; the record is then written raw and the host shapes its radii
-// (shared/ic_hessian_record.h).
+// (shared/ic_hessian_record.h; cache_shape.comp).
+// The level's records are [counters.level_first, + level_sites): one workgroup each, dispatched
+// indirectly from the counts cache_scan wrote. sites[] says where (pixel) and, for the record
+// budget's memo, whether to trace at all; the kernel writes back the rays it traced and that it
+// finished. A set counters.cancel (the host's Ctrl-C or camera move) skips records not started.
 #extension GL_GOOGLE_include_directive : require
 #include "lib/scene_shading.glsl"
 #include "shared/ic_common.h"
 
 layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
+#include "lib/ic_switches.glsl"
 layout(constant_id = ICVK_SPEC_IC_HESSIAN) const uint c_hessian = 0u;
-layout(push_constant) uniform Push { IcPush pc; };
+layout(constant_id = ICVK_SPEC_IC_MEMO) const bool c_memo = false;
+layout(push_constant) uniform Push { IcPush push_constants; };
+// The push constants with this kernel's switches folded (lib/ic_switches.glsl).
+IcPush pc = ic_switched(push_constants, k_ic_record_switches);
 layout(std430, binding = ICVK_BINDING_GBUFFER_POSITION) readonly buffer G0 { vec4 g_position[]; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_NORMAL) readonly buffer G1 { vec4 g_normal[]; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_GEOMETRY) readonly buffer G2 { vec4 g_geometry[]; };
-layout(std430, binding = ICVK_BINDING_IC_SITES) buffer Sites { uvec2 sites[]; };
+layout(std430, binding = ICVK_BINDING_IC_SITES) buffer Sites { uvec4 sites[]; };
 layout(std430, binding = ICVK_BINDING_IC_RECORDS) writeonly buffer Records { IcRecord records[]; };
+layout(std430, binding = ICVK_BINDING_IC_RAW) writeonly buffer Raw { IcRecord raw[]; };
+layout(std430, binding = ICVK_BINDING_IC_COUNTERS) buffer Counters { IcCounters counters; };
+
+shared bool s_skip;
 
 shared vec4 s_strata[k_ic_max_strata];
 
@@ -102,11 +114,24 @@ IcSums load_sums(uint lane) {
 
 void main() {
   uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-  if (group >= pc.count) return;  // the same for the whole workgroup: no barrier is skipped by part of it
+  if (group >= counters.level_sites) return;  // the same for the whole workgroup: no barrier is skipped by part of it
   uint lane = gl_LocalInvocationID.x;
   uint lanes = gl_WorkGroupSize.x;
-  uint record = pc.first + group;
-  uint site = sites[record].x;
+  uint record = counters.level_first + group;
+  uvec4 site4 = sites[record];
+  // One lane reads the host's cancel flag, so that the whole workgroup agrees.
+  if (lane == 0u) s_skip = counters.cancel != 0u;
+  barrier();
+  if (s_skip) return;
+  if ((site4.w & k_ic_site_trace) == 0u) {
+    // The memo holds this site's raw record (cache_shape reads it): nothing to trace.
+    if (lane == 0u) {
+      sites[record] = uvec4(site4.x, site4.y, 0u, site4.w | k_ic_site_made);
+      atomicAdd(counters.done, 1u);
+    }
+    return;
+  }
+  uint site = site4.x;
   vec4 gp = g_position[site];
   vec4 gn = g_normal[site];
   vec4 gg = g_geometry[site];
@@ -168,6 +193,12 @@ void main() {
     mesh_total = load_mesh_sums(0u);
     for (uint l = 1u; l < lanes; ++l) ic_mesh_merge(mesh_total, load_mesh_sums(l));
   }
-  records[record] = ic_record_from_sums(total, mesh_total, mode, mean_y, m, n, position, ns, t, b, pixel_width, site, pc);
-  sites[record].y = total.rays;
+  IcRecord r = ic_record_from_sums(total, mesh_total, mode, mean_y, m, n, position, ns, t, b, pixel_width, site, pc);
+  if (c_memo) {
+    raw[site4.y] = r;
+  } else {
+    records[record] = r;
+  }
+  sites[record] = uvec4(site, site4.y, total.rays, site4.w | k_ic_site_made);
+  atomicAdd(counters.done, 1u);
 }

@@ -1,12 +1,12 @@
 #version 460
 // cache_splat: the interpolation of the irradiance cache at every pixel's G-buffer point. The
-// host bins each record's screen footprint into 16 x 16 pixel tiles (src/ic/tile_bins.cpp); a
+// build bins each record's screen footprint into 16 x 16 pixel tiles (cache_bin.comp); a
 // pixel sums w_i E_i(x, n) and w_i over its tile's records in their stored order
 // (shared/ic_interpolate.h), so the result is the same bits on every run: no atomics.
 // With ICVK_SPEC_IC_SPLAT_VALUE 0 it sums only the weights: the coverage the record selection of
 // the coarse-to-fine build reads.
-// Output per pixel: xyz the interpolated E (or the fallback where no record reaches: the nearest
-// record's E, else pc.fallback), w the sum of weights (0 there, and on the sky).
+// Output per pixel: ic_splat_point (shared/ic_interpolate.h), 0 on the sky. The metric and the
+// interpolation's switches are specialization constants (lib/ic_switches.glsl).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/layout.h"
 #include "shared/types.h"
@@ -14,6 +14,7 @@
 
 layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
 #include "lib/invocation.glsl"
+#include "lib/ic_switches.glsl"
 layout(constant_id = ICVK_SPEC_IC_SPLAT_VALUE) const bool c_with_value = true;
 layout(push_constant) uniform Push { IcPush pc; };
 layout(std140, binding = ICVK_BINDING_FRAME) uniform Frame { FrameUniforms frame; };
@@ -41,17 +42,7 @@ void main() {
     result[i] = vec4(0.0);
     return;
   }
-  vec3 x = g_position[i].xyz;
   uint tile = (p.y / k_ic_tile_size) * pc.tiles_x + p.x / k_ic_tile_size;
-  uint nearest;
-  vec4 s = ic_interpolate(x, gn.xyz, tile, pc, c_with_value, nearest);
-  if (!c_with_value) {
-    result[i] = vec4(0.0, 0.0, 0.0, s.w);
-    return;
-  }
-  if (s.w > 0.0) {
-    result[i] = vec4(s.xyz / s.w, s.w);
-  } else {
-    result[i] = vec4(nearest != k_ic_no_record ? records[nearest].irradiance : pc.fallback.xyz, 0.0);
-  }
+  result[i] = ic_splat_point(g_position[i].xyz, gn.xyz, tile, ic_switched(pc, k_ic_splat_switches), c_with_value,
+                             pc.fallback.xyz);
 }

@@ -31,6 +31,24 @@ const uint k_ic_cache_direct = 256u;    // records hold total irradiance (no per
 const uint k_ic_second_order = 512u;    // extrapolate with the Hessian too (Jarosz et al. 2012)
 const uint k_ic_triangle_gradient = 1024u;  // translational gradient from the hit-point triangles, not W&H
 
+// The switches each cache kernel is specialized with (ICVK_SPEC_IC_FLAGS: host/render/render_passes.cpp
+// switch_constants, shaders/lib/ic_switches.glsl): those it branches on per pixel or per sample.
+// A kernel's other bits stay push constants, so a switch a kernel never reads makes no pipeline of it.
+const uint k_ic_splat_switches = k_ic_gradients | k_ic_behind_test | k_ic_normal_limit | k_ic_second_order;
+const uint k_ic_record_switches = k_ic_gradient_limit | k_ic_gradient_cap | k_ic_world_clamp | k_ic_screen_clamp |
+                                  k_ic_cache_direct | k_ic_triangle_gradient;
+const uint k_ic_shape_switches = k_ic_gradient_limit | k_ic_gradient_cap | k_ic_world_clamp | k_ic_screen_clamp;
+const uint k_ic_resolve_switches = k_ic_cache_direct;
+
+// The sites buffer's fourth word: what the record kernel does at a site, and did.
+const uint k_ic_site_trace = 1u;  // trace the hemisphere (else the memo holds its raw record)
+const uint k_ic_site_made = 2u;   // the record kernel finished the record (a cancel skips the rest)
+
+// cache_select's bits per grid point.
+const uint k_ic_select_candidate = 1u;  // a surface that reflects light
+const uint k_ic_select_site = 2u;       // ... below the coverage threshold and not yet a site
+const uint k_ic_select_trace = 4u;      // ... whose raw record is not in the memo
+
 // IcRecord::level_flags: the level in the low 8 bits, and what the fix-ups did to the record.
 const uint k_ic_level_mask = 255u;
 const uint k_ic_record_gradient_limited = 256u;  // the gradient limit shortened R

@@ -8,6 +8,7 @@
 #define ICVK_SHARED_IC_FOOTPRINT_H
 #include "prelude.h"
 #include "types.h"
+#include "ic_common.h"
 
 ICVK_BEGIN
 
@@ -67,6 +68,24 @@ INLINE vec4 ic_screen_bounds_ellipsoid(FrameUniforms f, vec3 c, vec3 m0, vec3 m1
   vec4 b = vec4(0.5f * float(f.width) + sx.x * kx - 1.0f, 0.5f * float(f.height) - sy.y * ky - 1.0f,
                 0.5f * float(f.width) + sx.y * kx + 1.0f, 0.5f * float(f.height) - sy.x * ky + 1.0f);
   return clamp(b, vec4(0.0f), vec4(float(f.width), float(f.height), float(f.width), float(f.height)));
+}
+
+// The screen tiles (x0, y0, x1, y1, inclusive) that record r's footprint a R can reach in a grid
+// of tiles_x x tiles_y tiles of k_ic_tile_size pixels: circles (split sphere) by their sphere,
+// ellipses (Hessian records) by their ellipsoid. x0 > x1 when it reaches none (off screen, or a
+// radius that is not a number: such a record has no weight anywhere). The cache binning's rule on
+// the GPU (cache_bin.comp) and the CPU (src/ic/cache_build_steps.cpp bin_records).
+INLINE uvec4 ic_record_tile_rect(FrameUniforms f, float accuracy, IcRecord r, uint tiles_x, uint tiles_y) {
+  vec4 px = r.radius_v == r.radius
+                ? ic_screen_bounds(f, r.position, accuracy * r.radius)
+                : ic_screen_bounds_ellipsoid(f, r.position, accuracy * r.radius * r.axis_u,
+                                             accuracy * r.radius_v * cross(r.normal, r.axis_u),
+                                             accuracy * r.radius * r.normal);
+  if (!(px.z > px.x && px.w > px.y)) return uvec4(1u, 1u, 0u, 0u);
+  // x1, y1 are exclusive: the last pixel is ceil(x1) - 1.
+  uint ts = k_ic_tile_size;
+  return uvec4(uint(px.x) / ts, uint(px.y) / ts, min(tiles_x - 1u, uint(max(ceil(px.z) - 1.0f, 0.0f)) / ts),
+               min(tiles_y - 1u, uint(max(ceil(px.w) - 1.0f, 0.0f)) / ts));
 }
 
 ICVK_END

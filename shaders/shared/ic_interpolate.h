@@ -107,5 +107,17 @@ INLINE vec4 ic_interpolate(vec3 x, vec3 n, uint tile, IcPush p, bool with_value,
   return vec4(sum, weights);
 }
 
+// The splat's value at one surface point, as cache_splat.comp writes it and the CPU reference
+// (src/ic/cpu_cache.cpp) reproduces it: xyz the interpolated E, or where no record has weight the
+// nearest record's E (else `fallback`, the records' mean); w the weight sum (0 there). With
+// with_value false only the weights (the coverage the coarse-to-fine selection reads).
+INLINE vec4 ic_splat_point(vec3 x, vec3 n, uint tile, IcPush p, bool with_value, vec3 fallback) {
+  uint nearest;
+  vec4 s = ic_interpolate(x, n, tile, p, with_value, nearest);
+  if (!with_value) return vec4(0.0f, 0.0f, 0.0f, s.w);
+  if (s.w > 0.0f) return vec4(vec3(s.x, s.y, s.z) / s.w, s.w);
+  return vec4(nearest != k_ic_no_record ? ic_record(nearest).irradiance : fallback, 0.0f);
+}
+
 ICVK_END
 #endif

@@ -35,14 +35,23 @@
 
 // The irradiance-cache kernels (cache_sample, cache_splat, cache_resolve) bind the render bindings
 // 0..9 (scene and G-buffer) and these; each reads or writes the ones it needs.
-#define ICVK_BINDING_IC_SITES (ICVK_BINDING_PASS0 + 4)        // uvec2 per record: site pixel, rays traced
+#define ICVK_BINDING_IC_SITES (ICVK_BINDING_PASS0 + 4)        // uvec4 per record: site pixel, raw index, rays, k_ic_site_*
 #define ICVK_BINDING_IC_RECORDS (ICVK_BINDING_PASS0 + 5)      // IcRecord[]
 #define ICVK_BINDING_IC_TILE_RANGES (ICVK_BINDING_PASS0 + 6)  // uint per tile + 1: CSR offsets
 #define ICVK_BINDING_IC_TILE_ENTRIES (ICVK_BINDING_PASS0 + 7) // uint record indices
 #define ICVK_BINDING_IC_RESULT (ICVK_BINDING_PASS0 + 8)       // vec4 per pixel: E (xyz), sum of weights (w)
 #define ICVK_BINDING_IC_DIRECT (ICVK_BINDING_PASS0 + 9)       // vec4 per pixel: direct-pass colour sums
 #define ICVK_BINDING_IC_IMAGE (ICVK_BINDING_PASS0 + 10)       // vec4 per pixel: the resolved image
-#define ICVK_IC_BINDING_COUNT (ICVK_BINDING_PASS0 + 11)
+// The GPU-resident level loop (cache_select, cache_scan, cache_bin, cache_shape).
+#define ICVK_BINDING_IC_COUNTERS (ICVK_BINDING_PASS0 + 11)    // IcCounters
+#define ICVK_BINDING_IC_TAKEN (ICVK_BINDING_PASS0 + 12)       // uint per pixel: 1 once a site in this build
+#define ICVK_BINDING_IC_MEMO (ICVK_BINDING_PASS0 + 13)        // uint per pixel: raw index + 1 (budget search)
+#define ICVK_BINDING_IC_SELECT (ICVK_BINDING_PASS0 + 14)      // uint per grid point: k_ic_select_* bits
+#define ICVK_BINDING_IC_GROUPS (ICVK_BINDING_PASS0 + 15)      // uvec4 per select workgroup: counts, then offsets
+#define ICVK_BINDING_IC_RAW (ICVK_BINDING_PASS0 + 16)         // IcRecord[]: raw Hessian records (budget search)
+#define ICVK_BINDING_IC_TILE_RECTS (ICVK_BINDING_PASS0 + 17)  // uvec4 per record: its tile rectangle
+#define ICVK_BINDING_IC_TILE_CURSOR (ICVK_BINDING_PASS0 + 18) // uint per tile: entry counts, then fill cursors
+#define ICVK_IC_BINDING_COUNT (ICVK_BINDING_PASS0 + 19)
 
 // Specialization constants of the render passes: the scene's features (SceneFeatures), so code a
 // scene does not need is folded away when the pipeline is created.
@@ -54,6 +63,15 @@
 // cache_sample.comp: which Hessian mesh the records sum (k_ic_hessian_*; 0: none, so the
 // split-sphere kernel carries no Hessian code).
 #define ICVK_SPEC_IC_HESSIAN 6
+// The cache switches a kernel folds (host/render/render_passes.cpp switch_constants): the k_ic_*
+// flags within that kernel's mask, and the metric (k_ic_metric_*).
+#define ICVK_SPEC_IC_FLAGS 7
+#define ICVK_SPEC_IC_METRIC 8
+// The build-step kernels' mode (cache_select: count or scatter; cache_scan: sites or tiles;
+// cache_bin: count, fill or sort).
+#define ICVK_SPEC_IC_STEP 9
+// cache_sample / cache_shape: 1 when raw Hessian records go to the budget search's memo store.
+#define ICVK_SPEC_IC_MEMO 10
 
 // Default 1D workgroup size the host specializes kernels with.
 #define ICVK_DEFAULT_LOCAL_SIZE_X 64

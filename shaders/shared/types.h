@@ -191,6 +191,65 @@ ICVK_STRUCT(IcRecord)
   F(vec4, fallback)
 ICVK_STRUCT(IcPush)
 
+// The cache build's counters, one struct on the GPU that the level's kernels update in order
+// (host/ic/cache_builder.cpp): the select scan writes the level's counts and the record kernel's
+// indirect dispatch, the binning writes the tile lists' size. The host reads it once per level.
+//   records           records in the cache, every level so far (the next level's first index)
+//   raw               raw Hessian records kept for the budget search (its per-pixel memo)
+//   level_first       this level's first record; level_raw_first the memo's first new slot
+//   level_sites       this level's sites, i.e. its new records (after the capacity cut)
+//   level_candidates  surface pixels on this level's grid
+//   level_selected    sites before the capacity cut
+//   limit_reached     1 once a level was cut by the capacity
+//   sample_groups     the record kernel's indirect dispatch (x, y, z; w unused)
+//   entries           tile-list entries the binning needs
+//   entries_capacity  entries the tile-list buffer holds (the binning writes no further)
+//   done              records finished by the record kernel (the host polls it for progress)
+//   cancel            set by the host: records not yet started are skipped
+//   raw_overflow      1 when the memo's store was full (the host then fails with a clear error)
+#define ICVK_FIELDS_IcCounters(F) \
+  F(uint, records)                 \
+  F(uint, raw)                     \
+  F(uint, level_first)             \
+  F(uint, level_raw_first)         \
+  F(uint, level_sites)             \
+  F(uint, level_candidates)        \
+  F(uint, level_selected)          \
+  F(uint, limit_reached)           \
+  F(uvec4, sample_groups)          \
+  F(uint, entries)                 \
+  F(uint, entries_capacity)        \
+  F(uint, done)                    \
+  F(uint, cancel)                  \
+  F(uint, raw_overflow)            \
+  F(uint, reserved0)               \
+  F(uint, reserved1)               \
+  F(uint, reserved2)
+ICVK_STRUCT(IcCounters)
+
+// Push constants of the build-step kernels (cache_select, cache_scan, cache_bin):
+//   spacing, offset   the level's site grid: pixels offset + k spacing in x and y
+//   grid_x, grid_count its columns and its points
+//   threshold         a grid point becomes a site below this coverage (weight sum)
+//   capacity          records the cache holds; raw_capacity the memo's store
+//   groups            workgroups of the select pass (entries of the group-count scan)
+//   max_groups_x      the device's workgroup limit in x (the record kernel's 2D dispatch)
+//   tiles_x, tiles_y  the splat's screen tiles; accuracy Ward's a (the footprints' scale)
+#define ICVK_FIELDS_IcStepPush(F) \
+  F(uint, spacing)                 \
+  F(uint, offset)                  \
+  F(uint, grid_x)                  \
+  F(uint, grid_count)              \
+  F(float, threshold)              \
+  F(uint, capacity)                \
+  F(uint, raw_capacity)            \
+  F(uint, groups)                  \
+  F(uint, max_groups_x)            \
+  F(uint, tiles_x)                 \
+  F(uint, tiles_y)                 \
+  F(float, accuracy)
+ICVK_STRUCT(IcStepPush)
+
 ICVK_END
 
 // X(Name, index, is_push_constant) for every shared struct. index counts up from 0 in order: the
@@ -207,6 +266,8 @@ ICVK_END
   X(GpuLight, 8, 0)                \
   X(SamplePush, 9, 0)             \
   X(IcRecord, 10, 0)               \
-  X(IcPush, 11, 0)
+  X(IcPush, 11, 0)                 \
+  X(IcCounters, 12, 0)             \
+  X(IcStepPush, 13, 0)
 
 #endif

@@ -43,24 +43,8 @@ TileBins bin_records(const gpu::FrameUniforms& frame, float accuracy, const std:
   std::vector<glm::uvec4> rects(records.size());
   std::vector<uint32_t> counts(tiles + 1, 0);
   for (size_t r = 0; r < records.size(); ++r) {
-    const gpu::IcRecord& rec = records[r];
-    // Circles (split sphere) by their sphere, ellipses (Hessian records) by their ellipsoid.
-    const glm::vec4 px =
-        rec.radius_v == rec.radius
-            ? gpu::ic_screen_bounds(frame, rec.position, accuracy * rec.radius)
-            : gpu::ic_screen_bounds_ellipsoid(frame, rec.position, accuracy * rec.radius * rec.axis_u,
-                                              accuracy * rec.radius_v * glm::cross(rec.normal, rec.axis_u),
-                                              accuracy * rec.radius * rec.normal);
-    // x1, y1 are exclusive: the last pixel is ceil(x1) - 1.
-    const glm::uvec4 t(static_cast<uint32_t>(px.x) / ts, static_cast<uint32_t>(px.y) / ts,
-                       std::min(b.tiles_x - 1, static_cast<uint32_t>(std::max(std::ceil(px.z) - 1.0f, 0.0f)) / ts),
-                       std::min(b.tiles_y - 1, static_cast<uint32_t>(std::max(std::ceil(px.w) - 1.0f, 0.0f)) / ts));
+    const glm::uvec4 t = gpu::ic_record_tile_rect(frame, accuracy, records[r], b.tiles_x, b.tiles_y);
     rects[r] = t;
-    // Off screen, or a record whose radius is not a number (it then has no weight anywhere).
-    if (!(px.z > px.x && px.w > px.y)) {
-      rects[r] = glm::uvec4(1, 1, 0, 0);  // off screen: in no tile
-      continue;
-    }
     for (uint32_t ty = t.y; ty <= t.w; ++ty)
       for (uint32_t tx = t.x; tx <= t.z; ++tx) ++counts[size_t{ty} * b.tiles_x + tx + 1];
   }

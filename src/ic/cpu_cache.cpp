@@ -171,14 +171,7 @@ std::vector<glm::vec4> cpu_splat(const gpu::FrameUniforms& frame, const gpu::IcP
       const glm::vec4 nm = (*g.normal_material)[i];
       if (glm::floatBitsToUint(nm.w) == gpu::k_no_hit) continue;
       const uint32_t tile = static_cast<uint32_t>(y / gpu::k_ic_tile_size) * bins.tiles_x + x / gpu::k_ic_tile_size;
-      uint32_t nearest = 0;
-      const glm::vec4 s = gpu::ic_interpolate(glm::vec3((*g.position_depth)[i]), glm::vec3(nm), tile, p, with_value, nearest);
-      if (!with_value)
-        out[i] = glm::vec4(0.0f, 0.0f, 0.0f, s.w);
-      else if (s.w > 0.0f)
-        out[i] = glm::vec4(glm::vec3(s) / s.w, s.w);
-      else
-        out[i] = glm::vec4(nearest != gpu::k_ic_no_record ? records[nearest].irradiance : glm::vec3(p.fallback), 0.0f);
+      out[i] = gpu::ic_splat_point(glm::vec3((*g.position_depth)[i]), glm::vec3(nm), tile, p, with_value, glm::vec3(p.fallback));
     }
   });
   return out;

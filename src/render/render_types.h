@@ -67,6 +67,15 @@ const PassTime* find_pass(const std::vector<PassTime>& passes, std::string_view 
 // Adds `ms` to the entry named `name` (counting one more run), creating it first if needed.
 void add_pass_ms(std::vector<PassTime>& passes, std::string_view name, double ms);
 
+// A pipeline a render dispatched for the first time: its kernel, its specialization constants
+// ("id=value,..."; shared/layout.h ICVK_SPEC_*) and what that first dispatch cost beyond its GPU
+// time (lavapipe compiles there; -1 when not measured).
+struct CompiledPipeline {
+  std::string kernel;
+  std::string constants;
+  double first_dispatch_ms = -1.0;
+};
+
 // Images are width*height pixels, row-major from the top-left.
 struct RenderResult {
   uint32_t width = 0;
@@ -83,6 +92,8 @@ struct RenderResult {
   double wall_ms = 0.0;
   double compile_ms = 0.0;      // first dispatches (pipeline compilation) when measurable
   std::vector<PassTime> passes;
+  std::vector<CompiledPipeline> compiled;  // pipelines this render dispatched first
+  double gpu_idle_ms = 0.0;     // GPU time between passes within submissions (timestamp gaps)
   std::string device;           // "llvmpipe (LLVM 15...)" or "cpu (2 threads)"
   // With RenderOptions::variance: per value (RGB), the variance of the pixel's estimate (of the
   // mean, not of one sample), of the colour and of the indirect light; and the image's relative
@@ -97,6 +108,9 @@ struct RenderResult {
   std::vector<gpu::IcRecord> ic_records;
   IcStats ic;
   std::vector<PassTime> host_passes;  // CPU-side steps of the cache build (ms of wall time)
+  // Wall time of the cache (build, splat, resolve), and the GPU time of its passes in it: the
+  // rest is what the GPU waited for (the host, submissions, first-dispatch compiles).
+  double ic_wall_ms = 0.0, ic_gpu_ms = 0.0;
 };
 
 // Called after every sample pass with the samples done so far and rays traced; returning false

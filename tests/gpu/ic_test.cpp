@@ -150,7 +150,7 @@ TEST_F(Cache, GpuSplatMatchesCpuInterpolationOfTheSameRecords) {
   Build b(ctx(), pipelines(), scene, o);
   IcStats stats;
   std::vector<PassTime> host;
-  ASSERT_TRUE(b.builder.build(b.g, stats, host, {}));
+  ASSERT_TRUE(b.builder.build(stats, host, {}));
   ASSERT_GT(stats.records, 10u);
   for (bool with_value : {false, true}) {
     b.builder.splat(with_value, glm::vec3(0.25f));
@@ -278,7 +278,7 @@ TEST_F(Cache, HessianSplatSeesTheSameEllipsesAsTheCpu) {
     ASSERT_EQ((b.builder.push().flags & gpu::k_ic_second_order) != 0, second_order);
     IcStats stats;
     std::vector<PassTime> host;
-    ASSERT_TRUE(b.builder.build(b.g, stats, host, {}));
+    ASSERT_TRUE(b.builder.build(stats, host, {}));
     ASSERT_GT(stats.records, 10u);
     // The records the build made, then the same records with every third one stretched to an
     // aspect of 3 and its axes turned in the tangent plane: strongly elliptical footprints.
@@ -436,7 +436,7 @@ TEST_F(Cache, CornellIndirectIsWithinTheBiasBoundAndGradientsHelp) {
   Build b(ctx(), pipelines(), scene, big);
   IcStats stats;
   std::vector<PassTime> host;
-  ASSERT_TRUE(b.builder.build(b.g, stats, host, {}));
+  ASSERT_TRUE(b.builder.build(stats, host, {}));
   std::vector<uint32_t> all;
   for (uint32_t i = 0; i < size * size; ++i)
     if (std::bit_cast<uint32_t>(b.g.normal_material[i].w) != gpu::k_no_hit) all.push_back(i);

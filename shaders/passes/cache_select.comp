@@ -1,0 +1,107 @@
+#version 460
+// cache_select: the level's record sites on the GPU, a deterministic stream compaction of the
+// level's grid (pixels offset + k spacing, row-major: the order src/ic/cache_build_steps.cpp
+// select_sites gives on the CPU).
+//   step 0 (count):   each grid point's k_ic_select_* bits from the G-buffer, the coverage the
+//                     splat just summed (result.w) and the pixels already taken; each workgroup's
+//                     counts (candidates, sites, traced) into groups[].
+//   step 1 (scatter): after cache_scan turned the counts into offsets, each site goes to
+//                     sites[level_first + its rank] (rank = the group's offset + the sites before it
+//                     in the group), is marked taken and, with the memo, gets its raw slot.
+// Ranks come from the grid order alone, never from thread timing: the same sites every run.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/layout.h"
+#include "shared/types.h"
+#include "shared/ic_common.h"
+#include "shared/bvh_layout.h"
+
+layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
+#include "lib/invocation.glsl"
+layout(constant_id = ICVK_SPEC_IC_STEP) const uint c_step = 0u;
+layout(constant_id = ICVK_SPEC_IC_MEMO) const bool c_memo = false;
+layout(push_constant) uniform Push { IcStepPush pc; };
+layout(std140, binding = ICVK_BINDING_FRAME) uniform Frame { FrameUniforms frame; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_NORMAL) readonly buffer G1 { vec4 g_normal[]; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_ALBEDO) readonly buffer G3 { vec4 g_albedo[]; };
+layout(std430, binding = ICVK_BINDING_IC_RESULT) readonly buffer Result { vec4 result[]; };
+layout(std430, binding = ICVK_BINDING_IC_SITES) writeonly buffer Sites { uvec4 sites[]; };
+layout(std430, binding = ICVK_BINDING_IC_COUNTERS) buffer Counters { IcCounters counters; };
+layout(std430, binding = ICVK_BINDING_IC_TAKEN) buffer Taken { uint taken[]; };
+layout(std430, binding = ICVK_BINDING_IC_MEMO) buffer Memo { uint memo[]; };
+layout(std430, binding = ICVK_BINDING_IC_SELECT) buffer Select { uint select_bits[]; };
+layout(std430, binding = ICVK_BINDING_IC_GROUPS) buffer Groups { uvec4 groups[]; };
+
+shared uint s_bits[256];
+
+uint grid_pixel(uint i) {
+  uint gx = i % pc.grid_x;
+  uint gy = i / pc.grid_x;
+  return (pc.offset + gy * pc.spacing) * frame.width + pc.offset + gx * pc.spacing;
+}
+
+uint point_bits(uint i) {
+  uint pixel = grid_pixel(i);
+  if (taken[pixel] != 0u) return 0u;  // a pixel is a site once (its record would be the same)
+  if (floatBitsToUint(g_normal[pixel].w) == k_no_hit) return 0u;
+  vec3 a = g_albedo[pixel].xyz;
+  if (a.x <= 0.0 && a.y <= 0.0 && a.z <= 0.0) return 0u;  // nothing reflects: E is never used
+  uint bits = k_ic_select_candidate;
+  if (result[pixel].w < pc.threshold) {
+    bits |= k_ic_select_site;
+    if (memo[pixel] == 0u) bits |= k_ic_select_trace;
+  }
+  return bits;
+}
+
+uvec4 counts_of(uint bits) {
+  return uvec4((bits & k_ic_select_candidate) != 0u ? 1u : 0u, (bits & k_ic_select_site) != 0u ? 1u : 0u,
+               (bits & k_ic_select_trace) != 0u ? 1u : 0u, 0u);
+}
+
+void main() {
+  uint i = flat_invocation_index();
+  uint lane = gl_LocalInvocationID.x;
+  uint group = i / gl_WorkGroupSize.x;
+  bool inside = i < pc.grid_count;
+  if (c_step == 0u) {
+    uint bits = inside ? point_bits(i) : 0u;
+    if (inside) select_bits[i] = bits;
+    s_bits[lane] = bits;
+    barrier();
+    if (lane == 0u && group < pc.groups) {
+      uvec4 c = uvec4(0u);
+      for (uint l = 0u; l < gl_WorkGroupSize.x; ++l) c += counts_of(s_bits[l]);
+      groups[group] = c;
+    }
+    return;
+  }
+  uint bits = inside ? select_bits[i] : 0u;
+  s_bits[lane] = bits;
+  barrier();
+  if ((bits & k_ic_select_site) == 0u) return;
+  // This site's rank among the level's sites, and among those that trace.
+  uvec4 before = uvec4(0u);
+  for (uint l = 0u; l < lane; ++l) before += counts_of(s_bits[l]);
+  uint rank = groups[group].y + before.y;
+  if (rank >= counters.level_sites) return;  // past the cache's capacity
+  uint record = counters.level_first + rank;
+  uint pixel = grid_pixel(i);
+  uint raw = record;
+  uint how = k_ic_site_trace;
+  if (c_memo) {
+    if ((bits & k_ic_select_trace) != 0u) {
+      raw = counters.level_raw_first + groups[group].z + before.z;
+      if (raw >= pc.raw_capacity) {
+        counters.raw_overflow = 1u;
+        how = 0u;
+      } else {
+        memo[pixel] = raw + 1u;
+      }
+    } else {
+      raw = memo[pixel] - 1u;
+      how = 0u;
+    }
+  }
+  sites[record] = uvec4(pixel, raw, 0u, how);
+  taken[pixel] = 1u;
+}
