@@ -15,6 +15,7 @@
 #include "scene/scene_loader.h"
 #include "shared/pixel_tiles.h"
 #include "shared/bvh_layout.h"
+#include "shared/ic_common.h"
 #include "shared/lights.h"
 #include "shared/rng.h"
 #include "study/reference.h"
@@ -109,7 +110,7 @@ Reference sample_sites(vk::Context& ctx, vk::PipelineLibrary& pipelines, const S
         if (x >= o.width || y >= o.height) continue;
         const uint32_t i = y * o.width + x;
         const glm::vec4 a = g.albedo_emission[i];
-        if (glm::floatBitsToUint(g.normal_material[i].w) == gpu::k_no_hit || (a.x <= 0.0f && a.y <= 0.0f && a.z <= 0.0f))
+        if (glm::floatBitsToUint(g.normal_material[i].w) == gpu::k_no_hit || gpu::reflects_nothing(glm::vec3(a)))
           continue;
         ref.sites.push_back(i);
       }

@@ -98,7 +98,7 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
     r.ic_coverage[i] = result[i].w;
     // Surfaces that reflect nothing never get records and never use E: they are not counted.
     const glm::vec4 a = acc.albedo_emission[i];
-    if (a.x <= 0.0f && a.y <= 0.0f && a.z <= 0.0f) continue;
+    if (gpu::reflects_nothing(glm::vec3(a))) continue;
     ++r.ic.surface_pixels;
     if (!(result[i].w > 0.0f)) ++r.ic.fallback_pixels;
   }

@@ -2,6 +2,7 @@
 // materials, lights, frame constants) and the scene-feature specialization constants.
 #ifndef ICVK_LIB_SCENE_SHADING_GLSL
 #define ICVK_LIB_SCENE_SHADING_GLSL
+#include "shared/features.h"
 #include "shared/layout.h"
 #include "shared/types.h"
 
@@ -15,8 +16,9 @@ layout(std140, binding = ICVK_BINDING_FRAME) uniform Frame { FrameUniforms frame
 layout(constant_id = ICVK_SPEC_HAS_SKY) const bool c_has_sky = false;
 layout(constant_id = ICVK_SPEC_HAS_LIGHTS) const bool c_has_lights = false;
 layout(constant_id = ICVK_SPEC_HAS_NORMALS) const bool c_has_normals = false;
-// The feature mask the shared code takes (k_feature_* in shared/shading.h).
-const uint c_features = (c_has_sky ? 1u : 0u) | (c_has_lights ? 2u : 0u) | (c_has_normals ? 4u : 0u);
+// The feature mask the shared code takes (k_feature_* in shared/features.h).
+const uint c_features = (c_has_sky ? k_feature_sky : 0u) | (c_has_lights ? k_feature_lights : 0u) |
+                        (c_has_normals ? k_feature_normals : 0u);
 
 uvec4 bvh_node_texel(uint index) { return texelFetch(u_bvh_nodes, int(index)); }
 uvec4 bvh_triangle_texel(uint index) { return texelFetch(u_bvh_triangles, int(index)); }

@@ -73,5 +73,9 @@ const uint k_ic_max_strata = 1600u;
 // Lanes of the record kernel: one workgroup per record, each lane traces every 64th stratum.
 const uint k_ic_record_lanes = 64u;
 
+// A surface whose albedo is 0 (or less) in every channel reflects nothing: it never gets a record,
+// and the irradiance there is never used (nor counted as a surface pixel).
+INLINE bool reflects_nothing(vec3 albedo) { return albedo.x <= 0.0f && albedo.y <= 0.0f && albedo.z <= 0.0f; }
+
 ICVK_END
 #endif

@@ -22,7 +22,7 @@ std::vector<uint32_t> select_sites(uint32_t width, uint32_t height, uint32_t spa
       if (taken && (*taken)[i]) continue;  // a pixel is a site once (its record would be the same)
       if (glm::floatBitsToUint(normal_material[i].w) == gpu::k_no_hit) continue;
       const glm::vec4 a = albedo_emission[i];
-      if (a.x <= 0.0f && a.y <= 0.0f && a.z <= 0.0f) continue;  // nothing reflects: E is never used
+      if (gpu::reflects_nothing(glm::vec3(a))) continue;  // nothing reflects: E is never used
       ++candidates;
       if (coverage[i].w < threshold) {
         sites.push_back(i);
