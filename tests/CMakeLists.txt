@@ -39,10 +39,11 @@ icvk_warnings(icvk_core_tests)
 gtest_discover_tests(icvk_core_tests DISCOVERY_MODE PRE_TEST
                      PROPERTIES LABELS core TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
 
-# The layering rule: core and shared code never include Vulkan or host headers.
-add_test(NAME layers.core_has_no_vulkan
+# The layering rule: core and shared code never include Vulkan or host headers, and each host layer
+# includes only its own headers and those of the layers below it (README.md, "Where things are").
+add_test(NAME layers.dependency_direction
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
-set_tests_properties(layers.core_has_no_vulkan PROPERTIES LABELS core)
+set_tests_properties(layers.dependency_direction PROPERTIES LABELS core)
 
 if(NOT ICVK_BUILD_HOST)
   return()
@@ -66,7 +67,8 @@ add_executable(icvk_gpu_tests
   gpu/render_test.cpp
   gpu/ic_test.cpp
   gpu/reference_test.cpp
-  gpu/hard_case_test.cpp)
+  gpu/hard_case_test.cpp
+  gpu/method_table_test.cpp)
 target_include_directories(icvk_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_gpu_tests PRIVATE icvk_host icvk_test_shaders GTest::gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(icvk_gpu_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ICVK_BENCH_SCENE="${CMAKE_BINARY_DIR}/assets/bench-large.json")

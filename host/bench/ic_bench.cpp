@@ -11,7 +11,7 @@
 
 #include "ic/cache_builder.h"
 #include "render/frame_setup.h"
-#include "render/renderer.h"
+#include "methods/renderer.h"
 #include "scene/scene_loader.h"
 #include "shared/pixel_tiles.h"
 #include "shared/bvh_layout.h"

@@ -23,8 +23,9 @@
 #include "commands.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
+#include "methods/render_methods.h"
+#include "methods/renderer.h"
 #include "render/cpu_renderer.h"
-#include "render/renderer.h"
 #include "scene/scene_loader.h"
 #include "util/asset_paths.h"
 #include "util/interrupt.h"
@@ -39,12 +40,7 @@ namespace fs = std::filesystem;
 
 constexpr double k_max_exposure = 64.0;
 
-const std::map<std::string, RenderMethod> k_methods = {
-    {"pt", RenderMethod::PathTrace}, {"direct", RenderMethod::Direct}, {"ic", RenderMethod::IrradianceCache}};
-
-const char* method_name(RenderMethod m) {
-  return m == RenderMethod::Direct ? "direct" : m == RenderMethod::IrradianceCache ? "ic" : "pt";
-}
+const char* method_name(RenderMethod m) { return method_info(m).name; }
 
 // The irradiance cache's direct pass takes at most this many samples per pixel unless --spp says
 // otherwise: the scene's spp is sized for the path tracer, and the cache's point is its speed.
@@ -105,7 +101,7 @@ OutputFormat output_format(const fs::path& path) {
 
 RenderOptions render_options(const Scene& scene, const RenderCliOptions& cli) {
   RenderOptions o = default_render_options(scene);
-  if (!cli.method.empty()) o.method = k_methods.at(cli.method);
+  if (!cli.method.empty()) o.method = parse_method(cli.method);
   if (cli.spp) o.spp = *cli.spp;
   if (cli.seed) o.seed = *cli.seed;
   if (cli.max_depth) o.max_depth = *cli.max_depth;
@@ -147,14 +143,15 @@ RenderResult with_progress(const GlobalOptions& global, const RenderOptions& opt
 RenderResult render(const GlobalOptions& global, const RenderCliOptions& cli, const Scene& scene,
                     const RenderOptions& options) {
   if (cli.backend == "cpu") {
-    if (options.method == RenderMethod::IrradianceCache)
-      throw std::runtime_error("--method ic runs on the GPU only (--backend cpu renders pt and direct)");
+    if (!method_info(options.method).cpu_backend)
+      throw std::runtime_error(std::string("--method ") + method_name(options.method) +
+                               " runs on the GPU only (--backend cpu renders " + method_list(MethodSet::CpuBackend) + ")");
     return with_progress(global, options, [&](const RenderProgress& p) { return render_cpu(scene, options, p); });
   }
   // The device first: a bad --device fails before a progress bar is drawn.
   vk::Context ctx(context_options(global));
   vk::PipelineLibrary pipelines(ctx);
-  if (options.method != RenderMethod::IrradianceCache)
+  if (!method_info(options.method).render_cache)
     return with_progress(global, options,
                          [&](const RenderProgress& p) { return render_gpu(ctx, pipelines, scene, options, p); });
   // The cache: the direct pass's bar, then one for the record build, level by level.
@@ -360,9 +357,8 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
   cmd->add_option("--png-layer", r.png_layer,
                   "With a .png output: write this layer instead of the image: indirect, or records (the record overlay, --method ic)")
       ->check(CLI::IsMember({"image", "indirect", "records"}));
-  cmd->add_option("--method", r.method,
-                  "pt (path tracer), direct (direct lighting only) or ic (irradiance cache); default: pt")
-      ->check(CLI::IsMember({"pt", "direct", "ic"}));
+  cmd->add_option("--method", r.method, method_list(MethodSet::All, true) + "; default: pt")
+      ->check(CLI::IsMember(method_names()));
   cmd->add_option("--spp", r.spp, "Samples per pixel; default: the scene's")->check(CLI::Range(1u, 1000000u));
   cmd->add_option("--resolution", r.resolution, "Image size WxH, e.g. 640x480; default: the scene camera's")
       ->check(resolution_check());
@@ -446,7 +442,7 @@ int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
   const OutputFormat format = output_format(output);
   if (cli.png_layer != "image" && format != OutputFormat::Png)
     throw std::invalid_argument("--png-layer " + cli.png_layer + " needs a .png output (an .exr holds every layer)");
-  if (cli.png_layer == "records" && (cli.method == "pt" || cli.method == "direct"))
+  if (cli.png_layer == "records" && !cli.method.empty() && !method_info(parse_method(cli.method)).render_cache)
     throw std::invalid_argument("--png-layer records needs --method ic (the record overlay)");
   check_writable(output);
   if (!cli.stats_json.empty()) check_writable(cli.stats_json);

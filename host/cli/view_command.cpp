@@ -9,6 +9,7 @@
 #include "cli_parsing.h"
 #include "commands.h"
 #include "io/image_io.h"
+#include "methods/render_methods.h"
 #include "scene/scene_loader.h"
 #include "util/asset_paths.h"
 #include "view/view_app.h"
@@ -27,8 +28,7 @@ view::ViewSettings view_settings(const GlobalOptions& global, const ViewCliOptio
   o = default_render_options(s.scene);
   if (!cli.resolution.empty()) std::tie(o.width, o.height) = *parse_resolution(cli.resolution);
   if (s.scene.camera_framed) s.scene.camera = framed_camera(s.scene, o.width, o.height);
-  if (cli.method == "ic") o.method = RenderMethod::IrradianceCache;
-  else if (cli.method == "pt") o.method = RenderMethod::PathTrace;
+  if (!cli.method.empty()) o.method = parse_method(cli.method, MethodSet::Preview);
   if (cli.spp) o.spp = *cli.spp;
   else if (o.method == RenderMethod::IrradianceCache) o.spp = std::min(o.spp, k_ic_default_direct_spp);
   if (cli.seed) o.seed = *cli.seed;
@@ -70,8 +70,8 @@ CLI::App* add_view_command(CLI::App& app, ViewCliOptions& v) {
   cmd->fallthrough();
   cmd->footer("Controls: docs/preview.md. Without a display use `icvk render`.");
   cmd->add_option("SCENE", v.scene, "Scene name (e.g. cornell-box) or a .json/.obj file")->required();
-  cmd->add_option("--method", v.method, "pt (path tracer) or ic (irradiance cache); default: pt")
-      ->check(CLI::IsMember({"pt", "ic"}));
+  cmd->add_option("--method", v.method, method_list(MethodSet::Preview, true) + "; default: pt")
+      ->check(CLI::IsMember(method_names(MethodSet::Preview)));
   cmd->add_option("--spp", v.spp, "Samples per pixel to accumulate (ic: of the direct pass)")->check(CLI::Range(1u, 1000000u));
   cmd->add_option("--resolution", v.resolution, "Window and image size WxH; default: the scene camera's")
       ->check(resolution_check());

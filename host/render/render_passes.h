@@ -1,5 +1,5 @@
 // render_passes.h: the pieces every GPU render is made of, shared by the path tracer and direct
-// renders (renderer.cpp) and the irradiance-cache render (host/ic/ic_render.cpp): the scene and
+// renders (host/methods/renderer.cpp) and the irradiance-cache render (host/ic/ic_render.cpp): the scene and
 // per-pixel buffers, the feature-specialized pipelines, and the progressive sample loop.
 #pragma once
 #include <span>

@@ -1,6 +1,6 @@
 #include "study/reference_render.h"
 
-#include "render/renderer.h"
+#include "methods/renderer.h"
 
 namespace icvk {
 

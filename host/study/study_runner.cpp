@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/image_io.h"
-#include "render/renderer.h"
+#include "methods/renderer.h"
 #include "scene/scene_loader.h"
 #include "study/reference_render.h"
 #include "study/study_analysis.h"

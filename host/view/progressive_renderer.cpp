@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "ic/ic_render.h"
+#include "methods/render_methods.h"
 #include "render/frame_setup.h"
 #include "render/render_passes.h"
 #include "render/scene_tables.h"
@@ -171,20 +171,22 @@ void ProgressiveRenderer::run_job(const ViewJob& job, uint64_t generation) {
   add_pass_time(r.passes, timings, "primary", 1);
   RenderAccumulators acc;
 
-  if (o.method == RenderMethod::IrradianceCache) {
+  const MethodInfo& method = method_info(o.method);
+  if (method.render_cache) {
     RenderOptions with_records = o;
     if (st.records && same_records(st.records_options, o)) with_records.ic_initial_records = st.records;
     const RenderProgress progress = [&](uint32_t samples, uint64_t) {
-      set_status("ic: direct pass " + std::to_string(samples) + " of " + std::to_string(o.spp) + " spp");
+      set_status(std::string(method.name) + ": direct pass " + std::to_string(samples) + " of " + std::to_string(o.spp) +
+                 " spp");
       return !superseded(generation);
     };
     const CacheProgress cache_progress = [&](uint32_t level, uint32_t levels, uint32_t records, uint64_t) {
-      set_status("ic: level " + std::to_string(level) + " of " + std::to_string(levels) + ", " + std::to_string(records) +
-                 " records");
+      set_status(std::string(method.name) + ": level " + std::to_string(level) + " of " + std::to_string(levels) + ", " +
+                 std::to_string(records) + " records");
       return !superseded(generation);
     };
-    render_ic(st.ctx, st.pipelines, st.tables, frame, st.buffers, with_records, invocations, timings, acc, r, progress,
-              cache_progress);
+    method.render_cache(st.ctx, st.pipelines, st.tables, frame, st.buffers, with_records, invocations, timings, acc, r,
+                        progress, cache_progress);
     // Records made before an interruption are as valid as the others: the next view keeps them.
     if (!r.ic_records.empty()) {
       st.records = std::make_shared<const std::vector<gpu::IcRecord>>(r.ic_records);
@@ -202,11 +204,9 @@ void ProgressiveRenderer::run_job(const ViewJob& job, uint64_t generation) {
     return;
   }
 
-  // Path tracer (or direct lighting): one sample per submission.
-  const bool direct = o.method == RenderMethod::Direct;
-  const char* pass = direct ? "direct" : "pathtrace";
-  const vk::ComputePipeline& sampler =
-      render_pipeline(st.pipelines, direct ? "passes/direct" : "passes/pathtrace", st.tables.feature_mask);
+  // A per-pixel sample method (the path tracer, direct lighting): one sample per submission.
+  const char* pass = method.pass;
+  const vk::ComputePipeline& sampler = render_pipeline(st.pipelines, method.kernel, st.tables.feature_mask);
   download_gbuffer(st.ctx, st.buffers, pixels, acc);
   acc.color.assign(pixels, glm::dvec4(0.0));
   acc.direct.assign(pixels, glm::dvec4(0.0));

@@ -1,5 +1,5 @@
 // render_types.h: what a render is asked for and what it returns, shared by the GPU renderer
-// (host/render/renderer.h) and the CPU reference renderer (src/render/cpu_renderer.h).
+// (host/methods/renderer.h) and the CPU reference renderer (src/render/cpu_renderer.h).
 #pragma once
 #include <cstdint>
 #include <functional>

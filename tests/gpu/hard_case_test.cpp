@@ -28,7 +28,7 @@
 #include <utility>
 #include <vector>
 
-#include "render/renderer.h"
+#include "methods/renderer.h"
 #include "scene/scene_loader.h"
 #include "support/gpu_env.h"
 

@@ -7,7 +7,7 @@
 #include <numeric>
 #include <vector>
 
-#include "render/renderer.h"
+#include "methods/renderer.h"
 #include "scene/scene_loader.h"
 #include "study/reference_render.h"
 #include "support/gpu_env.h"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "render/cpu_renderer.h"
-#include "render/renderer.h"
+#include "methods/renderer.h"
 #include "scene/scene_loader.h"
 #include "support/gpu_env.h"
 #include "support/image_stats.h"

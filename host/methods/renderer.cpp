@@ -1,8 +1,8 @@
-#include "render/renderer.h"
+#include "methods/renderer.h"
 
 #include <chrono>
 
-#include "ic/ic_render.h"
+#include "methods/render_methods.h"
 #include "render/frame_setup.h"
 #include "shared/pixel_tiles.h"
 #include "render/render_passes.h"
@@ -12,6 +12,7 @@ namespace icvk {
 RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& scene, const RenderOptions& options,
                         const RenderProgress& progress, const CacheProgress& cache_progress) {
   const auto start = std::chrono::steady_clock::now();
+  const MethodInfo& method = method_info(options.method);
   const SceneTables tables = build_scene_tables(scene);
   const gpu::FrameUniforms frame = frame_uniforms(scene, tables, options);
   const uint32_t w = options.width, h = options.height;
@@ -27,19 +28,17 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
   add_pass_time(r.passes, timings, "primary", 1);
 
   RenderAccumulators acc;
-  if (options.method == RenderMethod::IrradianceCache) {
-    render_ic(ctx, pipelines, tables, frame, buffers, options, invocations, timings, acc, r, progress, cache_progress);
+  if (method.render_cache) {
+    method.render_cache(ctx, pipelines, tables, frame, buffers, options, invocations, timings, acc, r, progress,
+                        cache_progress);
   } else {
-    const bool direct = options.method == RenderMethod::Direct;
-    const char* pass = direct ? "direct" : "pathtrace";
-    const vk::ComputePipeline& sampler =
-        render_pipeline(pipelines, direct ? "passes/direct" : "passes/pathtrace", tables.feature_mask);
+    const vk::ComputePipeline& sampler = render_pipeline(pipelines, method.kernel, tables.feature_mask);
     const uint32_t samples =
-        accumulate_samples(ctx, sampler, pass, buffers, bindings, options, invocations, timings, acc, r, progress);
+        accumulate_samples(ctx, sampler, method.pass, buffers, bindings, options, invocations, timings, acc, r, progress);
     download_gbuffer(ctx, buffers, pixels, acc);
     finish_images(acc, w, h, samples, r);
     if (options.variance) finish_variance(acc, samples, r);
-    add_pass_time(r.passes, timings, pass, samples);
+    add_pass_time(r.passes, timings, method.pass, samples);
   }
   r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   r.device = ctx.info().name;
