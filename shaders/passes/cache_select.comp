@@ -43,8 +43,7 @@ uint point_bits(uint i) {
   uint pixel = grid_pixel(i);
   if (taken[pixel] != 0u) return 0u;  // a pixel is a site once (its record would be the same)
   if (floatBitsToUint(g_normal[pixel].w) == k_no_hit) return 0u;
-  vec3 a = g_albedo[pixel].xyz;
-  if (a.x <= 0.0 && a.y <= 0.0 && a.z <= 0.0) return 0u;  // nothing reflects: E is never used
+  if (reflects_nothing(g_albedo[pixel].xyz)) return 0u;  // E is never used there
   uint bits = k_ic_select_candidate;
   if (result[pixel].w < pc.threshold) {
     bits |= k_ic_select_site;
