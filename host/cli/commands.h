@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ic/ic_settings_fields.h"
 #include "vk/context.h"
 
 namespace CLI {
@@ -49,18 +50,8 @@ struct RenderCliOptions {
   float exposure = 0.0f;  // EV, for PNG output
   bool stats = false, pixel_centres = false;
   std::string stats_json;
-  // --method ic
-  std::optional<float> ic_accuracy, ic_min_px, ic_max_px, ic_coverage;
-  std::optional<uint32_t> ic_rays, bounces, ic_max_records;
-  std::string ic_metric;
-  std::string hessian, ic_gradient;
   std::string png_layer = "image";  // with a .png output: image, indirect or records
-  std::optional<float> ic_error, ic_max_aspect;
-  std::optional<uint32_t> ic_records;
-  bool second_order = false;
-  bool no_gradients = false, neighbor_clamp = false, no_behind_test = false, no_normal_limit = false,
-       no_gradient_limit = false, no_gradient_cap = false, no_world_clamp = false, no_screen_clamp = false,
-       ic_cache_direct = false;
+  IcSettingsInput ic;  // --method ic: the options of ICVK_IC_SETTINGS_FIELDS (src/ic/ic_settings_fields.h)
   // Cache files (docs/cache-file.md): records to start from, where to write the records, and
   // whether to use the loaded ones only (no new records).
   std::string cache_in, cache_out;

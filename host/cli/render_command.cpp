@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include "cache_reuse.h"
@@ -51,36 +52,9 @@ const char* method_name(RenderMethod m) {
 constexpr uint32_t k_ic_default_direct_spp = 16;
 
 IcSettings ic_settings(const RenderCliOptions& cli) {
-  IcSettings s;
-  if (!cli.ic_metric.empty()) use_metric(s, parse_metric(cli.ic_metric));
-  if (!cli.hessian.empty()) s.hessian = parse_hessian(cli.hessian);
-  if (cli.ic_gradient == "triangles") s.gradient = IcGradient::Triangles;
-  if (cli.ic_error) s.error = *cli.ic_error;
-  if (cli.ic_max_aspect) s.max_aspect = *cli.ic_max_aspect;
-  if (cli.ic_records) s.target_records = *cli.ic_records;
-  s.second_order = cli.second_order;
-  if (s.metric != IcMetric::Hessian && (!cli.hessian.empty() || cli.ic_error || cli.ic_max_aspect))
-    throw std::invalid_argument("--hessian, --ic-error and --ic-max-aspect need --ic-metric hessian");
-  if (cli.ic_error && cli.ic_records)
+  if (cli.ic.error && cli.ic.target_records && cli.ic.metric == IcMetric::Hessian)
     std::fprintf(stderr, "icvk: --ic-records searches the error threshold itself; --ic-error is not used\n");
-  if (cli.ic_accuracy) s.accuracy = *cli.ic_accuracy;
-  if (cli.ic_rays) s.rays = *cli.ic_rays;
-  if (cli.ic_min_px) s.min_px = *cli.ic_min_px;
-  if (cli.ic_max_px) s.max_px = *cli.ic_max_px;
-  if (cli.bounces) s.bounces = *cli.bounces;
-  if (cli.ic_coverage) s.coverage_threshold = *cli.ic_coverage;
-  if (cli.ic_max_records) s.max_records = *cli.ic_max_records;
-  s.gradients = !cli.no_gradients;
-  s.neighbor_clamp = cli.neighbor_clamp;
-  s.behind_test = !cli.no_behind_test;
-  s.normal_limit = !cli.no_normal_limit;
-  s.gradient_limit = !cli.no_gradient_limit;
-  s.gradient_cap = !cli.no_gradient_cap;
-  s.world_clamp = !cli.no_world_clamp;
-  s.screen_clamp = !cli.no_screen_clamp;
-  s.cache_direct = cli.ic_cache_direct;
-  validate(s);
-  return s;
+  return ic_settings_from(cli.ic);
 }
 
 // CLI::Range lets NaN through; the exposure must be a finite number of stops.
@@ -206,22 +180,19 @@ void write_image(const fs::path& path, OutputFormat format, const Scene& scene, 
                       {"icvk.device", r.device},
                       {"icvk.resolution", std::to_string(r.width) + "x" + std::to_string(r.height)}};
   if (options.method == RenderMethod::IrradianceCache) {
-    const IcSettings& s = options.ic;
-    const bool searched_a = r.ic.budget_tries && s.metric != IcMetric::Hessian;  // --ic-records searched a
-    image.attributes["icvk.ic.accuracy"] = std::to_string(searched_a ? r.ic.budget_knob : s.accuracy);
-    image.attributes["icvk.ic.metric"] = metric_name(s.metric);
-    if (s.metric == IcMetric::Hessian) {
-      image.attributes["icvk.ic.hessian"] = hessian_name(s.hessian);
-      image.attributes["icvk.ic.error"] = std::to_string(r.ic.budget_tries ? r.ic.budget_knob : s.error);
-    }
-    // From the settings: a render that only reuses records (--ic-reuse-only) builds none to report them.
-    const IcStrata strata = ic_strata(s.rays);
-    image.attributes["icvk.ic.rays"] = std::to_string(strata.m) + "x" + std::to_string(strata.n);
+    image.attributes.merge(ic_attributes(ic_reported_settings(options.ic, r.ic)));
     image.attributes["icvk.ic.records"] = std::to_string(r.ic.records);
-    image.attributes["icvk.ic.gradients"] = s.gradients ? "on" : "off";
-    image.attributes["icvk.ic.screen_px"] = std::to_string(s.min_px) + ".." + std::to_string(s.max_px);
   }
   write_exr(path, image);
+}
+
+// A settings field as a JSON value: numbers and bools as they are, enums by name.
+template <class T>
+nlohmann::json json_value(T v) {
+  if constexpr (std::is_enum_v<T>)
+    return ic_enum_name(v);
+  else
+    return v;
 }
 
 double gpu_ms(const RenderResult& r) {
@@ -318,28 +289,19 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
       levels.push_back({{"spacing", l.spacing}, {"candidates", l.candidates}, {"records", l.records}});
     nlohmann::json host = nlohmann::json::array();
     for (const PassTime& p : r.host_passes) host.push_back({{"name", p.name}, {"ms", p.ms}, {"count", p.dispatches}});
-    o["ic"] = {{"accuracy", options.ic.accuracy},
-               {"metric", metric_name(options.ic.metric)},
-               {"strata", {r.ic.strata.m, r.ic.strata.n}},
-               {"gradients", options.ic.gradients},
-               {"records", r.ic.records},
-               {"initial_records", r.ic.initial_records},
-               {"levels", levels},
-               {"gather_rays", r.ic.gather_rays},
-               {"rays_per_record", rays_per_new_record(r.ic)},
-               {"fallback_pixels", r.ic.fallback_pixels},
-               {"surface_pixels", r.ic.surface_pixels},
-               {"neighbor_clamped", r.ic.neighbor_clamped},
-               {"host_passes", host}};
-    if (options.ic.metric == IcMetric::Hessian) {
-      o["ic"]["hessian"] = hessian_name(options.ic.hessian);
-      o["ic"]["error"] = r.ic.budget_tries ? r.ic.budget_knob : options.ic.error;
-      o["ic"]["second_order"] = options.ic.second_order;
-    }
-    o["ic"]["gradient"] = options.ic.gradient == IcGradient::Triangles ? "triangles" : "wh";
+    nlohmann::json& ic = o["ic"];
+    const IcSettings s = ic_reported_settings(options.ic, r.ic);
+    for_each_ic_output(s, k_ic_out_json, [&](const char* name, auto v) { ic[name] = json_value(v); });
+#define ICVK_IC_STATS_JSON(type, member) ic[#member] = r.ic.member;
+    ICVK_IC_STATS_FIELDS(ICVK_IC_STATS_JSON)
+#undef ICVK_IC_STATS_JSON
+    ic["strata"] = {r.ic.strata.m, r.ic.strata.n};
+    ic["levels"] = levels;
+    ic["rays_per_record"] = rays_per_new_record(r.ic);
+    ic["host_passes"] = host;
     if (r.ic.budget_tries) {
-      o["ic"]["budget"] = options.ic.target_records;
-      o["ic"]["budget_tries"] = r.ic.budget_tries;
+      ic["budget"] = options.ic.target_records;
+      ic["budget_tries"] = r.ic.budget_tries;
     }
   }
   const std::string text = out.dump(2) + "\n";
@@ -379,57 +341,12 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
       ->check(k_exposure_check)
       ->capture_default_str();
   const char* ic = "Irradiance cache (--method ic)";
-  cmd->add_option("--ic-accuracy", r.ic_accuracy, "Error threshold a in (0, 1]: smaller means more records; default 0.4")
-      ->group(ic);
-  cmd->add_option("--ic-rays", r.ic_rays, "Gather rays per record (M x N strata); default 1024")->group(ic);
-  cmd->add_option("--ic-metric", r.ic_metric,
-                  "ward (split sphere), tl (Tabellion-Lamorlette) or hessian (Hessian radii, elliptical records); default ward")
-      ->check(CLI::IsMember({"ward", "tl", "hessian"}))
-      ->group(ic);
-  cmd->add_option("--hessian", r.hessian,
-                  "With --ic-metric hessian: occlusion (hit-point triangles), radiometric (occlusion-unaware) or "
-                  "geometric (unit radiance); default occlusion")
-      ->check(CLI::IsMember({"occlusion", "radiometric", "geometric"}))
-      ->group(ic);
-  cmd->add_option("--ic-error", r.ic_error,
-                  "Hessian metric's error threshold eps in (0, 1]: R = (eps S^2 / |lambda|)^(1/4); default 3e-4")
-      ->group(ic);
-  cmd->add_option("--ic-records", r.ic_records, "Record budget: search the threshold (eps, or a) for this many records, +-5 %")
-      ->check(CLI::Range(1u, 1u << 24))
-      ->group(ic);
-  cmd->add_option("--ic-max-aspect", r.ic_max_aspect, "Hessian records' largest ratio of their radii; default 2")->group(ic);
-  cmd->add_option("--ic-gradient", r.ic_gradient, "Translational gradient: wh (Ward-Heckbert) or triangles (hit-point mesh)")
-      ->check(CLI::IsMember({"wh", "triangles"}))
-      ->group(ic);
-  cmd->add_flag("--second-order", r.second_order, "Extrapolate with the Hessian too (needs --ic-metric hessian)")->group(ic);
-  cmd->add_flag("--no-gradients", r.no_gradients, "Interpolate without the irradiance gradients")->group(ic);
-  cmd->add_option("--ic-min-px", r.ic_min_px, "Smallest record footprint radius in pixels; default 6 (hessian: 1.5)")->group(ic);
-  cmd->add_option("--ic-max-px", r.ic_max_px, "Largest record footprint radius in pixels; default 48 (hessian: 64)")->group(ic);
-  cmd->add_option("--ic-coverage", r.ic_coverage,
-                  "Weight sum below which a site gets a record (ward: 2 = two records at half their reach; default per metric)")
-      ->group(ic);
-  cmd->add_flag("--neighbor-clamp,!--no-neighbor-clamp", r.neighbor_clamp,
-                "Clamp radii by their neighbours' (R_i <= R_j + |x_i - x_j|); default off")
-      ->group(ic);
-  cmd->add_option("--bounces", r.bounces, "Bounces of the gather paths (1 = one bounce); default: --max-depth - 1")
-      ->check(CLI::Range(1u, 64u))
-      ->group(ic);
-  cmd->add_option("--ic-max-records", r.ic_max_records, "Stop adding records past this many; default 524288")
-      ->check(CLI::Range(1u, 1u << 24))
-      ->group(ic);
-  cmd->add_flag("--ic-cache-direct", r.ic_cache_direct, "Records hold direct light too (no per-pixel direct pass)")
-      ->group(ic);
+  add_ic_settings_options(cmd, r.ic, ic);
   cmd->add_option("--cache-in", r.cache_in,
                   "Start from the records of this cache file (docs/cache-file.md); new ones only where they leave pixels uncovered")
       ->group(ic);
   cmd->add_option("--cache-out", r.cache_out, "Write the records the render ends with to this cache file")->group(ic);
   cmd->add_flag("--ic-reuse-only", r.ic_reuse_only, "With --cache-in: use the loaded records only, add none")->group(ic);
-  cmd->add_flag("--no-behind-test", r.no_behind_test, "Fix-up switch: no behind test")->group(ic);
-  cmd->add_flag("--no-normal-limit", r.no_normal_limit, "Fix-up switch: no normal-angle limit")->group(ic);
-  cmd->add_flag("--no-gradient-limit", r.no_gradient_limit, "Fix-up switch: no R <= E/|grad E| limit")->group(ic);
-  cmd->add_flag("--no-gradient-cap", r.no_gradient_cap, "Fix-up switch: no cap on the gradient's change")->group(ic);
-  cmd->add_flag("--no-world-clamp", r.no_world_clamp, "Fix-up switch: no world-space radius limits")->group(ic);
-  cmd->add_flag("--no-screen-clamp", r.no_screen_clamp, "Fix-up switch: no screen-space radius limits")->group(ic);
   cmd->add_flag("--pixel-centres", r.pixel_centres,
                 "Path tracer: camera rays through pixel centres, not jittered (no anti-aliasing; what direct and ic see)");
   cmd->add_flag("--stats", r.stats, "Print scene, device, GPU time per pass and Mrays/s after the render");

@@ -28,20 +28,12 @@ uint32_t headless_group(const RenderOptions& o, size_t pixels) {
 }
 
 // Records made with these options may serve a render with those: everything a record depends
-// on but the camera. Gradients are left out: they change only the interpolation (ic_interpolate.h),
-// not which records are made or what they hold, so toggling them keeps the cache.
+// on but the camera. The cache settings are those ICVK_IC_SETTINGS_FIELDS marks as shaping the
+// records: gradients and second-order extrapolation change only the interpolation
+// (ic_interpolate.h), not which records are made or what they hold, so toggling them keeps the cache.
 bool same_records(const RenderOptions& a, const RenderOptions& b) {
-  const IcSettings &x = a.ic, &y = b.ic;
   return a.method == b.method && a.seed == b.seed && a.max_depth == b.max_depth && a.rr_start_depth == b.rr_start_depth &&
-         x.accuracy == y.accuracy && x.rays == y.rays && x.metric == y.metric && x.bounces == y.bounces &&
-         x.hessian == y.hessian && x.error == y.error && x.max_aspect == y.max_aspect && x.gradient == y.gradient &&
-         x.target_records == y.target_records &&
-         x.neighbor_clamp == y.neighbor_clamp && x.behind_test == y.behind_test &&
-         x.normal_limit == y.normal_limit && x.gradient_limit == y.gradient_limit && x.gradient_cap == y.gradient_cap &&
-         x.world_clamp == y.world_clamp && x.screen_clamp == y.screen_clamp && x.cache_direct == y.cache_direct &&
-         x.min_px == y.min_px && x.max_px == y.max_px && x.world_min_fraction == y.world_min_fraction &&
-         x.world_max_fraction == y.world_max_fraction && x.coarse_spacing == y.coarse_spacing &&
-         x.fine_spacing == y.fine_spacing && x.coverage_threshold == y.coverage_threshold && x.max_records == y.max_records;
+         same_record_settings(a.ic, b.ic);
 }
 
 void add_float(std::vector<glm::vec4>& sums, const std::vector<glm::vec4>& batch) {

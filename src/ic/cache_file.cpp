@@ -51,6 +51,10 @@ class Writer {
   }
   void f32(float v) { u32(std::bit_cast<uint32_t>(v)); }
   void f64(double v) { u64(std::bit_cast<uint64_t>(v)); }
+  // One settings word (ICVK_CACHE_FILE_SETTINGS_FIELDS), by the field's type.
+  void word(float v) { f32(v); }
+  void word(uint32_t v) { u32(v); }
+  void word(IcMetric m) { u32(metric_code(m)); }
   void vec3(const glm::vec3& v) {
     for (int i = 0; i < 3; ++i) f32(v[i]);
   }
@@ -73,6 +77,10 @@ class Reader {
   }
   float f32() { return std::bit_cast<float>(u32()); }
   double f64() { return std::bit_cast<double>(u64()); }
+  // One settings word (ICVK_CACHE_FILE_SETTINGS_FIELDS), by the field's type.
+  void word(float& v, const std::filesystem::path&) { v = f32(); }
+  void word(uint32_t& v, const std::filesystem::path&) { v = u32(); }
+  void word(IcMetric& m, const std::filesystem::path& path);
   glm::vec3 vec3() {
     glm::vec3 v;
     for (int i = 0; i < 3; ++i) v[i] = f32();
@@ -85,9 +93,21 @@ class Reader {
   size_t at_;
 };
 
+[[noreturn]] void bad(const std::filesystem::path& path, const std::string& what) { throw_io_error(path, what); }
+
+void Reader::word(IcMetric& m, const std::filesystem::path& path) {
+  const uint32_t metric = u32();
+  if (metric != gpu::k_ic_metric_ward && metric != gpu::k_ic_metric_tl && metric != gpu::k_ic_metric_hessian)
+    bad(path, "corrupt header: unknown metric " + std::to_string(metric));
+  m = metric == gpu::k_ic_metric_ward ? IcMetric::Ward
+      : metric == gpu::k_ic_metric_tl ? IcMetric::TabellionLamorlette
+                                      : IcMetric::Hessian;
+}
+
 bool finite(float v) { return std::isfinite(v); }
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 bool finite(uint32_t) { return true; }
+bool finite(IcMetric) { return true; }
 
 // The first field of `r` that is not finite, or null.
 const char* non_finite_field(const gpu::IcRecord& r) {
@@ -97,8 +117,6 @@ const char* non_finite_field(const gpu::IcRecord& r) {
 #undef ICVK_CACHE_FINITE
   return nullptr;
 }
-
-[[noreturn]] void bad(const std::filesystem::path& path, const std::string& what) { throw_io_error(path, what); }
 
 std::string num(double v) {
   char text[32];
@@ -131,8 +149,10 @@ void check_header(const CacheFile& f, const std::filesystem::path& path) {
     bad(path, "corrupt header: the scene origin is not finite");
   if (!(finite(c.position) && finite(c.forward) && finite(c.up) && std::isfinite(c.vertical_fov_deg)))
     bad(path, "corrupt header: the camera is not finite");
-  for (float v : {s.min_px, s.max_px, s.coverage_threshold, s.world_min_fraction, s.world_max_fraction})
-    if (!std::isfinite(v)) bad(path, "corrupt header: a setting is not finite");
+#define ICVK_CACHE_FINITE_SETTING(type, member) \
+  if (!finite(s.member)) bad(path, "corrupt header: a setting is not finite");
+  ICVK_CACHE_FILE_SETTINGS_FIELDS(ICVK_CACHE_FINITE_SETTING)
+#undef ICVK_CACHE_FINITE_SETTING
 }
 
 }  // namespace
@@ -178,13 +198,9 @@ std::vector<uint8_t> encode_cache_file(const CacheFile& f) {
   w.u32(f.camera.width);
   w.u32(f.camera.height);
   const CacheFileSettings& s = f.settings;
-  w.f32(s.accuracy);
-  w.u32(metric_code(s.metric));
-  for (uint32_t v : {s.rays, s.strata_m, s.strata_n, s.bounces, s.max_depth, s.rr_start_depth, s.flags}) w.u32(v);
-  for (float v : {s.min_px, s.max_px, s.coverage_threshold, s.world_min_fraction, s.world_max_fraction}) w.f32(v);
-  w.u32(s.hessian);
-  w.f32(s.error);
-  w.f32(s.max_aspect);
+#define ICVK_CACHE_WRITE(type, member) w.word(s.member);
+  ICVK_CACHE_FILE_SETTINGS_FIELDS(ICVK_CACHE_WRITE)
+#undef ICVK_CACHE_WRITE
   w.u32(0);  // reserved
   char version[k_cache_version_string_bytes] = {};
   std::memcpy(version, f.icvk_version.data(), std::min(f.icvk_version.size(), sizeof version - 1));
@@ -252,21 +268,10 @@ CacheFile decode_cache_file(const std::vector<uint8_t>& b, const std::filesystem
   f.camera.width = r.u32();
   f.camera.height = r.u32();
   CacheFileSettings& s = f.settings;
-  s.accuracy = r.f32();
-  const uint32_t metric = r.u32();
-  if (metric != gpu::k_ic_metric_ward && metric != gpu::k_ic_metric_tl && metric != gpu::k_ic_metric_hessian)
-    bad(path, "corrupt header: unknown metric " + std::to_string(metric));
-  s.metric = metric == gpu::k_ic_metric_ward ? IcMetric::Ward
-             : metric == gpu::k_ic_metric_tl ? IcMetric::TabellionLamorlette
-                                             : IcMetric::Hessian;
-  for (uint32_t* v : {&s.rays, &s.strata_m, &s.strata_n, &s.bounces, &s.max_depth, &s.rr_start_depth, &s.flags})
-    *v = r.u32();
-  for (float* v : {&s.min_px, &s.max_px, &s.coverage_threshold, &s.world_min_fraction, &s.world_max_fraction})
-    *v = r.f32();
-  s.hessian = r.u32();
+#define ICVK_CACHE_READ(type, member) r.word(s.member, path);
+  ICVK_CACHE_FILE_SETTINGS_FIELDS(ICVK_CACHE_READ)
+#undef ICVK_CACHE_READ
   if (s.hessian > gpu::k_ic_hessian_geometric) bad(path, "corrupt header: unknown Hessian variant " + std::to_string(s.hessian));
-  s.error = r.f32();
-  s.max_aspect = r.f32();
   r.u32();  // reserved
   const char* version = reinterpret_cast<const char*>(b.data() + r.at());
   const size_t length = strnlen(version, k_cache_version_string_bytes);

@@ -25,22 +25,34 @@ constexpr uint32_t k_cache_record_bytes = 208;
 constexpr uint32_t k_cache_checksum_bytes = 8;
 constexpr size_t k_cache_version_string_bytes = 32;
 
-// The settings that shaped the records, as the kernels saw them (effective values, not "0: auto").
+// The settings that shaped the records, as the kernels saw them (effective values, not "0: auto"),
+// in the header's order (docs/cache-file.md): each is one little-endian 4-byte word, a float's
+// bits or a uint (the metric as its k_ic_metric_* code). F(type, member): the struct, the encoder
+// and the decoder iterate the list.
+#define ICVK_CACHE_FILE_SETTINGS_FIELDS(F)                                                                             \
+  F(float, accuracy)                                                                                                   \
+  F(IcMetric, metric)                                                                                                  \
+  F(uint32_t, rays)           /* --ic-rays asked for ... */                                                            \
+  F(uint32_t, strata_m)       /* ... and the M x N strata traced */                                                    \
+  F(uint32_t, strata_n)                                                                                                \
+  F(uint32_t, bounces)        /* gather-path bounces */                                                                \
+  F(uint32_t, max_depth)                                                                                               \
+  F(uint32_t, rr_start_depth)                                                                                          \
+  F(uint32_t, flags)          /* k_ic_* bits (shaders/shared/ic_common.h): gradients, fix-ups, cache_direct */         \
+  F(float, min_px)                                                                                                     \
+  F(float, max_px)                                                                                                     \
+  F(float, coverage_threshold)                                                                                         \
+  F(float, world_min_fraction)                                                                                         \
+  F(float, world_max_fraction)                                                                                         \
+  F(uint32_t, hessian)        /* k_ic_hessian_* the records were sized (or their gradients made) with */               \
+  F(float, error)             /* --ic-error (Hessian metric) */                                                        \
+  F(float, max_aspect)
+
+#define ICVK_CACHE_FILE_SETTINGS_DECLARE(type, member) type member{};
 struct CacheFileSettings {
-  float accuracy = 0.0f;
-  IcMetric metric = IcMetric::Ward;
-  uint32_t rays = 0;               // --ic-rays asked for ...
-  uint32_t strata_m = 0, strata_n = 0;  // ... and the M x N strata traced
-  uint32_t bounces = 0;            // gather-path bounces
-  uint32_t max_depth = 0, rr_start_depth = 0;
-  uint32_t flags = 0;              // k_ic_* bits (shaders/shared/ic_common.h): gradients, fix-ups, cache_direct
-  float min_px = 0.0f, max_px = 0.0f;
-  float coverage_threshold = 0.0f;
-  float world_min_fraction = 0.0f, world_max_fraction = 0.0f;
-  uint32_t hessian = 0;            // k_ic_hessian_* the records were sized (or their gradients made) with
-  float error = 0.0f;              // --ic-error (Hessian metric)
-  float max_aspect = 0.0f;
+  ICVK_CACHE_FILE_SETTINGS_FIELDS(ICVK_CACHE_FILE_SETTINGS_DECLARE)
 };
+#undef ICVK_CACHE_FILE_SETTINGS_DECLARE
 
 struct CacheFile {
   uint32_t version = k_cache_file_version;  // what the file said (reading); written as k_cache_file_version

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -71,16 +72,12 @@ void use_metric(IcSettings& s, IcMetric m) {
 }
 
 IcMetric parse_metric(const std::string& name) {
-  if (name == "ward") return IcMetric::Ward;
-  if (name == "tl") return IcMetric::TabellionLamorlette;
-  if (name == "hessian") return IcMetric::Hessian;
+  if (const std::optional<IcMetric> m = ic_enum_from_name<IcMetric>(name)) return *m;
   throw std::invalid_argument("unknown cache metric '" + name + "' (ward, tl or hessian)");
 }
 
 IcHessian parse_hessian(const std::string& name) {
-  if (name == "occlusion") return IcHessian::Occlusion;
-  if (name == "radiometric") return IcHessian::Radiometric;
-  if (name == "geometric") return IcHessian::Geometric;
+  if (const std::optional<IcHessian> h = ic_enum_from_name<IcHessian>(name)) return *h;
   throw std::invalid_argument("unknown Hessian '" + name + "' (occlusion, radiometric or geometric)");
 }
 
@@ -96,14 +93,7 @@ uint32_t ic_hessian_mode(const IcSettings& s) {
   return s.gradient == IcGradient::Triangles ? gpu::k_ic_hessian_occlusion : gpu::k_ic_hessian_none;
 }
 
-const char* hessian_name(IcHessian h) {
-  switch (h) {
-    case IcHessian::Occlusion: return "occlusion";
-    case IcHessian::Radiometric: return "radiometric";
-    case IcHessian::Geometric: return "geometric";
-  }
-  return "?";
-}
+const char* hessian_name(IcHessian h) { return ic_enum_name(h); }
 
 float coverage_threshold(const IcSettings& s) {
   if (s.coverage_threshold > 0.0f) return s.coverage_threshold;
@@ -132,13 +122,45 @@ uint32_t ic_flags(const IcSettings& s) {
   return f;
 }
 
-const char* metric_name(IcMetric m) {
-  switch (m) {
-    case IcMetric::Ward: return "ward";
-    case IcMetric::TabellionLamorlette: return "tl";
-    case IcMetric::Hessian: return "hessian";
-  }
-  return "?";
+const char* metric_name(IcMetric m) { return ic_enum_name(m); }
+
+std::map<std::string, std::string> ic_attributes(const IcSettings& s) {
+  std::map<std::string, std::string> a;
+  for_each_ic_output(s, k_ic_out_attr, [&](const char* name, auto v) { a[std::string("icvk.ic.") + name] = ic_attribute_text(v); });
+  // From the settings: a render that only reuses records (--ic-reuse-only) builds none to report them.
+  const IcStrata strata = ic_strata(s.rays);
+  a["icvk.ic.rays"] = std::to_string(strata.m) + "x" + std::to_string(strata.n);
+  a["icvk.ic.screen_px"] = std::to_string(s.min_px) + ".." + std::to_string(s.max_px);
+  return a;
+}
+
+IcSettings ic_settings_from(const IcSettingsInput& in) {
+  IcSettings s;
+  // The metric first: it sets the pixel clamps that go with it, which --ic-min-px/--ic-max-px override.
+  if (in.metric) use_metric(s, *in.metric);
+#define ICVK_IC_APPLY(type, member, ...) \
+  if (in.member) s.member = *in.member;
+  ICVK_IC_SETTINGS_FIELDS(ICVK_IC_APPLY)
+#undef ICVK_IC_APPLY
+  if (s.metric != IcMetric::Hessian && (in.hessian || in.error || in.max_aspect))
+    throw std::invalid_argument("--hessian, --ic-error and --ic-max-aspect need --ic-metric hessian");
+  validate(s);
+  return s;
+}
+
+bool same_record_settings(const IcSettings& a, const IcSettings& b) {
+  bool same = true;
+#define ICVK_IC_SAME(type, member, value, cli, help, cli_max, out, records) \
+  if (records) same = same && a.member == b.member;
+  ICVK_IC_SETTINGS_FIELDS(ICVK_IC_SAME)
+#undef ICVK_IC_SAME
+  return same;
+}
+
+IcSettings ic_reported_settings(const IcSettings& s, const IcStats& stats) {
+  IcSettings t = s;
+  if (stats.budget_tries) (s.metric == IcMetric::Hessian ? t.error : t.accuracy) = stats.budget_knob;
+  return t;
 }
 
 gpu::IcPush ic_push(const IcSettings& s, float scene_size, uint32_t max_depth) {

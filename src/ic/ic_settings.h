@@ -3,57 +3,46 @@
 // build reports.
 #pragma once
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "ic/ic_settings_fields.h"
 #include "shared/types.h"
 
 namespace icvk {
 
-enum class IcMetric { Ward, TabellionLamorlette, Hessian };
-
-// Which Hessian sizes Hessian records (shared/ic_hessian_mesh.h).
-enum class IcHessian { Occlusion, Radiometric, Geometric };
-
-// Where the translational gradient comes from: Ward & Heckbert's strata walls, or the hit-point
-// triangles of the occlusion mesh.
-enum class IcGradient { WardHeckbert, Triangles };
-
+// The settings, declared from their field list (ic_settings_fields.h: defaults, options, where
+// each is written).
+#define ICVK_IC_SETTINGS_DECLARE(type, member, value, ...) type member = value;
 struct IcSettings {
-  float accuracy = 0.4f;   // Ward's a: the footprint is a R_i; smaller is more records and less error
-  uint32_t rays = 1024;    // gather rays per record, as M x N strata (ic_strata)
-  IcMetric metric = IcMetric::Ward;
-  uint32_t bounces = 0;    // gather-path bounces (0: the render's max depth - 1)
-  bool gradients = true;   // extrapolate with gradients when interpolating
-  bool neighbor_clamp = false;  // off by default: on the Cornell box 2.7x the records for 5 % less error
-  bool behind_test = true;
-  bool normal_limit = true;
-  bool gradient_limit = true;
-  bool gradient_cap = true;
-  bool world_clamp = true;
-  bool screen_clamp = true;
-  bool cache_direct = false;     // records hold total irradiance; no per-pixel direct pass
-  float min_px = 6.0f;             // footprint radius a R_i at least this many pixels
-  float max_px = 48.0f;          // and at most this many
-  float world_min_fraction = 1.0f / 256.0f;  // R_i >= scene size / 256 (Radiance minarad = S / ar)
-  float world_max_fraction = 0.2f;           // R_i <= 0.2 scene size (Radiance maxarad)
-  uint32_t coarse_spacing = 0;   // pixels between sites of the first level (0: ~1/16 of the image, a power of 2)
-  uint32_t fine_spacing = 1;     // of the last level
-  float coverage_threshold = 0;  // a site becomes a record below this weight sum (0: per metric, ward 2, tl 1)
-  uint32_t max_records = 1u << 19;
-  // Hessian error control (metric Hessian): the one quality knob, and its fix-ups.
-  IcHessian hessian = IcHessian::Occlusion;
-  float error = 3e-4f;  // eps: R_k = (eps S^2 / |lambda_k|)^(1/4), S the scene size; 3e-4 makes about the
-                        // split sphere's a = 0.4 record count on the Cornell box (docs/hessian.md)
-  float max_aspect = 2.0f;         // R_v <= max_aspect R_u (Radiance: 2)
-  bool second_order = false;       // extrapolate with the Hessian too
-  IcGradient gradient = IcGradient::WardHeckbert;
-  float hessian_max_angle = 0.35f;  // radians: the tent weight's normal reach (Radiance: 10 deg + a)
-  // Record budget: a target count instead of a threshold (0: off). The build searches the knob
-  // (eps for the Hessian metric, a otherwise) until the count is within budget_tolerance of it.
-  uint32_t target_records = 0;
-  float budget_tolerance = 0.05f;
+  ICVK_IC_SETTINGS_FIELDS(ICVK_IC_SETTINGS_DECLARE)
 };
+#undef ICVK_IC_SETTINGS_DECLARE
+
+// Calls visit(name, value) for each field the list writes to `where` (k_ic_out_attr or
+// k_ic_out_json), in the list's order; Hessian-only ones only with the Hessian metric.
+template <class Visit>
+void for_each_ic_output(const IcSettings& s, unsigned where, Visit&& visit) {
+#define ICVK_IC_OUTPUT(type, member, value, cli, help, cli_max, out, records)                                          \
+  if (((out) & where) && (!((out) & k_ic_out_hessian) || s.metric == IcMetric::Hessian))                               \
+    visit(#member, s.member);
+  ICVK_IC_SETTINGS_FIELDS(ICVK_IC_OUTPUT)
+#undef ICVK_IC_OUTPUT
+}
+
+// The settings as EXR attributes ("icvk.ic.<member>": the list's k_ic_out_attr fields, and "rays"
+// as the M x N strata, "screen_px" as "min..max"); `s` as ic_reported_settings states them.
+std::map<std::string, std::string> ic_attributes(const IcSettings& s);
+
+// The settings a command line asked for: the metric first (use_metric: its pixel clamps), then
+// every other field given. Throws std::invalid_argument for Hessian-only options without the
+// Hessian metric, and whatever validate() throws.
+IcSettings ic_settings_from(const IcSettingsInput& in);
+
+// Whether records made with `a` may serve a render with `b`: every field the list marks as
+// shaping the records is equal (the camera and path depths are the caller's).
+bool same_record_settings(const IcSettings& a, const IcSettings& b);
 
 // Sets the metric and the defaults that go with it: Hessian records get wider pixel clamps
 // ([1.5, 64] px: their radii need no clamping to be sane, Schwarzhaupt et al. 2012), the split
@@ -105,19 +94,30 @@ struct IcLevelStats {
   uint32_t records = 0;     // new records made there
 };
 
+// What the build reports. The plain counters are a field list too: F(type, member), each written
+// as the stats JSON key ic.<member> (--stats prints them in sentences).
+#define ICVK_IC_STATS_FIELDS(F)                                                                                        \
+  F(uint32_t, records)                                                                                                 \
+  F(uint32_t, initial_records)  /* of those, given by RenderOptions::ic_initial_records */                             \
+  F(uint64_t, gather_rays)      /* rays traced by the records (gather paths and their shadow rays) */                  \
+  F(uint32_t, fallback_pixels)  /* surface pixels no record reached */                                                 \
+  F(uint32_t, surface_pixels)                                                                                          \
+  F(uint32_t, neighbor_clamped)
+
+#define ICVK_IC_STATS_DECLARE(type, member) type member = 0;
 struct IcStats {
   std::vector<IcLevelStats> levels;
-  uint32_t records = 0;
-  uint32_t initial_records = 0;  // of those, given by RenderOptions::ic_initial_records
-  uint64_t gather_rays = 0;      // rays traced by the records (gather paths and their shadow rays)
-  uint32_t fallback_pixels = 0;  // surface pixels no record reached
-  uint32_t surface_pixels = 0;
-  uint32_t neighbor_clamped = 0;
+  ICVK_IC_STATS_FIELDS(ICVK_IC_STATS_DECLARE)
   bool record_limit_reached = false;
   IcStrata strata;
   // Record-budget mode: the builds tried and the knob (eps or a) of the one kept.
   uint32_t budget_tries = 0;
   float budget_knob = 0.0f;
 };
+#undef ICVK_IC_STATS_DECLARE
+
+// The settings as a render states them (EXR attributes, stats JSON): with a record budget, the
+// knob the search found (eps for the Hessian metric, a otherwise) in place of the asked one.
+IcSettings ic_reported_settings(const IcSettings& s, const IcStats& stats);
 
 }  // namespace icvk
