@@ -246,6 +246,18 @@ void print_stats(const Scene& scene, const RenderOptions& options, const RenderR
   const double gpu = gpu_ms(r);
   std::printf("GPU time     %.3f ms\n", gpu);
   if (r.compile_ms > 0.0) std::printf("compile      %.3f ms (first dispatches)\n", r.compile_ms);
+  std::printf("GPU idle     %.3f ms between passes within submissions (timestamp gaps)\n", r.gpu_idle_ms);
+  if (options.method == RenderMethod::IrradianceCache) {
+    const double waited = std::max(0.0, r.ic_wall_ms - r.ic_gpu_ms);
+    std::printf("cache wall   %.3f ms, GPU passes %.3f ms: the GPU waited %.3f ms (%.1f %%)\n", r.ic_wall_ms, r.ic_gpu_ms,
+                waited, r.ic_wall_ms > 0.0 ? 100.0 * waited / r.ic_wall_ms : 0.0);
+  }
+  if (!r.compiled.empty()) {
+    std::printf("pipelines    %zu dispatched first by this render (first-dispatch ms beyond GPU time; constants id=value)\n",
+                r.compiled.size());
+    for (const CompiledPipeline& c : r.compiled)
+      std::printf("  %-22s %10.3f  %s\n", c.kernel.c_str(), c.first_dispatch_ms, c.constants.c_str());
+  }
   std::printf("wall time    %.3f ms\n", r.wall_ms);
   std::printf("rays         %llu (%.2f Mrays/s wall", static_cast<unsigned long long>(r.rays), mrays_per_s(r.rays, r.wall_ms));
   if (gpu > 0.0) std::printf(", %.2f Mrays/s GPU", mrays_per_s(r.rays, gpu));
@@ -253,6 +265,9 @@ void print_stats(const Scene& scene, const RenderOptions& options, const RenderR
 }
 
 void write_stats_json(const fs::path& path, const Scene& scene, const RenderOptions& options, const RenderResult& r) {
+  nlohmann::json pipelines = nlohmann::json::array();
+  for (const CompiledPipeline& c : r.compiled)
+    pipelines.push_back({{"kernel", c.kernel}, {"constants", c.constants}, {"first_dispatch_ms", c.first_dispatch_ms}});
   nlohmann::json passes = nlohmann::json::array();
   for (const PassTime& p : r.passes) passes.push_back({{"name", p.name}, {"ms", p.ms}, {"dispatches", p.dispatches}});
   const double gpu = gpu_ms(r);
@@ -273,6 +288,8 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
       {"passes", passes},
       {"gpu_ms", gpu},
       {"compile_ms", r.compile_ms},
+      {"gpu_idle_ms", r.gpu_idle_ms},
+      {"pipelines", pipelines},
       {"wall_ms", r.wall_ms},
       {"rays", r.rays},
       {"mrays_per_s", mrays_per_s(r.rays, r.wall_ms)},
@@ -296,6 +313,8 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
     ic["levels"] = levels;
     ic["rays_per_record"] = rays_per_new_record(r.ic);
     ic["host_passes"] = host;
+    ic["wall_ms"] = r.ic_wall_ms;
+    ic["gpu_ms"] = r.ic_gpu_ms;
     if (r.ic.budget_tries) {
       ic["budget"] = options.ic.target_records;
       ic["budget_tries"] = r.ic.budget_tries;
