@@ -253,7 +253,7 @@ void print_stats(const Scene& scene, const RenderOptions& options, const RenderR
                 waited, r.ic_wall_ms > 0.0 ? 100.0 * waited / r.ic_wall_ms : 0.0);
   }
   if (!r.compiled.empty()) {
-    std::printf("pipelines    %zu dispatched first by this render (first-dispatch ms beyond GPU time; constants id=value)\n",
+    std::printf("pipelines    %zu dispatched first by this render (wall ms of that first pass, compile included; id=value)\n",
                 r.compiled.size());
     for (const CompiledPipeline& c : r.compiled)
       std::printf("  %-22s %10.3f  %s\n", c.kernel.c_str(), c.first_dispatch_ms, c.constants.c_str());

@@ -349,18 +349,21 @@ void CommandBatch::watch_passes(double since_submit_ms) {
     if (p.seen_done_ms < 0.0 && vkGetEventStatus(ctx_.device(), p.done.get()) == VK_EVENT_SET) p.seen_done_ms = since_submit_ms;
 }
 
-// Each pass with first dispatches: its wall time (from the previous pass's end, as the host saw
-// the events) beyond its GPU time, shared by the pipelines it dispatched first.
+// Each pass with first dispatches: its wall time as the host saw its events (from the previous
+// pass's end), shared by the pipelines it dispatched first. That is the pass's work plus whatever
+// the first dispatch cost: lavapipe 22.3 compiles inside the pass (its timestamps include it),
+// other drivers at pipeline creation. (The GPU time is not subtracted for that reason: on
+// lavapipe it would take the compile away.)
 void CommandBatch::attribute_compile_times(const std::vector<double>& gpu_ms) {
   double previous = 0.0;
   for (size_t i = 0; i < passes_.size(); ++i) {
     const Pass& p = passes_[i];
-    const double end = p.seen_done_ms >= 0.0 ? p.seen_done_ms : previous;
-    if (!p.first_dispatches.empty()) {
-      const double overhead = std::max(0.0, end - previous - (i < gpu_ms.size() ? gpu_ms[i] : 0.0));
+    double end = p.seen_done_ms >= 0.0 ? p.seen_done_ms : previous;
+    // A pass seen done in the same poll as the one before it: its GPU time is the better figure.
+    if (end <= previous && i < gpu_ms.size()) end = previous + gpu_ms[i];
+    if (!p.first_dispatches.empty())
       for (const ComputePipeline* pipeline : p.first_dispatches)
-        pipeline->set_first_dispatch_ms(overhead / double(p.first_dispatches.size()));
-    }
+        pipeline->set_first_dispatch_ms((end - previous) / double(p.first_dispatches.size()));
     previous = std::max(previous, end);
   }
 }

@@ -49,8 +49,9 @@ class ComputePipeline {
   const std::vector<VkDescriptorType>& bindings() const { return bindings_; }
   uint32_t push_constant_size() const { return push_size_; }
   const std::string& constants() const { return key_; }  // "id=value,..." of its specialization
-  // First-dispatch bookkeeping (CommandBatch): whether it was dispatched, and what its first
-  // dispatch cost beyond its GPU time (lavapipe compiles there; -1 until measured).
+  // First-dispatch bookkeeping (CommandBatch): whether it was dispatched, and the wall time of
+  // the pass it was first dispatched in (its compile included where the driver compiles at the
+  // first dispatch, as lavapipe does; -1 until measured).
   bool dispatched() const { return dispatched_; }
   void mark_dispatched() const { dispatched_ = true; }
   double first_dispatch_ms() const { return first_dispatch_ms_; }

@@ -1,6 +1,6 @@
 #version 460
 // cache_splat: the interpolation of the irradiance cache at every pixel's G-buffer point. The
-// build bins each record's screen footprint into 16 x 16 pixel tiles (cache_bin.comp); a
+// build bins each record's screen footprint into 8 x 8 pixel tiles (cache_bin.comp); a
 // pixel sums w_i E_i(x, n) and w_i over its tile's records in their stored order
 // (shared/ic_interpolate.h), so the result is the same bits on every run: no atomics.
 // With ICVK_SPEC_IC_SPLAT_VALUE 0 it sums only the weights: the coverage the record selection of

@@ -80,31 +80,39 @@ INLINE vec3 ic_extrapolate(IcRecord r, vec3 x, vec3 n, uint flags) {
 
 // The interpolation at one surface point: xyz sum w_i E_i(x, n), w sum w_i over the records of
 // `tile`, in their stored order (so the float sums are the same on every run). With with_value
-// false only the weights are summed (the coverage pass). `nearest` returns the record closest in
-// |x - x_i| / R_i among those the tests accept at any distance, for the fallback (k_no_record).
+// false only the weights are summed (the coverage pass).
 const uint k_ic_no_record = 0xffffffffu;
 
-INLINE vec4 ic_interpolate(vec3 x, vec3 n, uint tile, IcPush p, bool with_value, OUT(uint) nearest) {
+INLINE vec4 ic_interpolate(vec3 x, vec3 n, uint tile, IcPush p, bool with_value) {
   uvec2 range = ic_tile_range(tile);
   vec3 sum = vec3(0.0f);
   float weights = 0.0f;
-  float best = k_ray_far;
-  nearest = k_ic_no_record;
   for (uint e = range.x; e < range.y; ++e) {
-    uint i = ic_tile_entry(e);
-    IcRecord r = ic_record(i);
+    IcRecord r = ic_record(ic_tile_entry(e));
     float w = ic_weight(r, x, n, p);
-    if (with_value) {
-      float rel = length(x - r.position) / r.radius + (1.0f - dot(n, r.normal));
-      if (rel < best && dot(n, r.normal) > 0.0f) {
-        best = rel;
-        nearest = i;
-      }
-      if (w > 0.0f) sum += w * ic_extrapolate(r, x, n, p.flags);
-    }
+    if (with_value && w > 0.0f) sum += w * ic_extrapolate(r, x, n, p.flags);
     weights += w;
   }
   return vec4(sum, weights);
+}
+
+// The fallback of a point no record of `tile` has weight at: the record closest in
+// |x - x_i| / R_i + (1 - n.n_i) among those facing its way (n.n_i > 0), or k_ic_no_record. A loop
+// of its own, run only where the weights sum to 0, so the interpolation pays nothing for it.
+INLINE uint ic_nearest_record(vec3 x, vec3 n, uint tile) {
+  uvec2 range = ic_tile_range(tile);
+  float best = k_ray_far;
+  uint nearest = k_ic_no_record;
+  for (uint e = range.x; e < range.y; ++e) {
+    uint i = ic_tile_entry(e);
+    IcRecord r = ic_record(i);
+    float rel = length(x - r.position) / r.radius + (1.0f - dot(n, r.normal));
+    if (rel < best && dot(n, r.normal) > 0.0f) {
+      best = rel;
+      nearest = i;
+    }
+  }
+  return nearest;
 }
 
 // The splat's value at one surface point, as cache_splat.comp writes it and the CPU reference
@@ -112,10 +120,10 @@ INLINE vec4 ic_interpolate(vec3 x, vec3 n, uint tile, IcPush p, bool with_value,
 // nearest record's E (else `fallback`, the records' mean); w the weight sum (0 there). With
 // with_value false only the weights (the coverage the coarse-to-fine selection reads).
 INLINE vec4 ic_splat_point(vec3 x, vec3 n, uint tile, IcPush p, bool with_value, vec3 fallback) {
-  uint nearest;
-  vec4 s = ic_interpolate(x, n, tile, p, with_value, nearest);
+  vec4 s = ic_interpolate(x, n, tile, p, with_value);
   if (!with_value) return vec4(0.0f, 0.0f, 0.0f, s.w);
   if (s.w > 0.0f) return vec4(vec3(s.x, s.y, s.z) / s.w, s.w);
+  uint nearest = ic_nearest_record(x, n, tile);
   return vec4(nearest != k_ic_no_record ? ic_record(nearest).irradiance : fallback, 0.0f);
 }
 

@@ -68,8 +68,9 @@ const PassTime* find_pass(const std::vector<PassTime>& passes, std::string_view 
 void add_pass_ms(std::vector<PassTime>& passes, std::string_view name, double ms);
 
 // A pipeline a render dispatched for the first time: its kernel, its specialization constants
-// ("id=value,..."; shared/layout.h ICVK_SPEC_*) and what that first dispatch cost beyond its GPU
-// time (lavapipe compiles there; -1 when not measured).
+// ("id=value,..."; shared/layout.h ICVK_SPEC_*) and the wall time of the pass it was first
+// dispatched in, its compile included where the driver compiles there (lavapipe; -1 when not
+// measured). Against the pass's later dispatches (the GPU pass table) it shows the compile.
 struct CompiledPipeline {
   std::string kernel;
   std::string constants;
