@@ -56,7 +56,11 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
     builder.set_records(*options.ic_initial_records);
     r.ic.initial_records = static_cast<uint32_t>(options.ic_initial_records->size());
   }
-  if (options.ic_records_only) {
+  // The scene's features decide which record passes run (record_kinds_for): with nothing that
+  // reflects light, none does, and no record pipeline is made.
+  const std::vector<const RecordKind*> kinds = record_kinds_for(tables.features);
+  const bool irradiance = std::find(kinds.begin(), kinds.end(), &irradiance_records()) != kinds.end();
+  if (options.ic_records_only || !irradiance) {
     r.ic.records = static_cast<uint32_t>(builder.records().size());
     r.ic.strata = ic_strata(s.rays);  // the settings' (the build, skipped here, would set it)
   } else if (!builder.build(r.ic, r.host_passes, cache_progress)) {

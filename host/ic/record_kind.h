@@ -11,7 +11,9 @@
 // points along the camera rays, found by a world-space lookup rather than screen tiles.
 #pragma once
 #include <cstdint>
+#include <vector>
 
+#include "scene/scene.h"
 #include "shared/ic_common.h"
 #include "shared/types.h"
 
@@ -63,6 +65,17 @@ inline const RecordKind& irradiance_records() {
       [](const gpu::IcPush& p) { return p.metric == gpu::k_ic_metric_hessian; },
   };
   return kind;
+}
+
+// The record kinds a scene needs, decided from its features as pbrt-v4's wavefront loop decides
+// its kernels from haveMedia and haveSubsurface: irradiance records where surfaces reflect light
+// diffusely. Radiance records (glossy surfaces) and volume records (participating media) join
+// here; a kind not in the list gets no pass and no pipeline, so a diffuse scene never pays for
+// them, and a scene where nothing reflects builds no records at all.
+inline std::vector<const RecordKind*> record_kinds_for(const SceneFeatures& f) {
+  std::vector<const RecordKind*> kinds;
+  if (f.has_diffuse) kinds.push_back(&irradiance_records());
+  return kinds;
 }
 
 }  // namespace icvk

@@ -27,6 +27,7 @@ SceneFeatures scene_features(const Scene& scene) {
   f.has_sky = any_positive(scene.sky_radiance);
   for (uint32_t id : scene.material_ids) {
     if (any_positive(scene.materials[id].emission)) ++f.emissive_triangle_count;
+    if (any_positive(scene.materials[id].albedo)) f.has_diffuse = true;
   }
   f.has_emissive_triangles = f.emissive_triangle_count > 0;
   f.has_shading_normals = !scene.normals.empty();

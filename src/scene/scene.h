@@ -65,7 +65,8 @@ struct SceneFeatures {
   bool has_emissive_triangles = false;  // some triangle's material emits
   uint32_t emissive_triangle_count = 0;
   bool has_shading_normals = false;     // some triangle has interpolated vertex normals
-  // Later: has_glossy, has_media.
+  bool has_diffuse = false;             // some triangle's material reflects light (albedo > 0): irradiance records
+  // Later: has_glossy (radiance records), has_media (volume records).
 };
 
 // A hash of what light transport in the scene depends on: triangles (positions, shading normals,

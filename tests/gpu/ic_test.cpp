@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iterator>
 #include <bit>
 #include <cmath>
 #include <cstdio>
@@ -480,6 +481,79 @@ TEST_F(Cache, RecordsAndPixelsStayFiniteInCornersAndAtGrazingAngles) {
   expect_finite_records(g.ic_records);
   for (float v : g.color) ASSERT_TRUE(std::isfinite(v));
   for (float v : g.ic_coverage) ASSERT_TRUE(std::isfinite(v) && v >= 0.0f);
+}
+
+// The GPU-resident level loop against its CPU steps: replayed level by level on the CPU (the
+// CPU splat of the records of the earlier levels gives the coverage, select_sites the sites), each
+// level's records are the CPU's sites in the CPU's order. Coverage is a float sum that the GPU
+// and the CPU may round differently, so a site may differ only where the CPU's coverage lies
+// within 1e-4 of the threshold.
+TEST_F(Cache, GpuSiteSelectionIsTheCpuCompactionLevelByLevel) {
+  const Scene scene = builtin("cornell-box");
+  for (IcMetric metric : {IcMetric::Ward, IcMetric::Hessian}) {
+    SCOPED_TRACE(metric_name(metric));
+    RenderOptions o = ic_options(scene, 64);
+    use_metric(o.ic, metric);
+    Build b(ctx(), pipelines(), scene, o);
+    IcStats stats;
+    std::vector<PassTime> host;
+    ASSERT_TRUE(b.builder.build(stats, host, {}));
+    const std::vector<gpu::IcRecord>& built = b.builder.records();
+    ASSERT_GT(built.size(), 50u);
+    const std::vector<uint32_t> spacings = level_spacings(o.ic, 64, 64);
+    ASSERT_EQ(stats.levels.size(), spacings.size());
+    const float threshold = coverage_threshold(o.ic);
+    std::vector<uint8_t> taken(64 * 64, 0);
+    std::vector<gpu::IcRecord> earlier;
+    size_t borderline = 0;
+    for (uint32_t level = 0; level < spacings.size(); ++level) {
+      const std::vector<glm::vec4> coverage =
+          cpu_splat(b.frame, b.builder.push(), b.view(), earlier, bin_records(b.frame, b.builder.push().accuracy, earlier), false);
+      uint32_t candidates = 0;
+      const std::vector<uint32_t> sites = select_sites(64, 64, spacings[level], spacings[level] / 2, threshold, coverage,
+                                                       b.g.normal_material, b.g.albedo_emission, &taken, candidates);
+      std::vector<uint32_t> gpu_sites;
+      for (const gpu::IcRecord& r : built)
+        if ((r.level_flags & gpu::k_ic_level_mask) == level) gpu_sites.push_back(r.site);
+      EXPECT_EQ(stats.levels[level].candidates, candidates) << "level " << level;
+      // Every site the two disagree on must sit at the threshold.
+      std::vector<uint32_t> only;
+      std::set_symmetric_difference(sites.begin(), sites.end(), gpu_sites.begin(), gpu_sites.end(), std::back_inserter(only));
+      for (uint32_t p : only) {
+        EXPECT_LT(std::fabs(coverage[p].w - threshold), 1e-4f) << "level " << level << " pixel " << p;
+        ++borderline;
+      }
+      if (only.empty()) {
+        EXPECT_EQ(gpu_sites, sites) << "level " << level << ": the same sites in the same order";
+      }
+      // The next level sees the GPU's records (so one borderline site does not change the rest).
+      for (const gpu::IcRecord& r : built)
+        if ((r.level_flags & gpu::k_ic_level_mask) == level) earlier.push_back(r);
+      for (uint32_t p : gpu_sites) taken[p] = 1;
+    }
+    EXPECT_LE(borderline, built.size() / 100) << "of " << built.size();
+  }
+}
+
+// The GPU's tile lists are the CPU's bin_records lists, entry for entry.
+TEST_F(Cache, GpuBinningIsTheCpuBinning) {
+  const Scene scene = builtin("cornell-box");
+  for (IcMetric metric : {IcMetric::Ward, IcMetric::Hessian}) {
+    SCOPED_TRACE(metric_name(metric));
+    RenderOptions o = ic_options(scene, 72);  // not a multiple of the tile size
+    use_metric(o.ic, metric);
+    Build b(ctx(), pipelines(), scene, o);
+    IcStats stats;
+    std::vector<PassTime> host;
+    ASSERT_TRUE(b.builder.build(stats, host, {}));
+    ASSERT_GT(b.builder.records().size(), 50u);
+    const TileBins gpu_bins = b.builder.bins();
+    const TileBins cpu_bins = bin_records(b.frame, b.builder.push().accuracy, b.builder.records());
+    EXPECT_EQ(gpu_bins.tiles_x, cpu_bins.tiles_x);
+    EXPECT_EQ(gpu_bins.tiles_y, cpu_bins.tiles_y);
+    EXPECT_EQ(gpu_bins.offsets, cpu_bins.offsets);
+    EXPECT_EQ(gpu_bins.entries, cpu_bins.entries);
+  }
 }
 
 }  // namespace
