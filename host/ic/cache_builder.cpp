@@ -96,8 +96,8 @@ CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, con
                                 std::to_string(capacity_) + ": one record per pixel at most, and --ic-max-records)");
   // The budget search keeps Hessian records raw per site, a site traced once over its tries: at
   // most one raw record per pixel, as far as a storage buffer reaches.
-  const bool memo = settings.target_records > 0 && kind_.needs_shape(push_);
-  raw_capacity_ = memo ? static_cast<uint32_t>(std::min<uint64_t>(pixels_, ctx.info().max_storage_buffer_range / kind_.record_bytes))
+  const bool use_memo = settings.target_records > 0 && kind_.needs_shape(push_);
+  raw_capacity_ = use_memo ? static_cast<uint32_t>(std::min<uint64_t>(pixels_, ctx.info().max_storage_buffer_range / kind_.record_bytes))
                        : 0u;
   raw_ = storage(ctx, size_t{raw_capacity_} * kind_.record_bytes, "ic raw records");
   // Tile lists: room for every record in a few tiles; bin_all grows it when a build needs more.
@@ -187,13 +187,12 @@ void CacheBuilder::record_coverage(vk::CommandBatch& batch) {
 
 void CacheBuilder::record_select_sites(vk::CommandBatch& batch, const Level& level) {
   const gpu::IcStepPush p = step_push(level);
-  const uint32_t memo = raw_capacity_ > 0 ? 1u : 0u;
   const std::vector<vk::Binding> b = bindings();
   const vk::ComputePipeline& count =
-      kernel(kind_.select_kernel, 0u, {{ICVK_SPEC_IC_STEP, 0u}, {ICVK_SPEC_IC_MEMO, memo}}, sizeof p, k_step_lanes);
+      kernel(kind_.select_kernel, 0u, {{ICVK_SPEC_IC_STEP, 0u}, {ICVK_SPEC_IC_MEMO, memo()}}, sizeof p, k_step_lanes);
   const vk::ComputePipeline& scan = kernel("passes/cache_scan", 0u, {{ICVK_SPEC_IC_STEP, 0u}}, sizeof p, k_step_lanes);
   const vk::ComputePipeline& scatter =
-      kernel(kind_.select_kernel, 0u, {{ICVK_SPEC_IC_STEP, 1u}, {ICVK_SPEC_IC_MEMO, memo}}, sizeof p, k_step_lanes);
+      kernel(kind_.select_kernel, 0u, {{ICVK_SPEC_IC_STEP, 1u}, {ICVK_SPEC_IC_MEMO, memo()}}, sizeof p, k_step_lanes);
   batch.begin_pass("ic select");
   const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(count, uint64_t{p.groups} * k_step_lanes);
   batch.dispatch(count, std::span<const vk::Binding>(b), p, grid.x, grid.y);
@@ -210,7 +209,7 @@ void CacheBuilder::record_sample(vk::CommandBatch& batch, const Level& level) {
   p.level = level.index;
   const vk::ComputePipeline& pipeline =
       kernel(kind_.sample_kernel, kind_.sample_switches,
-             {{ICVK_SPEC_IC_HESSIAN, push_.hessian}, {ICVK_SPEC_IC_MEMO, raw_capacity_ > 0 ? 1u : 0u}}, sizeof(gpu::IcPush),
+             {{ICVK_SPEC_IC_HESSIAN, push_.hessian}, {ICVK_SPEC_IC_MEMO, memo()}}, sizeof(gpu::IcPush),
              kind_.sample_lanes);
   const std::vector<vk::Binding> b = bindings();
   batch.begin_pass("ic records");
@@ -223,7 +222,7 @@ void CacheBuilder::record_shape(vk::CommandBatch& batch, const Level& level) {
   gpu::IcPush p = push_;
   p.level = level.index;
   const vk::ComputePipeline& pipeline =
-      kernel(kind_.shape_kernel, kind_.shape_switches, {{ICVK_SPEC_IC_MEMO, raw_capacity_ > 0 ? 1u : 0u}});
+      kernel(kind_.shape_kernel, kind_.shape_switches, {{ICVK_SPEC_IC_MEMO, memo()}});
   const std::vector<vk::Binding> b = bindings();
   batch.begin_pass("ic shape");
   const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(pipeline, std::min(level.points(), capacity_));

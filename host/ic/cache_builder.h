@@ -76,6 +76,8 @@ class CacheBuilder {
   void record_shape(vk::CommandBatch& batch, const Level& level);
   void record_bin(vk::CommandBatch& batch, uint32_t max_records);
   gpu::IcStepPush step_push(const Level& level) const;
+  // ICVK_SPEC_IC_MEMO: 1 when raw records go to the budget search's memo store.
+  uint32_t memo() const { return raw_capacity_ > 0 ? 1u : 0u; }
 
   // Bins the records on the GPU (its own submission), growing the tile lists until they fit.
   void bin_all();

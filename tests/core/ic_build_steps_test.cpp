@@ -324,7 +324,9 @@ TEST(IcBuildSteps, EllipsesAreBinnedInEveryTileTheirWeightReaches) {
           }
         }
       }
-      // Not much more: no binned tile more than one tile beyond the ones its weight reaches.
+      // Not much more: no binned tile more than 16 pixels (one tile when tiles were 16 px, two of
+      // today's 8 px) beyond the ones its weight reaches.
+      const uint32_t slack = std::max(1u, 16u / ts);
       for (uint32_t ty = 0; ty < bins.tiles_y; ++ty)
         for (uint32_t tx = 0; tx < bins.tiles_x; ++tx) {
           if (!binned(ty * bins.tiles_x + tx, ri)) continue;
@@ -333,7 +335,8 @@ TEST(IcBuildSteps, EllipsesAreBinnedInEveryTileTheirWeightReaches) {
             ++extra_tiles;
             continue;
           }
-          const bool near = tx + 1 >= reached.x && tx <= reached.z + 1 && ty + 1 >= reached.y && ty <= reached.w + 1;
+          const bool near =
+              tx + slack >= reached.x && tx <= reached.z + slack && ty + slack >= reached.y && ty <= reached.w + slack;
           EXPECT_TRUE(near) << "case " << c << " record " << ri << " binned in tile " << tx << "," << ty
                             << " far from the tiles " << reached.x << "," << reached.y << ".." << reached.z << ","
                             << reached.w << " its weight reaches";
