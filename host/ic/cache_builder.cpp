@@ -361,6 +361,7 @@ bool CacheBuilder::build_levels(IcStats& stats, std::vector<PassTime>& host_pass
     clear.submit_and_wait();
   }
   volatile gpu::IcCounters* live = static_cast<volatile gpu::IcCounters*>(counters_.mapped_data());
+  uint32_t before = counters().records;  // records before the level (then each level's readback)
   for (uint32_t index = 0; index < levels; ++index) {
     Level level;
     level.index = index;
@@ -368,7 +369,6 @@ bool CacheBuilder::build_levels(IcStats& stats, std::vector<PassTime>& host_pass
     level.offset = level.spacing / 2;
     level.grid_x = level.offset < frame_.width ? div_up(frame_.width - level.offset, level.spacing) : 0u;
     level.grid_y = level.offset < frame_.height ? div_up(frame_.height - level.offset, level.spacing) : 0u;
-    const uint32_t before = counters().records;
     // The whole level in one submission; the host only watches the record count while it runs.
     bool stop = false;
     {
@@ -421,13 +421,14 @@ bool CacheBuilder::build_levels(IcStats& stats, std::vector<PassTime>& host_pass
     }
     stats.levels.push_back(ls);
     stats.records = c.records;
+    before = c.records;
     if (progress && !progress(index + 1, levels, c.records, stats.gather_rays)) {
       records_ = download_records(c.records);
       return false;
     }
     if (c.limit_reached) break;
   }
-  records_ = download_records(counters().records);
+  records_ = download_records(before);
   stats.records = static_cast<uint32_t>(records_.size());
   stats.neighbor_clamped = 0;
   for (const gpu::IcRecord& r : records_)

@@ -166,10 +166,11 @@ ICVK_STRUCT(SamplePush)
   F(float, radius_v_unclamped)
 ICVK_STRUCT(IcRecord)
 
-// Push constants of the cache kernels (cache_sample, cache_splat, cache_resolve).
+// Push constants of the cache kernels (cache_sample, cache_shape, cache_splat, cache_resolve).
+// (reserved0/1 held the record kernel's first record and count; the counters hold them now.)
 #define ICVK_FIELDS_IcPush(F) \
-  F(uint, first)              \
-  F(uint, count)              \
+  F(uint, reserved0)          \
+  F(uint, reserved1)          \
   F(uint, strata_m)           \
   F(uint, strata_n)           \
   F(uint, flags)              \
