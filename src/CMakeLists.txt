@@ -9,6 +9,7 @@ add_library(icvk_core STATIC
   util/hash.cpp
   util/progress.cpp
   util/interrupt.cpp
+  util/fault.cpp
   scene/scene.cpp
   scene/scene_loader.cpp scene/json_reader.cpp scene/obj_reader.cpp scene/triangulate.cpp scene/scene_geometry.cpp scene/scene_materials.cpp
   io/image_io.cpp io/exr_io.cpp io/png_io.cpp io/atomic_file.cpp

@@ -1,6 +1,7 @@
 // icvk: the command-line tool. Each subcommand lives in its own file; this one parses options
 // and turns exceptions into a message and a non-zero exit code.
 #include <CLI/CLI.hpp>
+#include <signal.h>
 
 #include <exception>
 #include <new>
@@ -12,6 +13,9 @@
 
 int main(int argc, char** argv) {
   using namespace icvk;
+  // A file-size limit (ulimit -f) must fail the write that passes it with EFBIG, which the writers
+  // report by name and undo, not kill the process half-way through an output (docs/reliability.md).
+  ::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"icvk: irradiance caching and its derivative-based extensions, on Vulkan compute"};
   app.set_version_flag("--version", "icvk " + std::string(version()));
   cli::GlobalOptions options;

@@ -29,6 +29,7 @@
 #include "render/cpu_renderer.h"
 #include "scene/scene_loader.h"
 #include "util/asset_paths.h"
+#include "util/fault.h"
 #include "util/interrupt.h"
 #include "util/progress.h"
 #include "util/version.h"
@@ -385,7 +386,12 @@ int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
   check_cache_options(cli);
   if (!cli.cache_out.empty()) check_writable(cli.cache_out);
 
+  fault_phase("load");
   Scene scene = load_scene(scene_path);
+  if (interrupt_requested()) {
+    if (!global.quiet) std::cerr << "interrupted while loading the scene; nothing written\n";
+    return 130;
+  }
   if (scene.dropped_degenerate && !global.quiet) {
     std::cerr << scene.source.string() << ": dropped " << scene.dropped_degenerate << " degenerate triangle"
               << (scene.dropped_degenerate == 1 ? "" : "s") << "\n";
@@ -402,12 +408,18 @@ int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
   const RenderResult result = render(global, cli, scene, options);
 
   const bool wrote = result.samples_done > 0 || (options.method == RenderMethod::IrradianceCache && !result.color.empty());  // an image of no samples holds nothing worth keeping
+  fault_phase("write");
   if (wrote) write_image(output, format, scene, options, result, cli.exposure, cli.png_layer);
   // A build stopped early still made valid records: they are kept (a later --cache-in completes them).
   const bool save_cache_file = !cli.cache_out.empty() && (!result.interrupted || !result.ic_records.empty());
   if (save_cache_file) save_cache(cli.cache_out, scene, identity, options, result);
   if (cli.stats) print_stats(scene, options, result);
   if (!cli.stats_json.empty()) write_stats_json(cli.stats_json, scene, options, result);
+  if (!result.interrupted && interrupt_requested()) {
+    // The Ctrl-C came after the render: every output above was written whole (atomically).
+    if (!global.quiet) std::cerr << "interrupted after the render; the outputs were written complete\n";
+    return 130;
+  }
   if (!result.interrupted) return 0;
   if (save_cache_file && !global.quiet)
     std::cerr << "wrote the " << result.ic_records.size() << " records made so far to " << cli.cache_out << "\n";

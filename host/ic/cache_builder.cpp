@@ -10,6 +10,7 @@
 #include "shared/pixel_tiles.h"
 #include "shared/ic_common.h"
 #include "shared/layout.h"
+#include "util/fault.h"
 
 namespace icvk {
 namespace {
@@ -363,6 +364,7 @@ bool CacheBuilder::build_levels(IcStats& stats, std::vector<PassTime>& host_pass
   volatile gpu::IcCounters* live = static_cast<volatile gpu::IcCounters*>(counters_.mapped_data());
   uint32_t before = counters().records;  // records before the level (then each level's readback)
   for (uint32_t index = 0; index < levels; ++index) {
+    fault_phase("level");
     Level level;
     level.index = index;
     level.spacing = spacings[index];

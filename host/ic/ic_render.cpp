@@ -10,6 +10,7 @@
 #include "shared/bvh_layout.h"
 #include "shared/ic_common.h"
 #include "shared/layout.h"
+#include "util/fault.h"
 
 namespace icvk {
 namespace {
@@ -40,6 +41,7 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
   uint32_t samples = 0;
   if (!s.cache_direct) {
     const vk::ComputePipeline& direct = render_pipeline(pipelines, "passes/direct", tables.feature_mask);
+    fault_phase("direct");
     samples = accumulate_samples(ctx, direct, "direct", buffers, render_bindings, options, invocations, timings, acc, r,
                                  progress);
     add_pass_time(r.passes, timings, "direct", samples);
@@ -66,6 +68,7 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
   } else if (!builder.build(r.ic, r.host_passes, cache_progress)) {
     r.interrupted = true;
   }
+  fault_phase("splat");
   builder.splat(true, mean_irradiance(builder.records()));
 
   // Resolve: direct + albedo / pi * E.

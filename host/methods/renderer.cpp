@@ -6,6 +6,7 @@
 #include "render/frame_setup.h"
 #include "shared/pixel_tiles.h"
 #include "render/render_passes.h"
+#include "util/fault.h"
 
 namespace icvk {
 
@@ -14,7 +15,13 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
   const auto start = std::chrono::steady_clock::now();
   const std::vector<const vk::ComputePipeline*> dispatched_before = dispatched_pipelines(pipelines);
   const MethodInfo& method = method_info(options.method);
+  fault_phase("bvh");
   const SceneTables tables = build_scene_tables(scene);
+  RenderResult r;
+  if (progress && !progress(0, 0)) {  // a Ctrl-C while the BVH was built: no pass runs
+    r.interrupted = true;
+    return r;
+  }
   const gpu::FrameUniforms frame = frame_uniforms(scene, tables, options);
   const uint32_t w = options.width, h = options.height;
   const size_t pixels = size_t{w} * h;
@@ -23,7 +30,6 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
 
   RenderBuffers buffers(ctx, tables, frame, pixels);
   const std::vector<vk::Binding> bindings = buffers.bindings();
-  RenderResult r;
   vk::TimingTable timings;
   r.compile_ms += run_primary_pass(ctx, pipelines, tables, bindings, invocations, timings);
   add_pass_time(r.passes, timings, "primary", 1);

@@ -47,6 +47,7 @@ Measured measure(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& 
   Measured m;
   m.result = render_gpu(ctx, pipelines, scene, o, [](uint32_t, uint64_t) { return !interrupt_requested(); });
   const RenderResult& r = m.result;
+  if (r.color.empty()) return m;  // interrupted before any pass ran: nothing to measure (the sweep stops)
   StudyRun& run = m.run;
   run.method = method.id;
   run.label = method.label;
@@ -307,6 +308,7 @@ StudyResults run_study(vk::Context& ctx, vk::PipelineLibrary& pipelines, const s
         }
         if (p.knob == "accuracy") tried.emplace_back(o.ic.accuracy, m.run.records);
       }
+      if (m.result.color.empty()) break;  // interrupted before the run's first pass
       m.run.knob = p.knob;
       m.run.knob_value = p.value;
       // The headline run: the headline method at the accuracy nearest the default (0.4).

@@ -9,6 +9,13 @@
 namespace icvk::vk {
 Allocation allocate_memory(Context& ctx, const VkMemoryRequirements& req, VkMemoryPropertyFlags required,
                            VkMemoryPropertyFlags preferred, const std::string& what) {
+  const auto mib = [](uint64_t bytes) { return std::to_string((bytes + (1 << 20) - 1) >> 20) + " MiB"; };
+  const uint64_t in_use = ctx.device_memory_in_use(), limit = ctx.device_memory_limit();
+  if (limit != 0 && in_use + req.size > limit)
+    throw VulkanError(VK_ERROR_OUT_OF_DEVICE_MEMORY,
+                      "out of GPU memory allocating " + what + " (" + mib(req.size) + ", with " + mib(in_use) +
+                          " already in use of the " + mib(limit) +
+                          " limit ICVK_DEVICE_MEMORY_LIMIT_MB sets); try a smaller resolution, scene or record budget");
   VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   ai.allocationSize = req.size;
   ai.memoryTypeIndex = ctx.find_memory_type(req.memoryTypeBits, required, preferred, what.c_str());
@@ -20,10 +27,11 @@ Allocation allocate_memory(Context& ctx, const VkMemoryRequirements& req, VkMemo
     r = vkAllocateMemory(ctx.device(), &ai, nullptr, &m);
   }
   if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
-    throw VulkanError(r, "out of GPU memory allocating " + what + " (" + std::to_string((req.size + (1 << 20) - 1) >> 20) +
-                             " MiB); try a smaller resolution, scene or record budget");
+    throw VulkanError(r, "out of GPU memory allocating " + what + " (" + mib(req.size) + ", with " + mib(in_use) +
+                             " already in use); try a smaller resolution, scene or record budget");
   VK_CHECK(r);
-  return {UniqueMemory(ctx.device(), m), ctx.memory_properties().memoryTypes[ai.memoryTypeIndex].propertyFlags};
+  return {UniqueMemory(ctx.device(), m), ctx.memory_properties().memoryTypes[ai.memoryTypeIndex].propertyFlags,
+          MemoryCharge(ctx.device_memory_counter(), req.size)};
 }
 
 Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use, std::string name)
@@ -56,6 +64,7 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, Memory
   }
   Allocation a = allocate_memory(ctx, req, required, preferred, "buffer '" + name_ + "'");
   memory_ = std::move(a.memory);
+  charge_ = std::move(a.charge);
   VK_CHECK(vkBindBufferMemory(device_, b, memory_.get(), 0));
 
   bool staged = use == MemoryUse::DeviceLocal && (ctx.force_staging() || !ctx.unified_memory());
@@ -71,6 +80,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
     size_ = std::exchange(o.size_, 0);
     buffer_ = std::move(o.buffer_);
     memory_ = std::move(o.memory_);
+    charge_ = std::move(o.charge_);
     mapped_ = std::exchange(o.mapped_, nullptr);
   }
   return *this;

@@ -4,6 +4,7 @@
 // are mapped and written directly; elsewhere uploads and downloads go through a staging buffer.
 #include <vulkan/vulkan.h>
 
+#include <atomic>
 #include <cstddef>
 #include <cstring>
 #include <span>
@@ -25,10 +26,12 @@ enum class MemoryUse {
 
 // Device memory for a resource with these requirements: a type with `required` flags,
 // preferring `preferred` ones, falling back to `required` alone when the preferred heap is full.
-// Out of memory is an error naming `what` and its size.
+// Out of memory (the driver's, or the context's device_memory_limit) is an error naming `what`,
+// its size, and what was already in use.
 struct Allocation {
   UniqueMemory memory;
   VkMemoryPropertyFlags flags = 0;
+  MemoryCharge charge;  // what `memory` counts against the context's device_memory_limit
 };
 Allocation allocate_memory(Context& ctx, const VkMemoryRequirements& req, VkMemoryPropertyFlags required,
                            VkMemoryPropertyFlags preferred, const std::string& what);
@@ -67,6 +70,7 @@ class Buffer {
   VkDevice device_ = VK_NULL_HANDLE;
   std::string name_;
   VkDeviceSize size_ = 0;
+  MemoryCharge charge_;
   UniqueMemory memory_;  // declared first: destroyed after the buffer bound to it
   UniqueBuffer buffer_;
   void* mapped_ = nullptr;

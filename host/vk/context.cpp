@@ -196,6 +196,11 @@ Context::Context(const ContextOptions& options)
     all_device_local_mappable &= (f & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) && (f & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
   }
   unified_memory_ = any_device_local && all_device_local_mappable;
+  memory_limit_ = options.device_memory_limit;
+  if (memory_limit_ == 0) {
+    const double mb = env_positive_number("ICVK_DEVICE_MEMORY_LIMIT_MB", 0.0);
+    if (mb > 0.0) memory_limit_ = static_cast<uint64_t>(std::min(mb, 1e12) * double(1 << 20));
+  }
   cmd_begin_label = instance_->cmd_begin_label;
   cmd_end_label = instance_->cmd_end_label;
   set_object_name = instance_->set_object_name;

@@ -20,6 +20,9 @@ struct ContextOptions {
   std::string device;            // index or name substring; empty: $ICVK_DEVICE, else automatic
   bool validation = false;       // Khronos validation layer; also on when $ICVK_VALIDATION=1
   bool sync_validation = false;  // synchronization validation (implies validation); an error if unavailable
+  // Device memory icvk may allocate, in bytes, as if the GPU were that small; 0: $ICVK_DEVICE_MEMORY_LIMIT_MB
+  // (mebibytes), else no limit but the driver's. The fault tests use it to make allocations fail.
+  uint64_t device_memory_limit = 0;
   bool print_validation = true;  // echo validation messages to stderr (errors are always echoed)
   // Presentation (icvk view): the instance extensions the window system needs (what
   // glfwGetRequiredInstanceExtensions lists) and VK_KHR_swapchain on the device. Empty/false: headless.
@@ -110,6 +113,13 @@ class Context {
   std::function<void(const std::string& message)> on_gpu_hang;
   [[noreturn]] void report_hang(const std::string& message);
 
+  // Device memory allocated through allocate_memory and not yet freed, and the limit it may not
+  // pass (0: none; ContextOptions::device_memory_limit).
+  uint64_t device_memory_in_use() const { return memory_in_use_.load(); }
+  uint64_t device_memory_limit() const { return memory_limit_; }
+  void set_device_memory_limit(uint64_t bytes) { memory_limit_ = bytes; }  // for tests
+  std::atomic<uint64_t>& device_memory_counter() { return memory_in_use_; }
+
   // After VK_ERROR_DEVICE_LOST no new work is accepted; objects may still be destroyed.
   void mark_device_lost() { lost_ = true; }
   bool device_lost() const { return lost_; }
@@ -130,6 +140,8 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_{};
   bool unified_memory_ = false;
   bool force_staging_ = false;
+  uint64_t memory_limit_ = 0;
+  std::atomic<uint64_t> memory_in_use_{0};
   std::atomic<bool> lost_{false};
   VkDevice device_ = VK_NULL_HANDLE;
   VkQueue queue_ = VK_NULL_HANDLE;

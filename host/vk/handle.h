@@ -4,6 +4,8 @@
 // pipeline after its layout) so that it is destroyed first.
 #include <vulkan/vulkan.h>
 
+#include <atomic>
+#include <cstdint>
 #include <utility>
 
 namespace icvk::vk {
@@ -37,6 +39,31 @@ class DeviceHandle {
  private:
   VkDevice device_ = VK_NULL_HANDLE;
   T handle_ = VK_NULL_HANDLE;
+};
+
+// The bytes one allocation adds to its context's device_memory_in_use, given back when it dies.
+class MemoryCharge {
+ public:
+  MemoryCharge() = default;
+  MemoryCharge(std::atomic<uint64_t>& counter, uint64_t bytes) : counter_(&counter), bytes_(bytes) { counter += bytes; }
+  MemoryCharge(MemoryCharge&& o) noexcept : counter_(std::exchange(o.counter_, nullptr)), bytes_(o.bytes_) {}
+  MemoryCharge& operator=(MemoryCharge&& o) noexcept {
+    if (this != &o) {
+      release();
+      counter_ = std::exchange(o.counter_, nullptr);
+      bytes_ = o.bytes_;
+    }
+    return *this;
+  }
+  ~MemoryCharge() { release(); }
+
+ private:
+  void release() {
+    if (counter_) *counter_ -= bytes_;
+    counter_ = nullptr;
+  }
+  std::atomic<uint64_t>* counter_ = nullptr;
+  uint64_t bytes_ = 0;
 };
 
 using UniqueBuffer = DeviceHandle<VkBuffer, vkDestroyBuffer>;

@@ -54,9 +54,10 @@ StorageImage::StorageImage(Context& ctx, uint32_t width, uint32_t height, VkForm
 
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(dev, img, &req);
-  memory_ = allocate_memory(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0,
-                            "image '" + name_ + "' (" + std::to_string(width) + "x" + std::to_string(height) + ")")
-                .memory;
+  Allocation a = allocate_memory(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0,
+                                 "image '" + name_ + "' (" + std::to_string(width) + "x" + std::to_string(height) + ")");
+  memory_ = std::move(a.memory);
+  charge_ = std::move(a.charge);
   VK_CHECK(vkBindImageMemory(dev, img, memory_.get(), 0));
   ctx.name_object(VK_OBJECT_TYPE_IMAGE, reinterpret_cast<uint64_t>(img), name_);
 

@@ -35,6 +35,7 @@ class StorageImage {
   std::string name_;
   uint32_t width_ = 0, height_ = 0;
   VkFormat format_ = VK_FORMAT_UNDEFINED;
+  MemoryCharge charge_;
   UniqueMemory memory_;  // destroyed last: after the view and the image bound to it
   UniqueImage image_;
   UniqueImageView view_;

@@ -3,12 +3,14 @@
 
 #include <cstring>
 #include <numeric>
+#include <string>
 #include <vector>
 
 #include "shared/rng.h"
 #include "support/gpu_env.h"
 #include "support/unit_dispatch.h"
 #include "vk/buffer.h"
+#include "vk/check.h"
 #include "vk/commands.h"
 #include "vk/image.h"
 
@@ -26,6 +28,29 @@ TEST_F(Resources, UploadDownloadRoundTripsForEveryMemoryUse) {
     b.upload<uint32_t>(ctx(), data, 64);
     EXPECT_EQ(b.download<uint32_t>(ctx(), data.size(), 64), data);
   }
+}
+
+// The device-memory limit (ICVK_DEVICE_MEMORY_LIMIT_MB): every allocation is counted while it lives,
+// and one that would pass the limit is refused with its name, its size and what is in use.
+TEST_F(Resources, DeviceMemoryLimitRefusesWhatWouldNotFitAndCountsFrees) {
+  const uint64_t base = ctx().device_memory_in_use();
+  ctx().set_device_memory_limit(base + (3u << 20));
+  {
+    vk::Buffer fits(ctx(), 2u << 20, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "fits");
+    EXPECT_GE(ctx().device_memory_in_use(), base + (2u << 20));
+    try {
+      vk::Buffer too_big(ctx(), 2u << 20, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "too big");
+      ADD_FAILURE() << "a buffer past the limit was allocated";
+    } catch (const vk::VulkanError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("buffer 'too big' (2 MiB, with"), std::string::npos) << m;
+      EXPECT_NE(m.find("MiB limit ICVK_DEVICE_MEMORY_LIMIT_MB sets"), std::string::npos) << m;
+    }
+  }
+  EXPECT_EQ(ctx().device_memory_in_use(), base) << "freed memory was not given back";
+  // What was freed fits again.
+  { vk::Buffer again(ctx(), 2u << 20, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "again"); }
+  ctx().set_device_memory_limit(0);
 }
 
 // The staging path discrete GPUs take (lavapipe's only memory type is mappable, so force it).
