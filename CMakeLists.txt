@@ -13,6 +13,25 @@ option(ICVK_WERROR "Treat warnings in project code as errors" OFF)
 option(ICVK_BUILD_TESTS "Build the tests" ON)
 # OFF builds and tests only the shared math and the core, with no Vulkan, glslc or GPU driver.
 option(ICVK_BUILD_HOST "Build the Vulkan host layer, the kernels and the icvk executable" ON)
+# Reliability builds (docs/reliability.md): scripts/test.sh --sanitize and scripts/fuzz.sh set these.
+option(ICVK_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The harnesses need only the core: scripts/fuzz.sh configures clang with ICVK_BUILD_HOST=OFF
+# (clang 14 cannot compile the host's std::source_location against Debian 12's libstdc++).
+option(ICVK_FUZZ "Build the libFuzzer harnesses in tests/fuzz (needs clang; implies ICVK_SANITIZE)" OFF)
+if(ICVK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ICVK_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  set(ICVK_SANITIZE ON)
+  # Coverage feedback from every object compiled here; the harnesses link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(ICVK_SANITIZE)
+  # Every target, third-party code compiled here included, so a container overflow or a misaligned
+  # load is caught wherever it happens. UBSan findings abort (no recovery): a finding fails the test.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
 
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)

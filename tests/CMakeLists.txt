@@ -9,6 +9,9 @@ set(ICVK_TEST_ENV
   "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}"
   "ICVK_GPU_TIMEOUT_S=120")
 
+# Fuzz harnesses and their replay over the committed inputs (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)
+
 # Core tests: CPU only, no Vulkan.
 add_executable(icvk_core_tests
   core/layout_test.cpp
@@ -132,6 +135,21 @@ add_test(NAME cli.study_end_to_end
 add_test(NAME cli.study_bad_input
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_bad_input.sh $<TARGET_FILE:icvk> ${CMAKE_CURRENT_BINARY_DIR}/cli-study/bad-input)
 set_tests_properties(cli.study_end_to_end cli.study_bad_input PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
+
+# Injected faults (docs/reliability.md): a GPU timeout, device memory that runs out, a full disk
+# during every kind of write, and SIGINT at every phase of a render; each check its own test.
+foreach(check gpu_timeout device_memory full_disk interrupt)
+  add_test(NAME cli.fault.${check}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fault_injection.sh $<TARGET_FILE:icvk>
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli-fault/${check} ${check})
+  set_tests_properties(cli.fault.${check} PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
+endforeach()
+
+# docs/reliability.md's table of bad inputs and their messages, kept true.
+add_test(NAME cli.reliability_table
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/reliability_table.py $<TARGET_FILE:icvk> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli-reliability)
+set_tests_properties(cli.reliability_table PROPERTIES LABELS core TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
 
 # `icvk view` under Xvfb (xvfb-run -a): screenshots against `icvk render`, a camera change with the
 # cache, the panel, and the no-display message.

@@ -78,7 +78,10 @@ uint32_t neighbor_clamp(std::vector<gpu::IcRecord>& records, float scene_size) {
   std::vector<float> sorted(original);
   std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
   const float cell = std::max(std::min(sorted[sorted.size() / 2], scene_size), scene_size / 32.0f);
-  auto cell_of = [&](const glm::vec3& p) { return glm::ivec3(glm::floor(p / cell)); };
+  // Clamped before the conversion to int: a record far outside the scene (a damaged or hostile
+  // cache file: tests/fuzz/regressions/cache_file) must not overflow it. Such a record shares the
+  // edge cells with others and is only ever compared by its true distance.
+  auto cell_of = [&](const glm::vec3& p) { return glm::ivec3(glm::clamp(glm::floor(p / cell), glm::vec3(-1e9f), glm::vec3(1e9f))); };
   std::unordered_map<glm::ivec3, std::vector<uint32_t>, CellKey> grid;
   for (size_t i = 0; i < records.size(); ++i) grid[cell_of(records[i].position)].push_back(static_cast<uint32_t>(i));
   uint32_t shortened = 0;

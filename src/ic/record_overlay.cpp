@@ -44,6 +44,9 @@ std::vector<float> record_overlay(const std::vector<float>& rgb, const gpu::Fram
       const float a = 6.2831853f * float(k) / float(steps);
       glm::vec2 p;
       if (!gpu::camera_project(frame, r.position + std::cos(a) * u + std::sin(a) * v, p)) continue;
+      // Far off screen (or a record far outside the scene, from a damaged cache file): nothing to
+      // draw, and a float that large would not convert to int.
+      if (!(std::fabs(p.x) < 1e6f && std::fabs(p.y) < 1e6f)) continue;
       put(int(std::floor(p.x)), int(std::floor(p.y)), c * 0.6f);
     }
   }

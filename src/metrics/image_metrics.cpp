@@ -59,7 +59,7 @@ ImageMetrics compare_images(const ImageRef& test, const ImageRef& ref, const std
     for (uint32_t x = c.x; x < c.x + c.width; ++x) {
       const size_t base = (size_t(y) * ref.width + x) * ref.channels;
       for (uint32_t ch = 0; ch < ref.channels; ++ch) {
-        const double a = (*test.data)[base + ch], r = (*ref.data)[base + ch];
+        const double a = double((*test.data)[base + ch]), r = double((*ref.data)[base + ch]);
         if (!std::isfinite(a) || !std::isfinite(r)) {
           ++m.nonfinite;
           continue;
@@ -132,7 +132,7 @@ std::vector<float> error_heatmap(const ImageRef& test, const ImageRef& ref, doub
     double rel = 0;
     bool finite = true;
     for (uint32_t ch = 0; ch < ref.channels; ++ch) {
-      const double a = (*test.data)[i * ref.channels + ch], r = (*ref.data)[i * ref.channels + ch];
+      const double a = double((*test.data)[i * ref.channels + ch]), r = double((*ref.data)[i * ref.channels + ch]);
       finite = finite && std::isfinite(a) && std::isfinite(r);
       rel += std::fabs(a - r) / (std::fabs(r) + eps);
     }
