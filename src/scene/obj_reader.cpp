@@ -12,6 +12,7 @@
 
 #include "scene/scene_loader.h"
 #include "scene/triangulate.h"
+#include "util/paths.h"
 
 namespace icvk {
 namespace {
@@ -200,11 +201,11 @@ class ObjParser {
   void mtllib(std::string_view rest) {
     if (rest.empty()) fail("'mtllib' needs a file name");
     std::vector<std::string_view> names{rest};
-    if (!fs::is_regular_file(file_.parent_path() / rest)) names = split_words(rest);
+    if (!is_file(file_.parent_path() / rest)) names = split_words(rest);
     for (std::string_view name : names) {
       const fs::path mtl = file_.parent_path() / name;
       std::ifstream in(mtl);
-      if (!in || !fs::is_regular_file(mtl)) {
+      if (!in || !is_file(mtl)) {
         fail("cannot open material library '" + std::string(name) + "' (resolved to " +
              fs::absolute(mtl).lexically_normal().string() + ")");
       }
@@ -298,7 +299,7 @@ class ObjParser {
 
 ObjMesh read_obj(const std::filesystem::path& file, const std::string& display) {
   std::ifstream in(file, std::ios::binary);
-  if (!in || !fs::is_regular_file(file)) throw InputError(display + ": cannot open");
+  if (!in || !is_file(file)) throw InputError(display + ": cannot open");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(display + ": read error");
   return ObjParser(file, display).parse(text);

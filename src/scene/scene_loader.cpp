@@ -12,6 +12,7 @@
 #include "scene/obj_reader.h"
 #include "scene/scene_geometry.h"
 #include "scene/scene_materials.h"
+#include "util/paths.h"
 
 namespace icvk {
 namespace {
@@ -158,7 +159,7 @@ PendingMesh read_mesh(const JsonValue& value, const fs::path& json_dir, const st
     const std::string name = file.string();
     const fs::path resolved = json_dir / name;
     if (name.empty()) file.fail("empty file name");
-    if (!fs::is_regular_file(resolved)) {
+    if (!is_file(resolved)) {
       file.fail("cannot open '" + name + "' (resolved to " + fs::absolute(resolved).lexically_normal().string() + ")");
     }
     mesh.prefix = display + ": " + file.path() + ": ";
@@ -316,7 +317,7 @@ Scene load_scene(const std::filesystem::path& path) {
     throw InputError(display + ": unsupported scene file type '" + path.extension().string() +
                      "' (expected .json or .obj)");
   }
-  if (!fs::is_regular_file(path)) throw InputError(display + ": cannot open (no such file)");
+  if (!is_file(path)) throw InputError(display + ": cannot open (no such file)");
   return ext == ".json" ? load_json_scene(path, display) : load_obj_scene(path, display);
 }
 

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "util/env.h"
+#include "util/paths.h"
 
 namespace icvk {
 
@@ -18,15 +19,15 @@ std::vector<std::filesystem::path> scene_search_dirs() {
 std::filesystem::path resolve_scene_path(const std::string& name_or_path) {
   std::filesystem::path p(name_or_path);
   // A regular file only: a directory of the same name (assets/scenes/cornell-box/) is not a scene.
-  if (std::filesystem::is_regular_file(p)) return p;
+  if (is_file(p)) return p;
   bool bare = p.parent_path().empty() && !p.has_extension();
   if (!bare) {
-    throw std::runtime_error(name_or_path + (std::filesystem::exists(p) ? ": not a file" : ": no such file"));
+    throw std::runtime_error(name_or_path + (exists_at(p) ? ": not a file" : ": no such file"));
   }
   std::string looked;
   for (const std::filesystem::path& dir : scene_search_dirs()) {
     std::filesystem::path candidate = dir / (name_or_path + ".json");
-    if (std::filesystem::is_regular_file(candidate)) return candidate;
+    if (is_file(candidate)) return candidate;
     looked += "\n  " + candidate.string();
   }
   throw std::runtime_error("no scene named '" + name_or_path + "'; looked for:" + looked);
