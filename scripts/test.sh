@@ -3,17 +3,31 @@
 # GPU tests run on lavapipe unless VK_DRIVER_FILES already names another driver.
 #   scripts/test.sh                 all tests
 #   scripts/test.sh -L core         only the CPU tests (any extra arguments go to ctest)
+#   scripts/test.sh --sanitize      all tests again in an ASan + UBSan build (build-sanitize/): any
+#                                   sanitizer report fails its test (docs/reliability.md)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-build_dir=${ICVK_BUILD_DIR:-build}
+sanitize=OFF
+if [ "${1:-}" = "--sanitize" ]; then
+  sanitize=ON
+  shift
+fi
+if [ $sanitize = ON ]; then build_dir=${ICVK_BUILD_DIR:-build-sanitize}; else build_dir=${ICVK_BUILD_DIR:-build}; fi
 jobs=${ICVK_JOBS:-$(nproc)}
 werror=${ICVK_WERROR:-OFF}  # .ci/run sets ON: warnings in project code fail CI
 
 export VK_DRIVER_FILES=${VK_DRIVER_FILES:-/usr/share/vulkan/icd.d/lvp_icd.$(uname -m).json}
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 export MESA_SHADER_CACHE_DIR=$PWD/$build_dir/mesa-shader-cache
+if [ $sanitize = ON ]; then
+  # Leaks are findings too, except the few inside Mesa and LLVM named in the suppressions file.
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0}
+  export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/sanitizer/lsan.supp:print_suppressions=0}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+  export ICVK_SANITIZED=1  # tests that cap virtual memory (ASan reserves terabytes of it) skip the cap
+fi
 
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DICVK_WERROR=$werror
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DICVK_WERROR=$werror -DICVK_SANITIZE=$sanitize
 cmake --build "$build_dir" -j "$jobs"
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 600 "$@"

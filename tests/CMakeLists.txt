@@ -78,8 +78,12 @@ target_link_libraries(icvk_gpu_tests PRIVATE icvk_host icvk_test_shaders GTest::
 target_compile_definitions(icvk_gpu_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ICVK_BENCH_SCENE="${CMAKE_BINARY_DIR}/assets/bench-large.json")
 add_dependencies(icvk_gpu_tests icvk_bench_scene)
 icvk_warnings(icvk_gpu_tests)
+set(icvk_gpu_test_env ${ICVK_TEST_ENV})
+if(ICVK_SANITIZE)  # no leak checking where the driver is loaded: see the end of this file
+  list(APPEND icvk_gpu_test_env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:detect_stack_use_after_return=0")
+endif()
 gtest_discover_tests(icvk_gpu_tests DISCOVERY_MODE PRE_TEST
-                     PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
+                     PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${icvk_gpu_test_env}")
 
 # The command-line tool, end to end.
 add_test(NAME cli.version COMMAND icvk --version)
@@ -117,6 +121,19 @@ include(cli/render_cli_tests.cmake)
 # Every test has a time limit, also under a plain `ctest` (the GPU tests' own timeout is 120 s).
 get_property(icvk_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${icvk_all_tests} PROPERTIES TIMEOUT 300)
+
+# Under ASan (scripts/test.sh --sanitize), a process that loads the Vulkan driver ends with
+# lavapipe's and LLVM's allocations unreleased, their stacks in the driver the loader has already
+# unloaded, so no suppression can name them: leak checking is off for the gpu tests, and stays on
+# for the core ones (docs/reliability.md). Memory errors and undefined behaviour are caught in both.
+if(ICVK_SANITIZE)
+  foreach(t IN LISTS icvk_all_tests)
+    get_test_property(${t} LABELS labels)
+    if("gpu" IN_LIST labels)
+      set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:detect_stack_use_after_return=0")
+    endif()
+  endforeach()
+endif()
 
 # Benchmarks: print figures, assert nothing, not run by ctest.
 add_executable(icvk_dispatch_bench bench/dispatch_bench.cpp)

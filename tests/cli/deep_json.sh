@@ -17,7 +17,11 @@ depth=100000
   printf '}\n'
 } >deep.json
 
-(ulimit -v 2000000 && exec timeout -s KILL 60 "$exe" render deep.json -o out.exr) >stdout.txt 2>stderr.txt
+# Under ASan (scripts/test.sh --sanitize) the cap is left off: ASan reserves terabytes of address
+# space for its shadow memory, and its own checks stand in for the bounded-memory one.
+limit="ulimit -v 2000000"
+[ -n "${ICVK_SANITIZED:-}" ] && limit=true
+($limit && exec timeout -s KILL 60 "$exe" render deep.json -o out.exr) >stdout.txt 2>stderr.txt
 rc=$?
 fail() {
   echo "FAIL: $*"

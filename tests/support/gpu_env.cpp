@@ -1,6 +1,8 @@
 #include "support/gpu_env.h"
 
+#include <cstdlib>
 #include <iostream>
+#include <string>
 
 namespace icvk::test {
 namespace {
@@ -11,7 +13,10 @@ GpuEnv& gpu_env() {
   if (!g_env.ctx) {
     vk::ContextOptions o;
     o.validation = true;
-    o.sync_validation = true;
+    // Synchronization validation is on for every GPU test; ICVK_TEST_SYNC_VALIDATION=0 turns it off
+    // only to measure what it costs (docs/reliability.md).
+    const char* sync = std::getenv("ICVK_TEST_SYNC_VALIDATION");
+    o.sync_validation = !(sync && std::string(sync) == "0");
     g_env.ctx = std::make_unique<vk::Context>(o);
     g_env.pipelines = std::make_unique<vk::PipelineLibrary>(*g_env.ctx);
     std::cerr << "[gpu] device: " << g_env.ctx->info().name << " (" << g_env.ctx->info().driver_name << ")\n";
