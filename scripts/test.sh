@@ -21,9 +21,9 @@ export VK_DRIVER_FILES=${VK_DRIVER_FILES:-/usr/share/vulkan/icd.d/lvp_icd.$(unam
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 export MESA_SHADER_CACHE_DIR=$PWD/$build_dir/mesa-shader-cache
 if [ $sanitize = ON ]; then
-  # Leaks are findings too, except the few inside Mesa and LLVM named in the suppressions file.
+  # Leaks are findings too (tests/CMakeLists.txt turns leak checking off for the gpu tests only:
+  # the driver's allocations outlive its unloading, with stacks nothing can name).
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0}
-  export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/sanitizer/lsan.supp:print_suppressions=0}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   export ICVK_SANITIZED=1  # tests that cap virtual memory (ASan reserves terabytes of it) skip the cap
 fi
