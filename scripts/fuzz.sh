@@ -31,6 +31,8 @@ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CX
   -DICVK_FUZZ=ON -DICVK_BUILD_HOST=OFF >/dev/null
 cmake --build "$build_dir" -j "${ICVK_JOBS:-$(nproc)}" --target "${targets[@]}"
 
+# The harnesses write each input to a file (the parsers read files): on tmpfs that is 5x faster.
+if [ -z "${TMPDIR:-}" ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 findings="$PWD/$build_dir/findings"
