@@ -8,6 +8,14 @@ set(ICVK_TEST_ENV
   "ICVK_CACHE_DIR=${CMAKE_BINARY_DIR}/icvk-cache"
   "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}"
   "ICVK_GPU_TIMEOUT_S=120")
+# The environment of the tests gtest_discover_tests finds. CMake 3.25 splits a list-valued
+# PROPERTIES entry into words, so ENVIRONMENT would get only the first variable (the rest became
+# property names). Instead a file included after the discovery sets it on the discovered tests.
+function(icvk_gtest_environment target)
+  set(file "${CMAKE_CURRENT_BINARY_DIR}/${target}_environment.cmake")
+  file(WRITE "${file}" "set_tests_properties(\${${target}_TESTS} PROPERTIES ENVIRONMENT \"${ARGN}\")\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${file}")
+endfunction()
 
 # Fuzz harnesses and their replay over the committed inputs (tests/fuzz/CMakeLists.txt).
 add_subdirectory(fuzz)
@@ -40,8 +48,8 @@ target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main nlohma
 target_compile_definitions(icvk_core_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ICVK_BENCH_SCENE="${CMAKE_BINARY_DIR}/assets/bench-large.json")
 add_dependencies(icvk_core_tests icvk_bench_scene)
 icvk_warnings(icvk_core_tests)
-gtest_discover_tests(icvk_core_tests DISCOVERY_MODE PRE_TEST
-                     PROPERTIES LABELS core TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
+gtest_discover_tests(icvk_core_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS core TIMEOUT 300)
+icvk_gtest_environment(icvk_core_tests ${ICVK_TEST_ENV})
 
 # The layering rule: core and shared code never include Vulkan or host headers, and each host layer
 # includes only its own headers and those of the layers below it (README.md, "Where things are").
@@ -82,8 +90,8 @@ set(icvk_gpu_test_env ${ICVK_TEST_ENV})
 if(ICVK_SANITIZE)  # no leak checking where the driver is loaded: see the end of this file
   list(APPEND icvk_gpu_test_env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:detect_stack_use_after_return=0")
 endif()
-gtest_discover_tests(icvk_gpu_tests DISCOVERY_MODE PRE_TEST
-                     PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${icvk_gpu_test_env}")
+gtest_discover_tests(icvk_gpu_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gpu TIMEOUT 300)
+icvk_gtest_environment(icvk_gpu_tests ${icvk_gpu_test_env})
 
 # The command-line tool, end to end.
 add_test(NAME cli.version COMMAND icvk --version)
@@ -122,19 +130,6 @@ include(cli/render_cli_tests.cmake)
 get_property(icvk_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${icvk_all_tests} PROPERTIES TIMEOUT 300)
 
-# Under ASan (scripts/test.sh --sanitize), a process that loads the Vulkan driver ends with
-# lavapipe's and LLVM's allocations unreleased, their stacks in the driver the loader has already
-# unloaded, so no suppression can name them: leak checking is off for the gpu tests, and stays on
-# for the core ones (docs/reliability.md). Memory errors and undefined behaviour are caught in both.
-if(ICVK_SANITIZE)
-  foreach(t IN LISTS icvk_all_tests)
-    get_test_property(${t} LABELS labels)
-    if("gpu" IN_LIST labels)
-      set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:detect_stack_use_after_return=0")
-    endif()
-  endforeach()
-endif()
-
 # Benchmarks: print figures, assert nothing, not run by ctest.
 add_executable(icvk_dispatch_bench bench/dispatch_bench.cpp)
 target_link_libraries(icvk_dispatch_bench PRIVATE icvk_host icvk_test_shaders)
@@ -166,7 +161,7 @@ endforeach()
 add_test(NAME cli.reliability_table
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/reliability_table.py $<TARGET_FILE:icvk> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/cli-reliability)
-set_tests_properties(cli.reliability_table PROPERTIES LABELS core TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
+set_tests_properties(cli.reliability_table PROPERTIES LABELS core TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV_ESCAPED}")
 
 # `icvk view` under Xvfb (xvfb-run -a): screenshots against `icvk render`, a camera change with the
 # cache, the panel, and the no-display message.
@@ -185,3 +180,17 @@ gtest_discover_tests(icvk_view_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS c
 add_test(NAME cli.cache_file
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cache_file_cli.sh $<TARGET_FILE:icvk> ${CMAKE_CURRENT_BINARY_DIR}/cli-cache-file)
 set_tests_properties(cli.cache_file PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
+
+# Under ASan (scripts/test.sh --sanitize), a process that loads the Vulkan driver ends with
+# lavapipe's and LLVM's allocations unreleased, their stacks in the driver the loader has already
+# unloaded, so no suppression can name them: leak checking is off for the gpu tests, and stays on
+# for the core ones (docs/reliability.md). Memory errors and undefined behaviour are caught in both.
+if(ICVK_SANITIZE)
+  get_property(icvk_every_test DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS icvk_every_test)
+    get_test_property(${t} LABELS labels)
+    if("gpu" IN_LIST labels)
+      set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:detect_stack_use_after_return=0")
+    endif()
+  endforeach()
+endif()
