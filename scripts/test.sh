@@ -13,20 +13,21 @@ if [ "${1:-}" = "--sanitize" ]; then
   sanitize=ON
   shift
 fi
-if [ $sanitize = ON ]; then build_dir=${ICVK_BUILD_DIR:-build-sanitize}; else build_dir=${ICVK_BUILD_DIR:-build}; fi
+build_dir=${ICVK_BUILD_DIR:-build}
 jobs=${ICVK_JOBS:-$(nproc)}
 werror=${ICVK_WERROR:-OFF}  # .ci/run sets ON: warnings in project code fail CI
-
-export VK_DRIVER_FILES=${VK_DRIVER_FILES:-/usr/share/vulkan/icd.d/lvp_icd.$(uname -m).json}
-export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
-export MESA_SHADER_CACHE_DIR=$PWD/$build_dir/mesa-shader-cache
 if [ $sanitize = ON ]; then
+  build_dir=${ICVK_BUILD_DIR:-build-sanitize}
   # Leaks are findings too (tests/CMakeLists.txt turns leak checking off for the gpu tests only:
   # the driver's allocations outlive its unloading, with stacks nothing can name).
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   export ICVK_SANITIZED=1  # tests that cap virtual memory (ASan reserves terabytes of it) skip the cap
 fi
+
+export VK_DRIVER_FILES=${VK_DRIVER_FILES:-/usr/share/vulkan/icd.d/lvp_icd.$(uname -m).json}
+export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
+export MESA_SHADER_CACHE_DIR=$PWD/$build_dir/mesa-shader-cache
 
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DICVK_WERROR=$werror -DICVK_SANITIZE=$sanitize
 cmake --build "$build_dir" -j "$jobs"

@@ -55,7 +55,7 @@ check_device_memory() {
   expect_rc 1
   expect_stderr "out of GPU memory allocating (buffer|image) '[^']+' \([0-9]+ MiB, with [0-9]+ MiB already in use of the 4 MiB limit ICVK_DEVICE_MEMORY_LIMIT_MB sets\)"
   [ ! -e out.exr ] || fail "out.exr written without the memory to render it"
-  # The same render fits without the limit: the failure was the limit's.
+  # A render small enough fits within the same limit: the failure was the large image's.
   ICVK_DEVICE_MEMORY_LIMIT_MB=4 run render cornell-box --resolution 16x16 --spp 1 -o small.exr
   expect_rc 0
   no_temporary_files
