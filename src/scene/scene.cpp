@@ -18,7 +18,14 @@ uint64_t scene_content_hash(const Scene& scene) {
   h = hash_u32(static_cast<uint32_t>(scene.material_ids.size()), h);
   for (uint32_t m : scene.material_ids) h = hash_u32(m, h);
   h = hash_u32(static_cast<uint32_t>(scene.materials.size()), h);
-  for (const Material& m : scene.materials) h = hash_vec3(m.emission, hash_vec3(m.albedo, h));
+  for (const Material& m : scene.materials) {
+    h = hash_vec3(m.emission, hash_vec3(m.albedo, h));
+    // Only glossy materials hash their lobe, so a diffuse scene keeps the hash (and its cache
+    // files) it had before glossy materials existed.
+    if (!m.glossy()) continue;
+    h = hash_vec3(m.specular, hash_u32(static_cast<uint32_t>(m.type), h));
+    for (float v : {m.roughness, m.metallic, m.specular_weight, m.exponent}) h = hash_vec3(glm::vec3(v), h);
+  }
   return hash_vec3(scene.sky_radiance, h);
 }
 
@@ -27,7 +34,11 @@ SceneFeatures scene_features(const Scene& scene) {
   f.has_sky = any_positive(scene.sky_radiance);
   for (uint32_t id : scene.material_ids) {
     if (any_positive(scene.materials[id].emission)) ++f.emissive_triangle_count;
-    if (any_positive(scene.materials[id].albedo)) f.has_diffuse = true;
+    const Material& m = scene.materials[id];
+    f.has_lobe[static_cast<uint32_t>(m.type)] = true;
+    const bool lambert_part = m.type == MaterialType::diffuse || m.type == MaterialType::phong ||
+                              (m.type == MaterialType::plastic && m.metallic < 1.0f);
+    if (lambert_part && any_positive(m.albedo)) f.has_diffuse = true;
   }
   f.has_emissive_triangles = f.emissive_triangle_count > 0;
   f.has_shading_normals = !scene.normals.empty();
@@ -41,6 +52,10 @@ std::vector<std::string> feature_names(const SceneFeatures& features) {
     names.push_back("emissive-triangles (" + std::to_string(features.emissive_triangle_count) + ")");
   }
   if (features.has_shading_normals) names.push_back("shading-normals");
+  static const char* const lobe_names[k_material_type_count] = {"", "conductor", "plastic", "phong"};
+  for (uint32_t t = 1; t < k_material_type_count; ++t) {
+    if (features.has_lobe[t]) names.push_back(lobe_names[t]);
+  }
   if (names.empty()) names.push_back("none");
   return names;
 }

@@ -25,12 +25,56 @@ struct Camera {
   uint32_t height = 512;
 };
 
+// The reflection models (docs/materials.md has the formulas; shaders/shared/bsdf.h evaluates them).
+enum class MaterialType : uint32_t {
+  diffuse = 0,    // Lambert: albedo / pi
+  conductor = 1,  // GGX metal: Schlick Fresnel from F0 = specular (per channel), alpha = roughness^2
+  plastic = 2,    // glTF 2.0 metallic-roughness (its appendix B): Lambert base under a GGX dielectric
+                  // layer, F0 = 0.04 * specular (KHR_materials_specular's colour) scaled by
+                  // specular_weight, mixed with the metal lobe (F0 = albedo) by metallic
+  phong = 3,      // modified Phong (Lafortune & Willems 1994): albedo / pi + specular (n+2)/(2 pi) cos^n
+};
+inline constexpr uint32_t k_material_type_count = 4;
+
+// An image a material samples: 8-bit RGBA rows from the top, as decoded (colour textures in sRGB,
+// data textures linear: the material's use decides, glTF 2.0 §3.9.2).
+struct Texture {
+  std::string name;  // the file or "<file>#images[i]", for messages and --stats
+  uint32_t width = 0;
+  uint32_t height = 0;
+  std::vector<uint8_t> rgba;  // 4 * width * height
+  bool repeat_s = true;       // wrap: repeat, or clamp to edge (mirrored repeat is read as repeat)
+  bool repeat_t = true;
+  bool nearest = false;       // magnification filter nearest, else bilinear
+};
+
+// A material's use of a texture: which one (-1: none) and its UV transform
+// (KHR_texture_transform: uv' = T(offset) R(rotation) S(scale) uv).
+struct TextureRef {
+  int32_t texture = -1;
+  glm::vec2 offset{0.0f};
+  float rotation = 0.0f;  // radians, counter-clockwise in UV space
+  glm::vec2 scale{1.0f};
+  float strength = 1.0f;  // normal maps: glTF normalTexture.scale
+  bool used() const { return texture >= 0; }
+};
+
 struct Material {
   std::string name;
-  glm::vec3 albedo{0.8f};    // diffuse reflectance, each channel in [0, 1]
+  MaterialType type = MaterialType::diffuse;
+  glm::vec3 albedo{0.8f};    // diffuse reflectance / glTF base colour / Phong kd, each channel in [0, 1]
   glm::vec3 emission{0.0f};  // emitted radiance, from the front face only (counter-clockwise winding)
-  // Later issues add a glossy lobe and a participating medium here; docs/scene-format.md reserves
-  // their JSON keys ("glossy", "medium").
+  glm::vec3 specular{1.0f};  // conductor: F0; plastic: specular colour (1 = F0 0.04); phong: ks
+  float roughness = 0.5f;    // conductor, plastic: perceptual roughness r in [0, 1], alpha = r^2
+  float metallic = 0.0f;     // plastic: glTF metallic in [0, 1]
+  float specular_weight = 1.0f;  // plastic: KHR_materials_specular specularFactor (0: pure Lambert)
+  float exponent = 0.0f;     // phong: the lobe's exponent n >= 0
+  // Textures (glTF): base colour (sRGB, times albedo), metallic-roughness (linear: G roughness,
+  // B metallic, times the factors), tangent-space normal map, emissive (sRGB, times emission).
+  TextureRef base_color_texture, metallic_roughness_texture, normal_texture, emissive_texture;
+  // A later issue adds a participating medium here; docs/scene-format.md reserves "medium".
+
+  bool glossy() const { return type != MaterialType::diffuse; }
 };
 
 struct RenderSettings {
@@ -50,6 +94,10 @@ struct Scene {
   std::vector<glm::vec3> positions;   // 3 per triangle
   std::vector<glm::vec3> normals;     // empty, or 3 per triangle (unit length)
   std::vector<uint32_t> material_ids; // 1 per triangle, < materials.size()
+  std::vector<glm::vec2> uvs;         // empty, or 3 per triangle (glTF TEXCOORD_0)
+  std::vector<glm::vec4> tangents;    // empty, or 3 per triangle: xyz unit tangent, w bitangent sign (glTF TANGENT)
+  std::vector<Texture> textures;      // what materials' TextureRefs index
+  std::vector<Camera> cameras;        // every camera the file defines (glTF); `camera` is the chosen one
   glm::vec3 sky_radiance{0.0f};       // uniform environment radiance seen by rays that escape
   bool camera_framed = false;         // the camera came from framed_camera(), not the file
   RenderSettings settings;
@@ -65,8 +113,12 @@ struct SceneFeatures {
   bool has_emissive_triangles = false;  // some triangle's material emits
   uint32_t emissive_triangle_count = 0;
   bool has_shading_normals = false;     // some triangle has interpolated vertex normals
-  bool has_diffuse = false;             // some triangle's material reflects light (albedo > 0): irradiance records
-  // Later: has_glossy (radiance records), has_media (volume records).
+  bool has_diffuse = false;             // some triangle's material has a Lambert part: irradiance records
+  // Which glossy lobes triangles use, by MaterialType (index 0, diffuse, unused): each one's code
+  // is compiled into the kernels only when a triangle uses it.
+  bool has_lobe[k_material_type_count] = {};
+  bool has_glossy() const { return has_lobe[1] || has_lobe[2] || has_lobe[3]; }
+  // Later: has_media (volume records).
 };
 
 // A hash of what light transport in the scene depends on: triangles (positions, shading normals,
