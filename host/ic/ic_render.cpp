@@ -8,6 +8,7 @@
 #include "ic/cache_builder.h"
 #include "ic/record_overlay.h"
 #include "shared/bvh_layout.h"
+#include "shared/features.h"
 #include "shared/ic_common.h"
 #include "shared/layout.h"
 #include "util/fault.h"
@@ -36,14 +37,22 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
   gpu::IcPush push = ic_push(s, 2.0f * tables.scene_radius, effective_max_depth(options));
   download_gbuffer(ctx, buffers, pixels, acc);
 
-  // The direct pass (emission seen, one-bounce light) per pixel, unless the records hold it.
+  // The direct pass (emission seen, one-bounce light) per pixel, unless the records hold it. On
+  // glossy surfaces it also path-traces the indirect light of the BSDF's non-Lambertian rest, which
+  // the irradiance records cannot serve (shared/path_tracer.h direct_sample): slower, never wrong.
+  const bool glossy = (tables.feature_mask & gpu::k_feature_glossy) != 0u;
+  if (glossy && s.cache_direct) {
+    throw std::invalid_argument(
+        "--ic-cache-direct needs a diffuse scene: the records hold irradiance, and this scene has glossy "
+        "materials (whose direct light the cache cannot serve); leave it off");
+  }
   const std::vector<vk::Binding> render_bindings = buffers.bindings();
   uint32_t samples = 0;
   if (!s.cache_direct) {
     const vk::ComputePipeline& direct = render_pipeline(pipelines, "passes/direct", tables.feature_mask);
     fault_phase("direct");
     samples = accumulate_samples(ctx, direct, "direct", buffers, render_bindings, options, invocations, timings, acc, r,
-                                 progress);
+                                 progress, glossy ? gpu::k_sample_glossy_indirect : 0u);
     add_pass_time(r.passes, timings, "direct", samples);
   } else {
     acc.color.assign(pixels, glm::dvec4(0.0));
@@ -71,10 +80,11 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
   fault_phase("splat");
   builder.splat(true, mean_irradiance(builder.records()));
 
-  // Resolve: direct + albedo / pi * E.
+  // Resolve: the direct pass's colour (direct light, and on glossy surfaces the indirect light of
+  // the BSDF's rest) + albedo / pi * E.
   std::vector<glm::vec4> direct_mean(pixels);
   for (size_t i = 0; i < pixels; ++i)
-    direct_mean[i] = glm::vec4(r.direct[3 * i], r.direct[3 * i + 1], r.direct[3 * i + 2], 0.0f);
+    direct_mean[i] = glm::vec4(r.color[3 * i], r.color[3 * i + 1], r.color[3 * i + 2], 0.0f);
   builder.direct().upload(ctx, std::span<const glm::vec4>(direct_mean));
   {
     const RecordKind& kind = irradiance_records();

@@ -31,6 +31,12 @@ std::vector<vk::SpecConstant> switch_constants(const KernelSwitches& s) {
   std::vector<vk::SpecConstant> c = {{ICVK_SPEC_HAS_SKY, (s.features & gpu::k_feature_sky) ? 1u : 0u},
                                      {ICVK_SPEC_HAS_LIGHTS, (s.features & gpu::k_feature_lights) ? 1u : 0u},
                                      {ICVK_SPEC_HAS_NORMALS, (s.features & gpu::k_feature_normals) ? 1u : 0u}};
+  // Glossy lobes only where the scene has them: a diffuse scene's pipelines are what they were.
+  for (const auto& [id, bit] : {std::pair{ICVK_SPEC_HAS_CONDUCTOR, gpu::k_feature_conductor},
+                                std::pair{ICVK_SPEC_HAS_PLASTIC, gpu::k_feature_plastic},
+                                std::pair{ICVK_SPEC_HAS_PHONG, gpu::k_feature_phong}}) {
+    if ((s.features & bit) != 0u) c.push_back({static_cast<uint32_t>(id), 1u});
+  }
   // The cache switches the kernel branches on (lib/ic_switches.glsl).
   if (s.ic_mask != 0u) {
     c.push_back({ICVK_SPEC_IC_FLAGS, s.ic_flags & s.ic_mask});
@@ -161,7 +167,7 @@ double run_primary_pass(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
 uint32_t accumulate_samples(vk::Context& ctx, const vk::ComputePipeline& sampler, const char* pass, RenderBuffers& buffers,
                             std::span<const vk::Binding> bindings, const RenderOptions& options, uint64_t invocations,
                             vk::TimingTable& timings, RenderAccumulators& acc, RenderResult& r,
-                            const RenderProgress& progress) {
+                            const RenderProgress& progress, uint32_t sample_flags) {
   const size_t pixels = size_t{options.width} * options.height;
   acc.color.assign(pixels, glm::dvec4(0.0));
   acc.direct.assign(pixels, glm::dvec4(0.0));
@@ -192,7 +198,7 @@ uint32_t accumulate_samples(vk::Context& ctx, const vk::ComputePipeline& sampler
         // One sample per dispatch: a pixel's sum is read and written by one invocation per
         // dispatch, and dispatches are ordered by the barrier, so sums are deterministic.
         if (k > 0) batch.barrier();
-        gpu::SamplePush push{samples + k, 1u, 0u, 0u};
+        gpu::SamplePush push{samples + k, 1u, sample_flags, 0u};
         batch.dispatch(sampler, bindings, push, grid.x, grid.y);
       }
       batch.end_pass();

@@ -81,10 +81,11 @@ double run_primary_pass(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
 
 // Adds options.spp samples of `pass` (kernel `shader`) into acc.color/acc.direct, a submission of
 // several one-sample dispatches at a time. Returns the samples done (fewer when progress said stop).
+// sample_flags go to the kernel as SamplePush.flags (the direct pass's k_sample_glossy_indirect).
 uint32_t accumulate_samples(vk::Context& ctx, const vk::ComputePipeline& sampler, const char* pass, RenderBuffers& buffers,
                             std::span<const vk::Binding> bindings, const RenderOptions& options, uint64_t invocations,
                             vk::TimingTable& timings, RenderAccumulators& acc, RenderResult& r,
-                            const RenderProgress& progress);
+                            const RenderProgress& progress, uint32_t sample_flags = 0);
 
 // Downloads the G-buffer into acc.
 void download_gbuffer(vk::Context& ctx, const RenderBuffers& buffers, size_t pixels, RenderAccumulators& acc);

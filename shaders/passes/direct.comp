@@ -26,7 +26,7 @@ void main() {
   vec4 color = accum_color[i];
   vec4 direct = accum_direct[i];
   for (uint k = 0u; k < pc.samples_per_dispatch; ++k) {
-    PathSample s = direct_sample(frame, c_features, p.x, p.y, pc.sample_index + k, g);
+    PathSample s = direct_sample(frame, c_features, pc.flags, p.x, p.y, pc.sample_index + k, g);
     color += vec4(s.color, float(s.rays));
     direct += vec4(s.direct, 0.0);
   }

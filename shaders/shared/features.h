@@ -8,5 +8,10 @@ ICVK_BEGIN
 const uint k_feature_sky = 1u;      // a non-zero uniform sky
 const uint k_feature_lights = 2u;   // emissive triangles
 const uint k_feature_normals = 4u;  // per-vertex shading normals
+// The glossy lobes triangles use (shared/bsdf.h): each compiles in only when present.
+const uint k_feature_conductor = 8u;
+const uint k_feature_plastic = 16u;
+const uint k_feature_phong = 32u;
+const uint k_feature_glossy = 56u;  // any of the three
 ICVK_END
 #endif

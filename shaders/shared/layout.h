@@ -58,6 +58,10 @@
 #define ICVK_SPEC_HAS_SKY 2
 #define ICVK_SPEC_HAS_LIGHTS 3
 #define ICVK_SPEC_HAS_NORMALS 4
+// The glossy lobes (k_feature_conductor/plastic/phong); ids after the cache's.
+#define ICVK_SPEC_HAS_CONDUCTOR 11
+#define ICVK_SPEC_HAS_PLASTIC 12
+#define ICVK_SPEC_HAS_PHONG 13
 // cache_splat.comp: 0 sums weights only (coverage), 1 interpolates irradiance too.
 #define ICVK_SPEC_IC_SPLAT_VALUE 5
 // cache_sample.comp: which Hessian mesh the records sum (k_ic_hessian_*; 0: none, so the

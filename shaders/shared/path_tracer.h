@@ -1,13 +1,14 @@
 // path_tracer.h: one sample of the reference path tracer and of the direct pass, the same code on
 // the GPU (shaders/passes/pathtrace.comp, direct.comp) and the CPU (src/render/cpu_renderer.cpp).
 //
-// Diffuse surfaces; at every vertex next-event estimation (shading.h) plus a cosine-sampled
-// continuation whose emission or sky is MIS-weighted; Russian roulette from rr_start_depth.
-// A contribution that reaches the camera after b diffuse bounces counts only when b <= max_depth;
+// Every lobe of shared/bsdf.h; at every vertex next-event estimation (shading.h) plus a
+// BSDF-sampled continuation whose emission or sky is MIS-weighted; Russian roulette from
+// rr_start_depth. A contribution that reaches the camera after b bounces counts only when b <= max_depth;
 // b <= 1 is "direct" (emission seen directly, and light after one bounce), the rest "indirect".
 //
 // Random numbers: rng_hash(pixel index, dimension, sample index, seed); dimension 0 is the pixel
-// jitter, 1 + 3d .. 3 + 3d the light, sky, continuation and roulette choices at vertex d.
+// jitter, 1 + 3d .. 3 + 3d the light, sky, continuation and roulette choices at vertex d (the
+// roulette word's second component picks the BSDF lobe).
 #ifndef ICVK_SHARED_PATH_TRACER_H
 #define ICVK_SHARED_PATH_TRACER_H
 #include "prelude.h"
@@ -67,22 +68,23 @@ INLINE void continue_path(FrameUniforms f, uint features, uint stream, uint samp
 
     uvec4 h_light = rng_hash(stream, 1u + 3u * depth, sample_index, f.seed);
     vec4 u_other = rng_vec4(rng_hash(stream, 2u + 3u * depth, sample_index, f.seed));
-    vec3 nee = next_event(f, features, s, m.albedo, h_light, vec2(u_other.x, u_other.y), ps.rays);
+    uvec4 h_rr = rng_hash(stream, 3u + 3u * depth, sample_index, f.seed);
+    ShadingFrame fr = shading_frame(s);
+    Bsdf bsdf = material_bsdf(features, m);
+    vec3 wo = to_local(fr, -dir);
+    vec3 nee = next_event(f, features, s, fr, bsdf, wo, h_light, vec2(u_other.x, u_other.y), ps.rays);
     add_contribution(ps, throughput * nee, depth + 1u);
 
-    vec3 t;
-    vec3 b;
-    frame_from_normal(s.ns, t, b);
-    vec3 local = sample_cosine_hemisphere(vec2(u_other.z, u_other.w));
-    vec3 wi = frame_to_world(local, t, b, s.ns);
+    BsdfSample bs = bsdf_sample(bsdf, wo, vec3(rng_unit_float(h_rr.y), u_other.z, u_other.w));
+    vec3 wi = to_world(fr, bs.wi);
     // A shading normal may send the sample below the geometric surface: end the path there
     // rather than leak light through the surface.
-    if (dot(wi, s.ng) <= 0.0f || local.z <= 0.0f) break;
-    throughput *= m.albedo;  // f * cos / pdf = (albedo / pi) * cos / (cos / pi)
-    bsdf_pdf = local.z * k_inv_pi;
+    if (dot(wi, s.ng) <= 0.0f || !(bs.pdf > 0.0f)) break;
+    throughput *= bs.weight;  // Lambert: f * cos / pdf = (albedo / pi) * cos / (cos / pi) = albedo
+    bsdf_pdf = bs.pdf;
     if (depth + 1u >= f.rr_start_depth) {
       float q = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95f);
-      float u_rr = rng_unit_float(rng_hash(stream, 3u + 3u * depth, sample_index, f.seed).x);
+      float u_rr = rng_unit_float(h_rr.x);
       if (!(u_rr < q)) break;
       throughput /= q;
     }
@@ -109,7 +111,8 @@ struct GBufferTexel {
   vec4 position_depth;   // xyz position, w distance along the camera ray (k_ray_far on a miss)
   vec4 normal_material;  // xyz shading normal facing the camera, w material id (bits; k_no_hit on a miss)
   vec4 geometry_cone;    // xyz geometric normal facing the camera, w ray-cone width at the hit
-  vec4 albedo_emission;  // xyz albedo, w luminance of the emission seen (front faces only)
+  vec4 albedo_emission;  // xyz the Lambert part the cache serves (bsdf_lambert_part), w luminance of the
+                         // emission seen (front faces only)
 };
 
 INLINE GBufferTexel primary_gbuffer(FrameUniforms f, uint features, uint x, uint y) {
@@ -128,13 +131,18 @@ INLINE GBufferTexel primary_gbuffer(FrameUniforms f, uint features, uint x, uint
   g.position_depth = vec4(s.position, hit.t);
   g.normal_material = vec4(s.ns, uintBitsToFloat(s.material));
   g.geometry_cone = vec4(s.ng, camera_cone_width(f, hit.t));
-  g.albedo_emission = vec4(m.albedo, s.front ? luminance(m.emission) : 0.0f);
+  vec3 wo = to_local(shading_frame(s), -dir);
+  g.albedo_emission = vec4(bsdf_lambert_part(material_bsdf(features, m), wo), s.front ? luminance(m.emission) : 0.0f);
   return g;
 }
 
 // One sample of direct lighting at the G-buffer surface of pixel (x, y): emission seen, plus
 // next-event estimation and one BSDF-sampled ray, MIS-combined (the light after one bounce).
-INLINE PathSample direct_sample(FrameUniforms f, uint features, uint x, uint y, uint sample_index, GBufferTexel g) {
+// With k_sample_glossy_indirect (and a glossy lobe in the scene) the BSDF-sampled ray goes on as a
+// full path, and the light it brings after further bounces counts with the weight of the BSDF less
+// its Lambertian part: (f - k albedo / pi) cos / pdf. It lands in `indirect`.
+INLINE PathSample direct_sample(FrameUniforms f, uint features, uint flags, uint x, uint y, uint sample_index,
+                                GBufferTexel g) {
   PathSample ps = empty_path_sample();
   uint material = floatBitsToUint(g.normal_material.w);
   if (material == k_no_hit) {
@@ -152,20 +160,34 @@ INLINE PathSample direct_sample(FrameUniforms f, uint features, uint x, uint y, 
   s.select_pdf = 0.0f;
   s.area = 0.0f;
   uint stream = y * f.width + x;
-  FrameUniforms one_bounce = f;
-  one_bounce.max_depth = 1u;
-  one_bounce.rr_start_depth = 1000u;
+  ShadingFrame fr = shading_frame(s);
+  Bsdf bsdf = material_bsdf(features, m);
+  vec3 wo = to_local(fr, -camera_direction(f, float(x) + 0.5f, float(y) + 0.5f));
   uvec4 h_light = rng_hash(stream, 1u, sample_index, f.seed);
   vec4 u_other = rng_vec4(rng_hash(stream, 2u, sample_index, f.seed));
-  add_contribution(ps, next_event(f, features, s, m.albedo, h_light, vec2(u_other.x, u_other.y), ps.rays), 1u);
-  vec3 t;
-  vec3 b;
-  frame_from_normal(s.ns, t, b);
-  vec3 local = sample_cosine_hemisphere(vec2(u_other.z, u_other.w));
-  vec3 wi = frame_to_world(local, t, b, s.ns);
-  if (dot(wi, s.ng) > 0.0f && local.z > 0.0f)
-    continue_path(one_bounce, features, stream, sample_index, offset_ray_origin(s.position, s.ng), wi, m.albedo,
-                  local.z * k_inv_pi, 1u, ps);
+  uvec4 h_lobe = rng_hash(stream, 3u, sample_index, f.seed);
+  add_contribution(ps, next_event(f, features, s, fr, bsdf, wo, h_light, vec2(u_other.x, u_other.y), ps.rays), 1u);
+  BsdfSample bs = bsdf_sample(bsdf, wo, vec3(rng_unit_float(h_lobe.y), u_other.z, u_other.w));
+  vec3 wi = to_world(fr, bs.wi);
+  if (dot(wi, s.ng) <= 0.0f || !(bs.pdf > 0.0f)) return ps;
+  bool rest = (features & k_feature_glossy) != 0u && (flags & k_sample_glossy_indirect) != 0u &&
+              bsdf.type != k_material_diffuse;
+  FrameUniforms pf = f;
+  pf.max_depth = rest ? f.max_depth : 1u;
+  pf.rr_start_depth = rest ? f.rr_start_depth : 1000u;
+  PathSample cont = empty_path_sample();
+  // Without the rest, the path starts with the BSDF weight as before; with it, at 1 and each part
+  // takes its own weight afterwards (the contributions are linear in the start).
+  continue_path(pf, features, stream, sample_index, offset_ray_origin(s.position, s.ng), wi,
+                rest ? vec3(1.0f) : bs.weight, bs.pdf, 1u, cont);
+  ps.rays += cont.rays;
+  if (!rest) {
+    add_contribution(ps, cont.direct, 1u);
+  } else {
+    add_contribution(ps, bs.weight * cont.direct, 1u);
+    vec3 rest_weight = bs.weight - bsdf_lambert_part(bsdf, wo) * (bs.wi.z * k_inv_pi / bs.pdf);
+    add_contribution(ps, rest_weight * cont.indirect, 2u);
+  }
   return ps;
 }
 

@@ -11,6 +11,7 @@
 #ifndef ICVK_SHARED_SHADING_H
 #define ICVK_SHARED_SHADING_H
 #include "prelude.h"
+#include "bsdf.h"
 #include "bvh_traverse.h"
 #include "features.h"
 #include "frame.h"
@@ -92,13 +93,29 @@ INLINE vec3 uniform_hemisphere(vec2 u) {
   return vec3(cs.x * r, cs.y * r, z);
 }
 
-// Next-event estimation at surface s (diffuse, albedo): one emissive-triangle sample (h_light: the
-// light choice from x, y, the point on it from z, w) and
-// one sky sample (u_sky), each MIS-weighted against cosine BSDF sampling. Counts shadow rays.
-INLINE vec3 next_event(FrameUniforms f, uint features, Surface s, vec3 albedo, uvec4 h_light, vec2 u_sky,
-                       INOUT(uint) rays) {
+// The shading frame at s: tangent t, bitangent b, normal s.ns.
+struct ShadingFrame {
+  vec3 t;
+  vec3 b;
+  vec3 n;
+};
+
+INLINE ShadingFrame shading_frame(Surface s) {
+  ShadingFrame fr;
+  frame_from_normal(s.ns, fr.t, fr.b);
+  fr.n = s.ns;
+  return fr;
+}
+
+INLINE vec3 to_local(ShadingFrame fr, vec3 w) { return frame_to_local(w, fr.t, fr.b, fr.n); }
+INLINE vec3 to_world(ShadingFrame fr, vec3 w) { return frame_to_world(w, fr.t, fr.b, fr.n); }
+
+// Next-event estimation at surface s with BSDF bsdf seen from wo (local): one emissive-triangle
+// sample (h_light: the light choice from x, y, the point on it from z, w) and one sky sample
+// (u_sky), each MIS-weighted against BSDF sampling (bsdf_pdf). Counts shadow rays.
+INLINE vec3 next_event(FrameUniforms f, uint features, Surface s, ShadingFrame fr, Bsdf bsdf, vec3 wo, uvec4 h_light,
+                       vec2 u_sky, INOUT(uint) rays) {
   vec3 sum = vec3(0.0f);
-  vec3 brdf = albedo * k_inv_pi;
   vec3 origin = offset_ray_origin(s.position, s.ng);
   if ((features & k_feature_lights) != 0u && f.light_count > 0u) {
     GpuLight l = scene_light(choose_light(f.light_count, h_light.x, h_light.y));
@@ -108,30 +125,35 @@ INLINE vec3 next_event(FrameUniforms f, uint features, Surface s, vec3 albedo, u
     float dist2 = dot(to, to);
     // Vulkan does not promise that comparisons with NaN are false: no division by a zero distance.
     vec3 wi = to / sqrt(max(dist2, 1e-30f));
-    float cos_s = dot(s.ns, wi);
+    vec3 wi_local = to_local(fr, wi);
+    float cos_s = wi_local.z;
     float cos_l = -dot(nl, wi);
     if (dist2 > 0.0f && l.select_pdf > 0.0f && cos_s > 0.0f && dot(s.ng, wi) > 0.0f && cos_l > 0.0f) {
+      vec3 brdf = bsdf_eval(bsdf, wo, wi_local);
       // Both ends offset off their surfaces; the light lies past t = 1, so nothing at the light counts.
       vec3 target = offset_ray_origin(p, nl);
-      rays += 1u;
-      if (!trace_any(prepare_ray(origin, target - origin, 0.0f), 1.0f)) {
-        float pdf_light = light_solid_angle_pdf(l.select_pdf, l.area, dist2, cos_l);
-        float pdf_bsdf = cos_s * k_inv_pi;
-        sum += brdf * l.emission * (cos_s * power_heuristic(pdf_light, pdf_bsdf) / pdf_light);
+      if (max3(brdf) > 0.0f) {
+        rays += 1u;
+        if (!trace_any(prepare_ray(origin, target - origin, 0.0f), 1.0f)) {
+          float pdf_light = light_solid_angle_pdf(l.select_pdf, l.area, dist2, cos_l);
+          float pdf_bsdf = bsdf_pdf(bsdf, wo, wi_local);
+          sum += brdf * l.emission * (cos_s * power_heuristic(pdf_light, pdf_bsdf) / pdf_light);
+        }
       }
     }
   }
   if ((features & k_feature_sky) != 0u) {
-    vec3 t;
-    vec3 b;
-    frame_from_normal(s.ns, t, b);
-    vec3 wi = frame_to_world(uniform_hemisphere(u_sky), t, b, s.ns);
-    float cos_s = dot(s.ns, wi);
+    vec3 local = uniform_hemisphere(u_sky);
+    vec3 wi = to_world(fr, local);
+    float cos_s = local.z;
     if (cos_s > 0.0f && dot(s.ng, wi) > 0.0f) {
-      rays += 1u;
-      if (!trace_any(prepare_ray(origin, wi, 0.0f), k_ray_far)) {
-        float pdf_bsdf = cos_s * k_inv_pi;
-        sum += brdf * f.sky_radiance * (cos_s * power_heuristic(k_sky_sample_pdf, pdf_bsdf) / k_sky_sample_pdf);
+      vec3 brdf = bsdf_eval(bsdf, wo, local);
+      if (max3(brdf) > 0.0f) {
+        rays += 1u;
+        if (!trace_any(prepare_ray(origin, wi, 0.0f), k_ray_far)) {
+          float pdf_bsdf = bsdf_pdf(bsdf, wo, local);
+          sum += brdf * f.sky_radiance * (cos_s * power_heuristic(k_sky_sample_pdf, pdf_bsdf) / k_sky_sample_pdf);
+        }
       }
     }
   }

@@ -86,14 +86,20 @@ ICVK_STRUCT(RayHit)
   F(uint, reserved1)
 ICVK_STRUCT(FrameUniforms)
 
-// A material. Diffuse now; the reserved vec4s hold the glossy lobe and the participating medium
-// of later issues, so the layout (and every kernel's binding) stays put when they arrive.
+// A material (shared/bsdf.h reads it): flags & k_material_type_mask is the lobe (k_material_*),
+// roughness the glTF perceptual roughness (alpha = roughness^2), specular the lobe's F0 or ks,
+// exponent Phong's n. The reserved vec4 holds the participating medium of a later issue.
 #define ICVK_FIELDS_GpuMaterial(F) \
   F(vec3, albedo)                  \
   F(uint, flags)                   \
   F(vec3, emission)                \
-  F(float, reserved0)              \
-  F(vec4, glossy_reserved)         \
+  F(float, roughness)              \
+  F(vec3, specular)                \
+  F(float, metallic)               \
+  F(float, specular_weight)        \
+  F(float, exponent)               \
+  F(uint, reserved0)               \
+  F(uint, reserved1)               \
   F(vec4, medium_reserved)
 ICVK_STRUCT(GpuMaterial)
 
@@ -115,9 +121,13 @@ ICVK_STRUCT(GpuLight)
 #define ICVK_FIELDS_SamplePush(F) \
   F(uint, sample_index)           \
   F(uint, samples_per_dispatch)   \
-  F(uint, reserved0)              \
+  F(uint, flags)                  \
   F(uint, reserved1)
 ICVK_STRUCT(SamplePush)
+// SamplePush.flags of the direct pass: also path-trace, per pixel, the indirect light the
+// non-Lambertian rest of the BSDF reflects, the part of a glossy surface the irradiance cache does
+// not serve (shared/bsdf.h bsdf_lambert_part).
+const uint k_sample_glossy_indirect = 1u;
 
 // An irradiance-cache record (Ward, Rubinstein, Clear 1988; gradients of Ward & Heckbert 1992):
 // written by shaders/passes/cache_sample.comp, read by the splat. E is the irradiance the

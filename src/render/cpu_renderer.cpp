@@ -68,7 +68,7 @@ RenderResult render_cpu(const Scene& scene, const RenderOptions& options, const 
       const size_t i = size_t{y} * w + x;
       gpu::GBufferTexel g{acc.position_depth[i], acc.normal_material[i], acc.geometry_cone[i], acc.albedo_emission[i]};
       const gpu::PathSample s = options.method == RenderMethod::Direct
-                                    ? gpu::direct_sample(frame, features, x, y, samples, g)
+                                    ? gpu::direct_sample(frame, features, 0u, x, y, samples, g)
                                     : gpu::path_trace_sample(frame, features, x, y, samples);
       acc.color[i] += glm::dvec4(glm::dvec3(s.color), static_cast<double>(s.rays));
       acc.direct[i] += glm::dvec4(glm::dvec3(s.direct), 0.0);

@@ -120,6 +120,14 @@ SceneTables build_scene_tables(const Scene& scene) {
     gpu::GpuMaterial g{};
     g.albedo = m.albedo;
     g.emission = m.emission;
+    g.flags = static_cast<uint32_t>(effective_type(m));
+    g.roughness = m.roughness;
+    g.metallic = m.metallic;
+    g.specular_weight = m.specular_weight;
+    g.exponent = m.exponent;
+    // Plastic's dielectric F0: 0.04 (an index of refraction of 1.5) times the specular colour,
+    // at most 1 (KHR_materials_specular).
+    g.specular = m.type == MaterialType::plastic ? glm::min(0.04f * m.specular, glm::vec3(1.0f)) : m.specular;
     t.materials.push_back(g);
   }
 
@@ -169,7 +177,10 @@ SceneTables build_scene_tables(const Scene& scene) {
 
   t.feature_mask = (t.features.has_sky ? gpu::k_feature_sky : 0u) |
                    (light_triangle.empty() ? 0u : gpu::k_feature_lights) |
-                   (scene.normals.empty() ? 0u : gpu::k_feature_normals);
+                   (scene.normals.empty() ? 0u : gpu::k_feature_normals) |
+                   (t.features.has_lobe[uint32_t(MaterialType::conductor)] ? gpu::k_feature_conductor : 0u) |
+                   (t.features.has_lobe[uint32_t(MaterialType::plastic)] ? gpu::k_feature_plastic : 0u) |
+                   (t.features.has_lobe[uint32_t(MaterialType::phong)] ? gpu::k_feature_phong : 0u);
   t.scene_radius = 0.5f * glm::length(bounds.extent());
   return t;
 }

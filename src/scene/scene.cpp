@@ -35,9 +35,10 @@ SceneFeatures scene_features(const Scene& scene) {
   for (uint32_t id : scene.material_ids) {
     if (any_positive(scene.materials[id].emission)) ++f.emissive_triangle_count;
     const Material& m = scene.materials[id];
-    f.has_lobe[static_cast<uint32_t>(m.type)] = true;
-    const bool lambert_part = m.type == MaterialType::diffuse || m.type == MaterialType::phong ||
-                              (m.type == MaterialType::plastic && m.metallic < 1.0f);
+    const MaterialType type = effective_type(m);
+    f.has_lobe[static_cast<uint32_t>(type)] = true;
+    const bool lambert_part = type == MaterialType::diffuse || type == MaterialType::phong ||
+                              (type == MaterialType::plastic && m.metallic < 1.0f);
     if (lambert_part && any_positive(m.albedo)) f.has_diffuse = true;
   }
   f.has_emissive_triangles = f.emissive_triangle_count > 0;

@@ -77,6 +77,13 @@ struct Material {
   bool glossy() const { return type != MaterialType::diffuse; }
 };
 
+// The lobe a material renders with: a plastic with no specular (KHR_materials_specular
+// specularFactor 0) and no metal is exactly Lambertian, and costs no glossy code.
+inline MaterialType effective_type(const Material& m) {
+  if (m.type == MaterialType::plastic && m.specular_weight == 0.0f && m.metallic == 0.0f) return MaterialType::diffuse;
+  return m.type;
+}
+
 struct RenderSettings {
   uint32_t spp = 64;             // samples per pixel of the path tracer
   uint32_t max_depth = 8;        // path vertices after the camera ray

@@ -75,21 +75,75 @@ Camera read_camera(const JsonValue& value) {
   return cam;
 }
 
+// The lobe of a material entry with a "type" (docs/materials.md); `m` holds the entry, already
+// checked against the type's keys.
+Material read_lobe(const JsonObject& m, const JsonValue& type_value) {
+  Material lobe;
+  const std::string type = type_value.string();
+  const auto roughness = [&] {
+    if (const auto r = m.find("roughness")) lobe.roughness = r->number_in(0.0, 1.0);
+  };
+  if (type == "conductor") {
+    lobe.type = MaterialType::conductor;
+    lobe.specular = glm::vec3(0.9f);
+    if (const auto f0 = m.find("f0")) lobe.specular = f0->color(0.0f, 1.0f);
+    roughness();
+  } else if (type == "plastic") {
+    lobe.type = MaterialType::plastic;
+    roughness();
+    if (const auto v = m.find("metallic")) lobe.metallic = v->number_in(0.0, 1.0);
+    if (const auto v = m.find("specular")) lobe.specular_weight = v->number_in(0.0, 1.0);
+    // KHR_materials_specular allows any colour >= 0; F0 = 0.04 times it is clamped to 1.
+    if (const auto v = m.find("specular_color")) lobe.specular = v->color(0.0f, 25.0f);
+  } else if (type == "phong") {
+    lobe.type = MaterialType::phong;
+    lobe.specular = glm::vec3(0.0f);
+    lobe.exponent = 20.0f;
+    if (const auto v = m.find("specular")) lobe.specular = v->color(0.0f, 1.0f);
+    if (const auto v = m.find("exponent")) lobe.exponent = v->number_in(0.0, 1e6);
+  }
+  return lobe;
+}
+
 std::map<std::string, MaterialOverride> read_materials(const JsonValue& value) {
   std::map<std::string, MaterialOverride> result;
   for (const auto& [name, item] : value.members()) {
     if (name.empty()) item.fail("a material needs a name");
-    // Reserved so that scenes written now keep their meaning when the features arrive.
-    for (const char* reserved : {"glossy", "medium"}) {
-      if (item.raw().is_object() && item.raw().contains(reserved)) {
-        JsonValue(item.raw()[reserved], json_child_path(item.path(), reserved), item.file())
-            .fail("not supported yet (reserved for a later issue)");
+    // Reserved so that scenes written now keep their meaning when the feature arrives.
+    if (item.raw().is_object() && item.raw().contains("medium")) {
+      JsonValue(item.raw()["medium"], json_child_path(item.path(), "medium"), item.file())
+          .fail("not supported yet (reserved for a later issue)");
+    }
+    // Each type takes its own keys, so a parameter of another lobe is an unknown key.
+    std::string type = "diffuse";
+    if (item.raw().is_object() && item.raw().contains("type")) {
+      const JsonValue t(item.raw()["type"], json_child_path(item.path(), "type"), item.file());
+      type = t.string();
+      if (type != "diffuse" && type != "conductor" && type != "plastic" && type != "phong") {
+        t.fail("unknown material type '" + type + "' (expected diffuse, conductor, plastic or phong)");
       }
     }
-    const JsonObject m = item.object({"albedo", "emission"});
+    const JsonObject m = type == "conductor" ? item.object({"type", "emission", "f0", "roughness"})
+                         : type == "plastic" ? item.object({"type", "albedo", "emission", "roughness", "metallic",
+                                                            "specular", "specular_color"})
+                         : type == "phong"   ? item.object({"type", "albedo", "emission", "specular", "exponent"})
+                                             : item.object({"type", "albedo", "emission"});
     MaterialOverride o;
     if (const auto a = m.find("albedo")) o.albedo = a->color(0.0f, 1.0f);
     if (const auto e = m.find("emission")) o.emission = e->color(0.0f, k_infinity);
+    if (const auto t = m.find("type")) {
+      o.lobe = read_lobe(m, *t);
+      // A conductor has no Lambertian part; its albedo is never read.
+      if (type == "conductor") o.albedo = glm::vec3(0.0f);
+      if (type == "phong") {
+        const glm::vec3 kd = o.albedo.value_or(glm::vec3(0.8f));
+        const glm::vec3 total = kd + o.lobe->specular;
+        if (total.x > 1.0f || total.y > 1.0f || total.z > 1.0f) {
+          item.fail("albedo + specular must be at most 1 in each channel (energy conservation); "
+                    "the albedo defaults to 0.8");
+        }
+      }
+    }
     result.emplace(name, o);
   }
   return result;

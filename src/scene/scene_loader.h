@@ -9,7 +9,7 @@
 namespace icvk {
 
 // A user error in an input file. what() names the file, where in it, and the problem:
-//   "scene.json: materials.white.albdo: unknown key (expected one of: albedo, emission)"
+//   "scene.json: materials.white.albdo: unknown key (expected one of: type, albedo, emission)"
 //   "box.obj: line 17: face refers to vertex 9 of 8"
 class InputError : public std::runtime_error {
  public:

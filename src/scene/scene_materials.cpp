@@ -68,6 +68,14 @@ uint32_t MaterialTable::id(const std::string& name) {
     material.emission = m.emission;
   }
   if (const auto it = overrides_.find(name); it != overrides_.end()) {
+    if (const auto& lobe = it->second.lobe) {
+      material.type = lobe->type;
+      material.specular = lobe->specular;
+      material.roughness = lobe->roughness;
+      material.metallic = lobe->metallic;
+      material.specular_weight = lobe->specular_weight;
+      material.exponent = lobe->exponent;
+    }
     if (it->second.albedo) material.albedo = *it->second.albedo;
     if (it->second.emission) material.emission = *it->second.emission;
   }

@@ -19,6 +19,9 @@ namespace icvk {
 struct MaterialOverride {
   std::optional<glm::vec3> albedo;
   std::optional<glm::vec3> emission;
+  // With "type": the lobe and its parameters (type, specular, roughness, metallic,
+  // specular_weight, exponent), replacing the MTL's diffuse lobe.
+  std::optional<Material> lobe;
 };
 
 class MaterialTable {

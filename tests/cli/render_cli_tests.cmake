@@ -80,7 +80,7 @@ icvk_render_rejects(cli.render.empty_json "bad/empty\\.json: parse error at line
                     ${icvk_bad}/empty.json ${icvk_tiny} -o out.exr)
 icvk_render_rejects(cli.render.duplicate_json_key "bad/duplicate_key\\.json: sky: duplicate key"
                     ${icvk_bad}/duplicate_key.json ${icvk_tiny} -o out.exr)
-icvk_render_rejects(cli.render.unknown_key "bad/unknown_key\\.json: materials\\.white\\.albdo: unknown key \\(expected one of: albedo, emission\\)"
+icvk_render_rejects(cli.render.unknown_key "bad/unknown_key\\.json: materials\\.white\\.albdo: unknown key \\(expected one of: type, albedo, emission\\)"
                     ${icvk_bad}/unknown_key.json ${icvk_tiny} -o out.exr)
 icvk_render_rejects(cli.render.wrong_type "bad/wrong_type\\.json: camera\\.fov: must be a number, got a string"
                     ${icvk_bad}/wrong_type.json ${icvk_tiny} -o out.exr)

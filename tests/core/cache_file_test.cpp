@@ -377,7 +377,9 @@ TEST_F(CacheFileTest, FailedWriteLeavesTheOldFile) {
 
 TEST(CacheSceneHash, CoversGeometryMaterialsAndSkyButNotTheCamera) {
   icvk::Scene s;
-  s.materials.push_back({"white", glm::vec3(0.8f), glm::vec3(0.0f)});
+  icvk::Material white;
+  white.name = "white";
+  s.materials.push_back(white);
   s.positions = {glm::vec3(0.0f), glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f)};
   s.material_ids = {0};
   const uint64_t h = icvk::scene_content_hash(s);

@@ -20,6 +20,11 @@ namespace {
 namespace fs = std::filesystem;
 using icvk::InputError;
 using icvk::Scene;
+using icvk::Material;
+using icvk::MaterialType;
+using icvk::effective_type;
+using icvk::scene_content_hash;
+using icvk::scene_features;
 
 const fs::path k_scenes = fs::path(ICVK_SOURCE_DIR) / "assets" / "scenes";
 
@@ -504,7 +509,7 @@ TEST_F(SceneLoader, DuplicateKeysAreErrorsWithTheirPath) {
 TEST_F(SceneLoader, UnknownKeysNameTheirPath) {
   SceneText t;
   t.materials = R"({"white": {"albdo": 0.8}, "lamp": {"emission": 5}})";
-  EXPECT_EQ(scene_error(t), at_scene("materials.white.albdo: unknown key (expected one of: albedo, emission)"));
+  EXPECT_EQ(scene_error(t), at_scene("materials.white.albdo: unknown key (expected one of: type, albedo, emission)"));
   t = SceneText();
   t.extra = R"(, "camrea": {})";
   EXPECT_CONTAINS(scene_error(t), at_scene("camrea: unknown key (expected one of: description, camera,"));
@@ -628,10 +633,82 @@ TEST_F(SceneLoader, TransformErrors) {
 
 TEST_F(SceneLoader, ReservedMaterialKeysAreNotSupportedYet) {
   SceneText t;
-  t.materials = R"({"white": {"albedo": 0.8, "glossy": {"roughness": 0.1}}, "lamp": {"emission": 5}})";
-  EXPECT_EQ(scene_error(t), at_scene("materials.white.glossy: not supported yet (reserved for a later issue)"));
   t.materials = R"({"white": {"medium": {}}, "lamp": {"emission": 5}})";
   EXPECT_EQ(scene_error(t), at_scene("materials.white.medium: not supported yet (reserved for a later issue)"));
+}
+
+const Material* find_material(const Scene& s, const std::string& name) {
+  for (const Material& m : s.materials)
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+TEST_F(SceneLoader, MaterialTypesReadTheirParameters) {
+  SceneText t;
+  t.materials = R"({"white": {"type": "conductor", "f0": [0.9, 0.6, 0.3], "roughness": 0.2},
+                    "lamp": {"emission": 5}})";
+  Scene s = icvk::load_scene(write_scene(t));
+  const Material* m = find_material(s, "white");
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->type, MaterialType::conductor);
+  EXPECT_EQ(m->specular, glm::vec3(0.9f, 0.6f, 0.3f));
+  EXPECT_FLOAT_EQ(m->roughness, 0.2f);
+  EXPECT_EQ(m->albedo, glm::vec3(0.0f));  // no Lambertian part
+  EXPECT_TRUE(scene_features(s).has_lobe[uint32_t(MaterialType::conductor)]);
+
+  t.materials = R"({"white": {"type": "plastic", "albedo": 0.5, "roughness": 0.4, "metallic": 0.25,
+                    "specular": 0.5, "specular_color": [1, 2, 1]}, "lamp": {"emission": 5}})";
+  s = icvk::load_scene(write_scene(t));
+  m = find_material(s, "white");
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->type, MaterialType::plastic);
+  EXPECT_FLOAT_EQ(m->metallic, 0.25f);
+  EXPECT_FLOAT_EQ(m->specular_weight, 0.5f);
+  EXPECT_EQ(m->specular, glm::vec3(1.0f, 2.0f, 1.0f));
+
+  t.materials = R"({"white": {"type": "phong", "albedo": 0.3, "specular": 0.6, "exponent": 50},
+                    "lamp": {"emission": 5}})";
+  s = icvk::load_scene(write_scene(t));
+  m = find_material(s, "white");
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->type, MaterialType::phong);
+  EXPECT_FLOAT_EQ(m->exponent, 50.0f);
+  EXPECT_EQ(m->specular, glm::vec3(0.6f));
+}
+
+TEST_F(SceneLoader, PlasticWithoutSpecularOrMetalIsDiffuse) {
+  SceneText t;
+  t.materials = R"({"white": {"type": "plastic", "albedo": 0.5, "specular": 0}, "lamp": {"emission": 5}})";
+  const Scene s = icvk::load_scene(write_scene(t));
+  EXPECT_EQ(effective_type(*find_material(s, "white")), MaterialType::diffuse);
+  EXPECT_FALSE(scene_features(s).has_glossy());
+}
+
+TEST_F(SceneLoader, DiffuseSceneHashIsUnchangedByTheGlossyFields) {
+  // A diffuse material's lobe fields are not hashed: cache files made before glossy materials
+  // existed still match.
+  SceneText t;
+  Scene a = icvk::load_scene(write_scene(t));
+  Scene b = a;
+  for (Material& m : b.materials) m.roughness = 0.9f;
+  EXPECT_EQ(scene_content_hash(a), scene_content_hash(b));
+  for (Material& m : b.materials) m.type = MaterialType::conductor;
+  EXPECT_NE(scene_content_hash(a), scene_content_hash(b));
+}
+
+TEST_F(SceneLoader, BadMaterialParametersAreNamed) {
+  SceneText t;
+  t.materials = R"({"white": {"type": "velvet"}, "lamp": {"emission": 5}})";
+  EXPECT_EQ(scene_error(t),
+            at_scene("materials.white.type: unknown material type 'velvet' (expected diffuse, conductor, plastic or phong)"));
+  t.materials = R"({"white": {"type": "conductor", "albedo": 0.5}, "lamp": {"emission": 5}})";
+  EXPECT_CONTAINS(scene_error(t), at_scene("materials.white.albedo: unknown key"));
+  t.materials = R"({"white": {"type": "plastic", "roughness": 1.5}, "lamp": {"emission": 5}})";
+  EXPECT_CONTAINS(scene_error(t), at_scene("materials.white.roughness: must be"));
+  t.materials = R"({"white": {"type": "phong", "albedo": 0.6, "specular": 0.6}, "lamp": {"emission": 5}})";
+  EXPECT_CONTAINS(scene_error(t), at_scene("materials.white: albedo + specular must be at most 1"));
+  t.materials = R"({"white": {"glossy": {}}, "lamp": {"emission": 5}})";
+  EXPECT_CONTAINS(scene_error(t), at_scene("materials.white.glossy: unknown key"));
 }
 
 // --- errors: meshes, materials, light ----------------------------------------------------------------
