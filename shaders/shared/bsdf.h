@@ -13,10 +13,14 @@
 //              G2 = 1 / (1 + Lambda(wo) + Lambda(wi)) (Heitz 2014); sampled from the visible
 //              normals (Heitz 2018), so the weight is F G2 / G1(wo).
 //   plastic    glTF 2.0 metallic-roughness (specification, appendix B), with KHR_materials_specular:
-//                (1 - m) [(1 - w max(Fd)) albedo / pi + w Fd S] + m Fm S,
-//              S = D G2 / (4 cos_o cos_i) the GGX specular term, Fd = f0 + (1 - f0) (1 - v.h)^5
+//                (1 - m) [c(wo) c(wi) albedo / pi + w Fd(v.h) S] + m Fm(v.h) S,
+//              S = D G2 / (4 cos_o cos_i) the GGX specular term, Fd(x) = f0 + (1 - f0) (1 - x)^5
 //              with f0 = specular (the host stores min(0.04 colour, 1)), Fm the same with
 //              f0 = albedo; sampled as a mixture of the visible-normal and cosine densities.
+//              One change from appendix B: the base is weighted by c(w) = 1 - w max(Fd(cos w)) at
+//              both ends, not by 1 - w max(Fd(v.h)). Appendix B's weight lets a white plastic reflect
+//              up to 1.7 times the light it receives at grazing incidence (tests/core/bsdf_test.cpp
+//              measured it); this one is reciprocal and reflects at most 1 (docs/materials.md).
 //   phong      modified Phong (Lafortune & Willems 1994), energy-conserving for kd + ks <= 1:
 //                albedo / pi + specular (n + 2) / (2 pi) max(0, r.wi)^n,  r = mirror of wo;
 //              sampled as a mixture of cosine and the (n + 1) / (2 pi) cos^n lobe around r.
@@ -131,6 +135,11 @@ INLINE vec3 ggx_sample_vndf(float alpha, vec3 wo, vec2 u) {
 
 INLINE vec3 reflect_about(vec3 w, vec3 h) { return 2.0f * dot(w, h) * h - w; }
 
+// Plastic: the weight c of the Lambertian base at one end, 1 less the layer's Fresnel there.
+INLINE float plastic_base_weight(Bsdf b, float cos_theta) {
+  return 1.0f - b.weight * max3(schlick_fresnel(b.specular, max(cos_theta, 0.0f)));
+}
+
 // Plastic: the chance of sampling the specular lobe, from wo only (so sample and pdf agree).
 INLINE float plastic_specular_chance(Bsdf b, vec3 wo) {
   float fd = b.weight * max3(schlick_fresnel(b.specular, wo.z));
@@ -161,7 +170,8 @@ INLINE vec3 bsdf_eval(Bsdf b, vec3 wo, vec3 wi) {
   float vh = max(0.0f, dot(wo, h));
   if (b.type == k_material_conductor) return schlick_fresnel(b.specular, vh) * spec;
   vec3 fd = schlick_fresnel(b.specular, vh);
-  vec3 dielectric = (1.0f - b.weight * max3(fd)) * b.albedo * k_inv_pi + b.weight * fd * spec;
+  float base = plastic_base_weight(b, wo.z) * plastic_base_weight(b, wi.z);
+  vec3 dielectric = base * b.albedo * k_inv_pi + b.weight * fd * spec;
   vec3 metal = schlick_fresnel(b.albedo, vh) * spec;
   return (1.0f - b.metallic) * dielectric + b.metallic * metal;
 }
@@ -237,8 +247,7 @@ INLINE BsdfSample bsdf_sample(Bsdf b, vec3 wo, vec3 u) {
 INLINE vec3 bsdf_lambert_part(Bsdf b, vec3 wo) {
   if (b.type == k_material_diffuse || b.type == k_material_phong) return b.albedo;
   if (b.type == k_material_conductor) return vec3(0.0f);
-  float fd = b.weight * max3(schlick_fresnel(b.specular, max(wo.z, 0.0f)));
-  return (1.0f - b.metallic) * (1.0f - fd) * b.albedo;
+  return (1.0f - b.metallic) * plastic_base_weight(b, wo.z) * b.albedo;
 }
 
 ICVK_END
