@@ -463,6 +463,36 @@ TEST_F(Cache, CornellIndirectIsWithinTheBiasBoundAndGradientsHelp) {
   EXPECT_LT(with, without) << "gradients should lower the error at the same " << stats.records << " records";
 }
 
+// Glossy surfaces before radiance caching: the cache serves the Lambertian part and the direct
+// pass path-traces the rest per pixel, so the image is the path tracer's up to the cache's own
+// error on the diffuse part. A conductor pixel gets no record (its Lambertian part is 0).
+TEST_F(Cache, GlossySceneMatchesThePathTracer) {
+  const Scene scene = builtin("cornell-glossy");
+  const uint32_t size = 40;
+  RenderOptions pt = ic_options(scene, size);
+  pt.method = RenderMethod::PathTrace;
+  pt.spp = 512;
+  pt.pixel_centres = true;  // what the G-buffer, and so the direct pass, sees
+  const RenderResult ref = render(scene, pt);
+  RenderOptions o = ic_options(scene, size);
+  o.ic.rays = 1024;
+  o.spp = 64;
+  const RenderResult r = render(scene, o);
+  for (int c = 0; c < 3; ++c) {
+    const double want = channel_mean(ref.indirect, c).mean, got = channel_mean(r.indirect, c).mean;
+    EXPECT_NEAR(got, want, 0.05 * want) << "channel " << c;
+    const double want_all = channel_mean(ref.color, c).mean, got_all = channel_mean(r.color, c).mean;
+    EXPECT_NEAR(got_all, want_all, 0.03 * want_all) << "channel " << c;
+  }
+  for (float v : r.color) ASSERT_TRUE(std::isfinite(v));
+  // Without the per-pixel rest, the image would miss the glossy indirect light: check it is there.
+  RenderOptions no_rest = o;
+  no_rest.method = RenderMethod::Direct;
+  const RenderResult direct = render(scene, no_rest);
+  EXPECT_GT(channel_mean(r.indirect, 1).mean, 0.0);
+  EXPECT_LT(channel_mean(direct.indirect, 1).mean, 1e-6);
+}
+
 TEST_F(Cache, RecordsAndPixelsStayFiniteInCornersAndAtGrazingAngles) {
   Scene scene = builtin("cornell-box");
   RenderOptions o = ic_options(scene, 48);

@@ -96,7 +96,10 @@ TEST_F(Render, SameSeedIsBitIdenticalAndAnotherSeedIsNot) {
 // for pixel the results agree to float rounding, except where rounding flips a branch (a ray that
 // grazes an edge, a roulette draw at its threshold).
 TEST_F(Render, GpuMatchesCpuReferenceRenderer) {
-  const Scene scene = builtin("cornell-box");
+  // The diffuse box, and the glossy one with every lobe of shared/bsdf.h.
+  for (const char* name : {"cornell-box", "cornell-glossy"}) {
+  SCOPED_TRACE(name);
+  const Scene scene = builtin(name);
   for (RenderMethod method : {RenderMethod::PathTrace, RenderMethod::Direct}) {
     RenderOptions o = small(scene, 24, 2, 3);
     o.method = method;
@@ -117,11 +120,14 @@ TEST_F(Render, GpuMatchesCpuReferenceRenderer) {
     if (method == RenderMethod::Direct) {
       EXPECT_EQ(gpu.color, gpu.direct) << "the direct method is all direct light";
     }
-    EXPECT_EQ(gpu.albedo, cpu.albedo);
+    // The albedo layer is the Lambertian part the cache serves; on glossy surfaces it depends on
+    // the view angle through Fresnel, which float rounds differently on the two.
+    EXPECT_LE(differing(gpu.albedo, cpu.albedo), 0u) << "albedo layer differs between GPU and CPU";
     for (int c = 0; c < 3; ++c) {
       const MeanAndError g = channel_mean(gpu.color, c), k = channel_mean(cpu.color, c);
       EXPECT_NEAR(g.mean, k.mean, 0.01 * k.mean) << "channel " << c;
     }
+  }
   }
 }
 
