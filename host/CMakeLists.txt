@@ -29,7 +29,7 @@ icvk_host_layer(icvk_methods methods/render_methods.cpp methods/renderer.cpp)
 target_link_libraries(icvk_methods PUBLIC icvk_ic)
 
 # `icvk bench`, and the reference renderer and sweep of `icvk study`.
-icvk_host_layer(icvk_bench bench/traversal_bench.cpp bench/ic_bench.cpp)
+icvk_host_layer(icvk_bench bench/traversal_bench.cpp bench/ic_bench.cpp bench/material_bench.cpp)
 target_link_libraries(icvk_bench PUBLIC icvk_methods)
 icvk_host_layer(icvk_study study/reference_render.cpp study/study_runner.cpp)
 target_link_libraries(icvk_study PUBLIC icvk_methods)

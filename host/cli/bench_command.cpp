@@ -1,4 +1,6 @@
 // `icvk bench traversal`: traversal speed on the default benchmark scenes (or the given ones).
+// `icvk bench ic`: the irradiance cache against the path tracer. `icvk bench materials`: what
+// glossy materials cost the path tracer.
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -7,6 +9,7 @@
 #include <stdexcept>
 
 #include "bench/ic_bench.h"
+#include "bench/material_bench.h"
 #include "bench/traversal_bench.h"
 #include "commands.h"
 #include "scene/scene_loader.h"
@@ -138,6 +141,39 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
                                 {"rows", rows}};
     std::ofstream f(bench.json);
     if (!(f << out.dump(2) << "\n")) throw std::runtime_error(bench.json + ": cannot write");
+  }
+  return 0;
+}
+
+int run_bench_materials(const GlobalOptions& options, const BenchMaterialsOptions& bench) {
+  const Scene scene = load_scene(resolve_scene_path(bench.scene));
+  vk::Context ctx(context_options(options));
+  MaterialBenchSettings s;
+  s.width = s.height = bench.size;
+  s.spp = bench.spp;
+  s.repeat = bench.repeat;
+  s.quiet = options.quiet;
+  const std::vector<MaterialBenchRow> rows = bench_materials(ctx, scene, s);
+  std::printf("scene %s at %ux%u, %u spp, path tracer, on %s\n", scene.name.c_str(), s.width, s.height, s.spp,
+              ctx.info().name.c_str());
+  std::printf("%-11s %10s %12s %10s %9s %14s  %s\n", "variant", "Mrays", "GPU ms", "ns/ray", "Mrays/s", "1st dispatch ms",
+              "features / constants");
+  nlohmann::json out = nlohmann::json::array();
+  for (const MaterialBenchRow& r : rows) {
+    std::printf("%-11s %10.2f %12.1f %10.1f %9.2f %14.1f  %s / %s\n", r.variant.c_str(), double(r.rays) / 1e6,
+                r.pathtrace_gpu_ms, r.ns_per_ray(), r.ns_per_ray() > 0 ? 1e3 / r.ns_per_ray() : 0.0, r.first_dispatch_ms,
+                r.features.c_str(), r.constants.c_str());
+    out.push_back({{"variant", r.variant}, {"features", r.features}, {"rays", r.rays},
+                   {"pathtrace_gpu_ms", r.pathtrace_gpu_ms}, {"wall_ms", r.wall_ms}, {"ns_per_ray", r.ns_per_ray()},
+                   {"first_dispatch_ms", r.first_dispatch_ms}, {"constants", r.constants}});
+  }
+  const double ratio = rows[1].ns_per_ray() > 0 ? rows[0].ns_per_ray() / rows[1].ns_per_ray() : 0.0;
+  std::printf("glossy / lambertian time per ray: %.2fx (the target is at most 1.3x)\n", ratio);
+  if (!bench.json.empty()) {
+    std::ofstream f(bench.json);
+    const nlohmann::json doc = {{"scene", scene.name}, {"device", ctx.info().name}, {"size", s.width},
+                                {"spp", s.spp}, {"rows", out}, {"ratio", ratio}};
+    if (!(f << doc.dump(2) << "\n")) throw std::runtime_error(bench.json + ": cannot write");
   }
   return 0;
 }

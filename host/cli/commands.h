@@ -28,6 +28,14 @@ struct BenchOptions {
   std::string json;
 };
 
+struct BenchMaterialsOptions {
+  std::string scene = "cornell-glossy";
+  uint32_t size = 256;
+  uint32_t spp = 16;
+  uint32_t repeat = 3;
+  std::string json;
+};
+
 struct BenchIcOptions {
   std::string scene = "cornell-box";
   std::vector<float> accuracies;  // empty: the bench's defaults
@@ -97,6 +105,7 @@ vk::ContextOptions context_options(const GlobalOptions& options);
 int run_devices(const GlobalOptions& options);
 int run_bench_traversal(const GlobalOptions& options, const BenchOptions& bench);
 int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench);
+int run_bench_materials(const GlobalOptions& options, const BenchMaterialsOptions& bench);
 // Adds the `render` subcommand and its options (validated while parsing) to `app`.
 CLI::App* add_render_command(CLI::App& app, RenderCliOptions& render);
 int run_render(const GlobalOptions& options, const RenderCliOptions& render);

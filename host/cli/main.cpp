@@ -49,6 +49,20 @@ int main(int argc, char** argv) {
   bench_ic_cmd->add_option("--ic-coverage", bench_ic.coverage, "Coverage threshold of the record selection");
   bench_ic_cmd->add_option("--ic-metric", bench_ic.metric, "ward or tl")->check(CLI::IsMember({"ward", "tl"}));
   bench_ic_cmd->add_option("--json", bench_ic.json, "Also write the figures as JSON");
+  cli::BenchMaterialsOptions bench_materials;
+  CLI::App* bench_materials_cmd = bench_cmd->add_subcommand(
+      "materials", "Path tracing a glossy scene against its Lambertian twin: GPU time per ray, compile time");
+  bench_materials_cmd->add_option("--scene", bench_materials.scene, "Scene name or file")->capture_default_str();
+  bench_materials_cmd->add_option("--size", bench_materials.size, "Image width and height in pixels")
+      ->check(CLI::Range(16u, 4096u))
+      ->capture_default_str();
+  bench_materials_cmd->add_option("--spp", bench_materials.spp, "Samples per pixel per run")
+      ->check(CLI::Range(1u, 4096u))
+      ->capture_default_str();
+  bench_materials_cmd->add_option("--repeat", bench_materials.repeat, "Timed runs per variant (the fastest is kept)")
+      ->check(CLI::Range(1u, 100u))
+      ->capture_default_str();
+  bench_materials_cmd->add_option("--json", bench_materials.json, "Also write the figures as JSON");
   bench_cmd->require_subcommand(1);
   cli::RenderCliOptions render;
   CLI::App* render_cmd = cli::add_render_command(app, render);
@@ -74,6 +88,7 @@ int main(int argc, char** argv) {
     if (*devices) return cli::run_devices(options);
     if (*bench_traversal) return cli::run_bench_traversal(options, bench);
     if (*bench_ic_cmd) return cli::run_bench_ic(options, bench_ic);
+    if (*bench_materials_cmd) return cli::run_bench_materials(options, bench_materials);
     if (*render_cmd) return cli::run_render(options, render);
     if (*reference_cmd) return cli::run_reference(options, reference);
     if (*diff_cmd) return cli::run_diff(options, diff);

@@ -131,27 +131,37 @@ TEST_F(Render, GpuMatchesCpuReferenceRenderer) {
   }
 }
 
-// Patch means of the Cornell box against tests/data/cornell-box-reference.json (how it was made
+// Patch means of the Cornell boxes against tests/data/<scene>-reference.json (how it was made
 // is written in the file). Two independent renders give each pixel's noise: the variance of
 // (a - b) / 2 is that of the average of a and b.
-TEST_F(Render, CornellBoxMatchesStoredReference) {
-  std::ifstream in(ICVK_SOURCE_DIR "/tests/data/cornell-box-reference.json");
-  ASSERT_TRUE(in) << "missing tests/data/cornell-box-reference.json";
+class StoredReference : public Render, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(StoredReference, PatchMeansMatch) {
+  const std::string name = GetParam();
+  std::ifstream in(ICVK_SOURCE_DIR "/tests/data/" + name + "-reference.json");
+  ASSERT_TRUE(in) << "missing tests/data/" << name << "-reference.json";
   const nlohmann::json ref = nlohmann::json::parse(in);
-  const Scene scene = builtin("cornell-box");
+  const Scene scene = builtin(name.c_str());
   const uint32_t size = ref.at("resolution"), patch = ref.at("patch");
-  const uint32_t spp = 16;
+  // Glossy paths (light reflected off metal onto the walls) are heavy-tailed: the glossy box takes
+  // more samples.
+  const uint32_t spp = name == "cornell-glossy" ? 64 : 16;
   const RenderResult a = render(scene, small(scene, size, spp, 101));
   const RenderResult b = render(scene, small(scene, size, spp, 202));
   const std::vector<PatchStats> patches = patch_means_from_pair(a.color, b.color, size, patch);
   const auto& expected = ref.at("patches");
+  const double ref_spp = ref.at("spp");
   ASSERT_EQ(expected.size(), patches.size());
   size_t outside = 0;
   double worst = 0.0;
   for (size_t p = 0; p < patches.size(); ++p) {
     for (int c = 0; c < 3; ++c) {
       const double want = expected[p].at("mean")[c], want_error = expected[p].at("error")[c];
-      const double error = std::sqrt(patches[p].error[c] * patches[p].error[c] + want_error * want_error);
+      // The estimator's noise is the same in both; the reference's many samples estimate it
+      // better (a heavy tail that two short renders rarely sample still shows in 8192 spp), so
+      // the test's own error is at least the reference's scaled to the test's sample count.
+      const double own = std::max(patches[p].error[c], want_error * std::sqrt(ref_spp / (2.0 * spp)));
+      const double error = std::sqrt(own * own + want_error * want_error);
       const double z = std::fabs(patches[p].mean[c] - want) / std::max(error, 1e-9);
       worst = std::max(worst, z);
       if (z > 3.0) ++outside;
@@ -161,6 +171,14 @@ TEST_F(Render, CornellBoxMatchesStoredReference) {
   // Of 3 * patches values, about 0.3% lie past 3 standard errors by chance.
   EXPECT_LE(outside, 2 + patches.size() * 3 / 100) << "worst z " << worst;
 }
+
+// The diffuse box, and the glossy one (every lobe: its reference locks the BSDF layer's estimates).
+INSTANTIATE_TEST_SUITE_P(Scenes, StoredReference, ::testing::Values("cornell-box", "cornell-glossy"),
+                         [](const ::testing::TestParamInfo<const char*>& param) {
+                           std::string s = param.param;
+                           std::erase(s, '-');
+                           return s;
+                         });
 
 }  // namespace
 }  // namespace icvk::test

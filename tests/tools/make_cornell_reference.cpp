@@ -1,8 +1,9 @@
-// make_cornell_reference: writes tests/data/cornell-box-reference.json, the patch means the
-// Cornell-box test compares against. Renders the scene twice on the GPU with many samples and
+// make_cornell_reference: writes tests/data/cornell-box-reference.json (or that of another builtin
+// scene, tests/data/cornell-glossy-reference.json), the patch means the stored-reference tests
+// compare against. Renders the scene twice on the GPU with many samples and
 // independent seeds, and stores each patch's mean and standard error (from the two renders'
 // difference, as the test computes its own). Run by hand when the estimator changes on purpose:
-//   build/tests/icvk_make_cornell_reference tests/data/cornell-box-reference.json [spp per render]
+//   build/tests/icvk_make_cornell_reference tests/data/cornell-box-reference.json [spp per render] [scene]
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -18,15 +19,16 @@
 int main(int argc, char** argv) {
   using namespace icvk;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s OUT.json [SPP per render, default 4096]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s OUT.json [SPP per render, default 4096] [SCENE, default cornell-box]\n", argv[0]);
     return 2;
   }
   const uint32_t spp = argc > 2 ? static_cast<uint32_t>(std::strtoul(argv[2], nullptr, 10)) : 4096u;
+  const std::string name = argc > 3 ? argv[3] : "cornell-box";
   constexpr uint32_t size = 64, patch = 8;
   try {
     vk::Context ctx(vk::ContextOptions{});
     vk::PipelineLibrary pipelines(ctx);
-    const Scene scene = load_scene(resolve_scene_path("cornell-box"));
+    const Scene scene = load_scene(resolve_scene_path(name));
     RenderOptions o = default_render_options(scene);
     o.width = o.height = size;
     o.spp = spp;
@@ -40,7 +42,7 @@ int main(int argc, char** argv) {
     }
     const nlohmann::json out = {
         {"description",
-         "Cornell box (assets/scenes/cornell-box.json) patch means of the path tracer, for tests/gpu/render_test.cpp. "
+         name + " (assets/scenes/" + name + ".json) patch means of the path tracer, for tests/gpu/render_test.cpp. "
          "Made by tests/tools/make_cornell_reference.cpp: two GPU renders of " + std::to_string(spp) +
              " spp each (seeds 1000 and 2000, max depth " + std::to_string(o.max_depth) + ", Russian roulette from " +
              std::to_string(o.rr_start_depth) + "), averaged; error is the standard error of each mean, estimated "
