@@ -12,6 +12,8 @@ add_library(icvk_core STATIC
   util/fault.cpp
   scene/scene.cpp
   scene/scene_loader.cpp scene/json_reader.cpp scene/obj_reader.cpp scene/triangulate.cpp scene/scene_geometry.cpp scene/scene_materials.cpp
+  scene/gltf_reader.cpp scene/gltf_accessors.cpp scene/gltf_materials.cpp scene/gltf_images.cpp scene/tangent_frames.cpp
+  scene/tiny_gltf_impl.cpp
   io/image_io.cpp io/exr_io.cpp io/png_io.cpp io/atomic_file.cpp
   accel/bvh_build.cpp
   accel/gpu_bvh.cpp
@@ -29,4 +31,7 @@ target_compile_definitions(icvk_core PRIVATE ICVK_VERSION_STRING="${PROJECT_VERS
                            ICVK_SOURCE_SCENE_DIR="${PROJECT_SOURCE_DIR}/assets/scenes"
                            ICVK_BUILD_ASSET_DIR="${CMAKE_BINARY_DIR}/assets")
 icvk_warnings(icvk_core)
+# tinygltf's implementation is third-party code: built here (so sanitizers and the fuzzer see it)
+# but not held to our warning flags.
+set_source_files_properties(scene/tiny_gltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
 icvk_float_checks(icvk_core)

@@ -31,6 +31,7 @@ add_executable(icvk_core_tests
   core/chi2_test.cpp
   core/paths_test.cpp
   core/scene_loader_test.cpp
+  core/gltf_reader_test.cpp
   core/image_io_test.cpp
   core/progress_test.cpp
   core/bvh_build_test.cpp

@@ -109,6 +109,9 @@ struct Scene {
   bool camera_framed = false;         // the camera came from framed_camera(), not the file
   RenderSettings settings;
   size_t dropped_degenerate = 0;      // zero-area triangles dropped while loading
+  // What the file has that icvk ignores (glTF: unsupported extensions, alpha modes, lights), one
+  // whole line each naming the file; the commands print them to stderr.
+  std::vector<std::string> warnings;
 
   size_t triangle_count() const { return material_ids.size(); }
 };

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "scene/scene_loader.h"
+#include "scene/tangent_frames.h"
 
 namespace icvk {
 namespace {
@@ -17,6 +18,22 @@ std::string format_vec(const glm::vec3& v) {
   char buffer[96];
   std::snprintf(buffer, sizeof buffer, "(%g, %g, %g)", double(v.x), double(v.y), double(v.z));
   return buffer;
+}
+
+// A corner's tangent through the transform, and the bitangent its frame implies
+// (w * cross(normal, tangent), with the triangle's own normal where the corner has none), so that
+// the sign can be settled against the corner's final normal.
+void transform_tangent(const glm::vec3 local_p[3], const glm::vec3* local_n, const glm::vec4& t, const glm::mat3& linear,
+                       glm::vec4& tangent, glm::vec3& bitangent) {
+  tangent = glm::vec4(0.0f);
+  bitangent = glm::vec3(0.0f);
+  const glm::vec3 tw = linear * glm::vec3(t);
+  const float len = glm::length(tw);
+  if (!(len > 0.0f) || !std::isfinite(len)) return;  // none (a padding zero), or collapsed
+  glm::vec3 n = local_n ? *local_n : glm::vec3(0.0f);
+  if (n == glm::vec3(0.0f)) n = glm::cross(local_p[1] - local_p[0], local_p[2] - local_p[0]);
+  tangent = glm::vec4(tw / len, 1.0f);
+  bitangent = linear * ((t.w < 0.0f ? -1.0f : 1.0f) * glm::cross(n, glm::vec3(t)));
 }
 
 }  // namespace
@@ -63,7 +80,7 @@ std::vector<glm::vec3> box_triangles(const glm::vec3& lo, const glm::vec3& hi, b
 
 void GeometryBuilder::append(const std::vector<glm::vec3>& positions, const std::vector<glm::vec3>& normals,
                              const std::vector<uint32_t>& material_ids, const glm::mat4& transform, bool flip,
-                             const std::string& where) {
+                             const std::string& where, const CornerAttributes& attributes) {
   const glm::mat3 linear(transform);
   const glm::mat3 normal_matrix = glm::transpose(glm::inverse(linear));
   // A mirror reverses the winding of every triangle; `flip` reverses it on purpose. Both: neither.
@@ -71,8 +88,16 @@ void GeometryBuilder::append(const std::vector<glm::vec3>& positions, const std:
   const float normal_sign = flip ? -1.0f : 1.0f;
 
   Scene& s = *scene_;
+  // The first mesh with UVs (tangents) gives the triangles before it zeros.
+  if (attributes.uvs && s.uvs.size() < s.positions.size()) s.uvs.resize(s.positions.size(), glm::vec2(0.0f));
+  if (attributes.tangents && s.tangents.size() < s.positions.size()) s.tangents.resize(s.positions.size(), glm::vec4(0.0f));
+  const bool keep_uvs = attributes.uvs || !s.uvs.empty();
+  const bool keep_tangents = attributes.tangents || !s.tangents.empty();
   for (size_t t = 0; t < material_ids.size(); ++t) {
     glm::vec3 p[3], n[3];
+    glm::vec2 uv[3] = {};
+    glm::vec4 tangent[3] = {};
+    glm::vec3 bitangent[3] = {};
     for (size_t k = 0; k < 3; ++k) {
       p[k] = glm::vec3(transform * glm::vec4(positions[3 * t + k], 1.0f));
       if (!finite(p[k])) {
@@ -82,10 +107,18 @@ void GeometryBuilder::append(const std::vector<glm::vec3>& positions, const std:
       if (!normals.empty() && normals[3 * t + k] != glm::vec3(0.0f)) {
         n[k] = normal_sign * glm::normalize(normal_matrix * normals[3 * t + k]);
       }
+      if (attributes.uvs) uv[k] = (*attributes.uvs)[3 * t + k];
+      if (attributes.tangents) {
+        transform_tangent(&positions[3 * t], normals.empty() ? nullptr : &normals[3 * t + k],
+                          (*attributes.tangents)[3 * t + k], linear, tangent[k], bitangent[k]);
+      }
     }
     if (swap_winding) {
       std::swap(p[1], p[2]);
       std::swap(n[1], n[2]);
+      std::swap(uv[1], uv[2]);
+      std::swap(tangent[1], tangent[2]);
+      std::swap(bitangent[1], bitangent[2]);
     }
     if (is_degenerate_triangle(p[0], p[1], p[2])) {
       ++s.dropped_degenerate;
@@ -97,6 +130,20 @@ void GeometryBuilder::append(const std::vector<glm::vec3>& positions, const std:
       const bool shading = finite(n[k]) && n[k] != glm::vec3(0.0f);
       any_shading_normal_ = any_shading_normal_ || shading;
       s.normals.push_back(shading ? n[k] : geometric);
+      if (keep_uvs) s.uvs.push_back(uv[k]);
+      if (keep_tangents) {
+        // Orthogonal to the final normal (a transform that is not a rotation shears the frame),
+        // and w from the side the transformed bitangent lies on: mirrors and `flip` turn it.
+        const glm::vec3 nk = shading ? n[k] : geometric;
+        glm::vec4 tk = tangent[k];
+        if (tk != glm::vec4(0.0f)) {
+          const glm::vec3 ortho = glm::vec3(tk) - nk * glm::dot(nk, glm::vec3(tk));
+          const float len = glm::length(ortho);
+          const glm::vec3 dir = len > 1e-6f ? ortho / len : any_orthogonal(nk);
+          tk = glm::vec4(dir, glm::dot(glm::cross(nk, dir), bitangent[k]) < 0.0f ? -1.0f : 1.0f);
+        }
+        s.tangents.push_back(tk);
+      }
     }
     s.material_ids.push_back(material_ids[t]);
   }

@@ -8,6 +8,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "scene/gltf_reader.h"
 #include "scene/json_reader.h"
 #include "scene/obj_reader.h"
 #include "scene/scene_geometry.h"
@@ -27,6 +28,7 @@ struct PendingMesh {
   std::string prefix;  // "scene.json: meshes[1].file: " in front of messages about its file
   std::string obj_display;  // the OBJ as messages name it; empty for inline shapes
   ObjMesh geometry;
+  std::optional<fs::path> gltf;  // a glTF file, read when placed (it brings its own materials)
   std::optional<std::string> material;  // overrides every face's material
   std::optional<JsonValue> material_value;  // for "unknown material" messages
   glm::mat4 transform{1.0f};
@@ -193,11 +195,12 @@ ObjMesh inline_mesh(std::vector<glm::vec3> positions) {
 PendingMesh read_mesh(const JsonValue& value, const fs::path& json_dir, const std::string& display) {
   if (!value.raw().is_object()) value.object({});  // the type error
   const std::string type = value.raw().contains("type") ? JsonObject(value).at("type").string() : "obj";
-  const int kind = type == "obj" ? 0 : type == "quad" ? 1 : type == "box" ? 2 : -1;
-  if (kind < 0) JsonObject(value).at("type").fail("must be \"obj\", \"quad\" or \"box\", got \"" + type + "\"");
+  const int kind = type == "obj" ? 0 : type == "quad" ? 1 : type == "box" ? 2 : type == "gltf" ? 3 : -1;
+  if (kind < 0) JsonObject(value).at("type").fail("must be \"obj\", \"quad\", \"box\" or \"gltf\", got \"" + type + "\"");
   const JsonObject o = kind == 0   ? value.object({"type", "file", "transform", "material", "flip"})
                        : kind == 1 ? value.object({"type", "corners", "transform", "material", "flip"})
-                                   : value.object({"type", "min", "max", "inward", "transform", "material"});
+                       : kind == 2 ? value.object({"type", "min", "max", "inward", "transform", "material"})
+                                   : value.object({"type", "file", "transform"});
 
   // The cheap checks first, so a typo in the entry is reported before its OBJ is read.
   PendingMesh mesh;
@@ -208,7 +211,7 @@ PendingMesh read_mesh(const JsonValue& value, const fs::path& json_dir, const st
     mesh.material = m->string();
     mesh.material_value = *m;
   }
-  if (kind == 0) {
+  if (kind == 0 || kind == 3) {
     const JsonValue file = o.at("file");
     const std::string name = file.string();
     const fs::path resolved = json_dir / name;
@@ -218,6 +221,10 @@ PendingMesh read_mesh(const JsonValue& value, const fs::path& json_dir, const st
     }
     mesh.prefix = display + ": " + file.path() + ": ";
     mesh.obj_display = (fs::path(display).parent_path() / name).string();
+    if (kind == 3) {
+      mesh.gltf = resolved;
+      return mesh;
+    }
     try {
       mesh.geometry = read_obj(resolved, mesh.obj_display);
     } catch (const InputError& e) {
@@ -252,6 +259,14 @@ void place_meshes(Scene& scene, std::vector<PendingMesh>& meshes, MaterialTable&
   for (const PendingMesh& m : meshes) table.add_mtl(m.geometry.mtl_materials, m.prefix);
   GeometryBuilder builder(scene);
   for (PendingMesh& m : meshes) {
+    if (m.gltf) {
+      try {
+        append_gltf(scene, builder, *m.gltf, m.obj_display, m.transform);
+      } catch (const InputError& e) {
+        throw InputError(m.prefix + e.what());
+      }
+      continue;
+    }
     const ObjMesh& g = m.geometry;
     std::vector<bool> used(g.usemtl_names.size(), false);
     for (uint32_t slot : g.material) used[slot] = true;
@@ -314,8 +329,23 @@ Scene load_json_scene(const fs::path& path, const std::string& display) {
   MaterialTable table(scene, std::move(overrides));
   place_meshes(scene, meshes, table, true);
   check_result(scene, display);
+  // The scene's camera, else the first a glTF mesh brings, else one framing the scene.
+  if (!camera && !scene.cameras.empty()) camera = scene.cameras[0];
   scene.camera = camera ? *camera : framed_camera(scene, 512, 512);
   scene.camera_framed = !camera;
+  return scene;
+}
+
+Scene load_gltf_scene(const fs::path& path, const std::string& display) {
+  Scene scene;
+  scene.name = path.stem().string();
+  scene.source = path;
+  GeometryBuilder builder(scene);
+  append_gltf(scene, builder, path, display, glm::mat4(1.0f));
+  builder.finish();
+  check_result(scene, display);
+  scene.camera_framed = scene.cameras.empty();
+  scene.camera = scene.camera_framed ? framed_camera(scene, 512, 512) : scene.cameras[0];
   return scene;
 }
 
@@ -367,12 +397,24 @@ Scene load_scene(const std::filesystem::path& path) {
   const std::string display = path.string();
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  if (ext != ".json" && ext != ".obj") {
+  if (ext != ".json" && ext != ".obj" && ext != ".gltf" && ext != ".glb") {
     throw InputError(display + ": unsupported scene file type '" + path.extension().string() +
-                     "' (expected .json or .obj)");
+                     "' (expected .json, .obj, .gltf or .glb)");
   }
   if (!is_file(path)) throw InputError(display + ": cannot open (no such file)");
+  if (ext == ".gltf" || ext == ".glb") return load_gltf_scene(path, display);
   return ext == ".json" ? load_json_scene(path, display) : load_obj_scene(path, display);
+}
+
+void select_camera(Scene& scene, uint32_t index) {
+  const size_t n = scene.cameras.size();
+  if (n == 0) throw InputError(scene.source.string() + ": camera " + std::to_string(index) + ": the scene defines no cameras");
+  if (index >= n) {
+    throw InputError(scene.source.string() + ": camera " + std::to_string(index) + " is out of range (the scene defines " +
+                     std::to_string(n) + (n == 1 ? " camera: 0)" : " cameras: 0 to " + std::to_string(n - 1) + ")"));
+  }
+  scene.camera = scene.cameras[index];
+  scene.camera_framed = false;
 }
 
 }  // namespace icvk

@@ -478,8 +478,9 @@ TEST_F(SceneLoader, WithoutACameraTheSceneIsFramed) {
 TEST_F(SceneLoader, MissingFileIsAnError) {
   const fs::path p = dir_ / "nope.json";
   EXPECT_EQ(error_of(p), p.string() + ": cannot open (no such file)");
-  EXPECT_EQ(error_of(dir_ / "model.gltf"), (dir_ / "model.gltf").string() +
-                                               ": unsupported scene file type '.gltf' (expected .json or .obj)");
+  EXPECT_EQ(error_of(dir_ / "model.gltf"), (dir_ / "model.gltf").string() + ": cannot open (no such file)");
+  EXPECT_EQ(error_of(dir_ / "model.fbx"), (dir_ / "model.fbx").string() +
+                                              ": unsupported scene file type '.fbx' (expected .json, .obj, .gltf or .glb)");
 }
 
 TEST_F(SceneLoader, MalformedJsonGivesLineAndColumn) {
@@ -544,7 +545,7 @@ TEST_F(SceneLoader, WrongTypesAndLengthsAreErrors) {
   EXPECT_EQ(scene_error(t), at_scene("materials: must be an object, got an array"));
   t = SceneText();
   t.lamp = R"({"type": "sphere"})";
-  EXPECT_EQ(scene_error(t), at_scene("meshes[1].type: must be \"obj\", \"quad\" or \"box\", got \"sphere\""));
+  EXPECT_EQ(scene_error(t), at_scene("meshes[1].type: must be \"obj\", \"quad\", \"box\" or \"gltf\", got \"sphere\""));
   t.lamp = R"({"type": "quad", "corners": [[0, 0, 0], [1, 0, 0], [1, 1, 0]]})";
   EXPECT_EQ(scene_error(t), at_scene("meshes[1].corners: must have 4 elements, got 3"));
   t.lamp = R"({"type": "box", "min": [0, 0, 0], "max": [1, 0, 1]})";
