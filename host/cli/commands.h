@@ -45,6 +45,7 @@ struct RenderCliOptions {
   std::string output;  // .exr or .png; empty: "<scene name>.exr" in the current directory
   std::string method;  // "pt" or "direct"; empty: the scene's default
   std::optional<uint32_t> spp, seed, max_depth, rr_start_depth;
+  std::optional<uint32_t> camera;  // an index into the scene's cameras (glTF); empty: its first
   std::string resolution;  // "WxH"; empty: the scene camera's
   std::string backend = "gpu";
   float exposure = 0.0f;  // EV, for PNG output
@@ -86,7 +87,7 @@ struct StudyCliOptions {
 // `icvk view`: the interactive preview (host/view/); unset values keep the scene's own settings.
 struct ViewCliOptions {
   std::string scene, method, resolution, camera_path, screenshot, stats_json, reference, ic_metric;
-  std::optional<uint32_t> spp, seed, max_depth, frames;
+  std::optional<uint32_t> spp, seed, max_depth, frames, camera;
   std::optional<float> ic_accuracy, ic_error;
   float exposure = 0.0f;
   bool no_gradients = false, neighbor_clamp = false, no_panel = false;

@@ -334,7 +334,7 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
   // Global options (--device, --validation, --quiet) may also follow `render`.
   cmd->fallthrough();
   cmd->footer("Global options --device, --validation and -q/--quiet may be given before or after `render`.");
-  cmd->add_option("SCENE", r.scene, "Scene name (e.g. cornell-box) or a .json/.obj file")->required();
+  cmd->add_option("SCENE", r.scene, "Scene name (e.g. cornell-box) or a .json/.obj/.gltf/.glb file")->required();
   cmd->add_option("-o,--output", r.output, "Output .exr (float, AOV layers) or .png (tone-mapped sRGB); default: <scene name>.exr");
   cmd->add_option("--png-layer", r.png_layer,
                   "With a .png output: write this layer instead of the image: indirect, or records (the record overlay, --method ic)")
@@ -342,6 +342,7 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
   cmd->add_option("--method", r.method, method_list(MethodSet::All, true) + "; default: pt")
       ->check(CLI::IsMember(method_names()));
   cmd->add_option("--spp", r.spp, "Samples per pixel; default: the scene's")->check(CLI::Range(1u, 1000000u));
+  cmd->add_option("--camera", r.camera, "Render from the scene file's camera N (0-based; glTF cameras); default: its first");
   cmd->add_option("--resolution", r.resolution, "Image size WxH, e.g. 640x480; default: the scene camera's")
       ->check(resolution_check());
   cmd->add_option("--seed", r.seed, "Random seed (any 32-bit unsigned value); default: the scene's");
@@ -396,6 +397,10 @@ int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
     std::cerr << scene.source.string() << ": dropped " << scene.dropped_degenerate << " degenerate triangle"
               << (scene.dropped_degenerate == 1 ? "" : "s") << "\n";
   }
+  if (!global.quiet) {
+    for (const std::string& w : scene.warnings) std::cerr << "icvk: warning: " << w << "\n";
+  }
+  if (cli.camera) select_camera(scene, *cli.camera);
   RenderOptions options = render_options(scene, cli);
   // An automatic camera frames the scene for the image shape actually rendered.
   if (scene.camera_framed) scene.camera = framed_camera(scene, options.width, options.height);

@@ -24,6 +24,10 @@ constexpr uint32_t k_ic_default_direct_spp = 16;
 view::ViewSettings view_settings(const GlobalOptions& global, const ViewCliOptions& cli) {
   view::ViewSettings s;
   s.scene = load_scene(resolve_scene_path(cli.scene));
+  if (!global.quiet) {
+    for (const std::string& w : s.scene.warnings) std::cerr << "icvk: warning: " << w << "\n";
+  }
+  if (cli.camera) select_camera(s.scene, *cli.camera);
   RenderOptions& o = s.options;
   o = default_render_options(s.scene);
   if (!cli.resolution.empty()) std::tie(o.width, o.height) = *parse_resolution(cli.resolution);
@@ -69,7 +73,8 @@ CLI::App* add_view_command(CLI::App& app, ViewCliOptions& v) {
   CLI::App* cmd = app.add_subcommand("view", "Interactive preview window: orbit/fly camera, progressive pt or ic, overlay panel");
   cmd->fallthrough();
   cmd->footer("Controls: docs/preview.md. Without a display use `icvk render`.");
-  cmd->add_option("SCENE", v.scene, "Scene name (e.g. cornell-box) or a .json/.obj file")->required();
+  cmd->add_option("SCENE", v.scene, "Scene name (e.g. cornell-box) or a .json/.obj/.gltf/.glb file")->required();
+  cmd->add_option("--camera", v.camera, "Start from the scene file's camera N (0-based; glTF cameras); default: its first");
   cmd->add_option("--method", v.method, method_list(MethodSet::Preview, true) + "; default: pt")
       ->check(CLI::IsMember(method_names(MethodSet::Preview)));
   cmd->add_option("--spp", v.spp, "Samples per pixel to accumulate (ic: of the direct pass)")->check(CLI::Range(1u, 1000000u));
