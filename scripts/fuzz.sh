@@ -23,7 +23,7 @@ while (($#)); do
 done
 
 build_dir=${ICVK_FUZZ_BUILD_DIR:-build-fuzz}
-harnesses=(scene_json obj cache_file reference_header)
+harnesses=(scene_json obj cache_file reference_header gltf)
 targets=()
 for h in "${harnesses[@]}"; do targets+=("icvk_fuzz_$h"); done
 

@@ -2,7 +2,7 @@
 #  - ICVK_FUZZ=ON (scripts/fuzz.sh, clang): linked with libFuzzer, ASan and UBSan, as icvk_fuzz_<name>;
 #  - always: linked with replay_main.cpp as icvk_replay_<name>, which the test fuzz.replay.<name>
 #    runs over the committed seed corpus and every regression input (a crash the fuzzer found).
-set(icvk_fuzz_harnesses scene_json obj cache_file reference_header)
+set(icvk_fuzz_harnesses scene_json obj cache_file reference_header gltf)
 
 add_library(icvk_fuzz_support STATIC fuzz_support.cpp)
 target_include_directories(icvk_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
