@@ -247,6 +247,17 @@ TEST_F(GltfReader, AJsonSceneMayPlaceAGltfModel) {
   EXPECT_CONTAINS(error_of(broken), "meshes[0].file: " + (dir_ / "broken.glb").string() + ": truncated binary glTF");
 }
 
+// docs/reliability.md's rows for these files quote the messages checked here (with paths relative
+// to the repository root there).
+TEST_F(GltfReader, CommittedBadFilesGiveTheDocumentedMessages) {
+  const fs::path bad = fs::path(ICVK_SOURCE_DIR) / "tests" / "data" / "bad";
+  EXPECT_CONTAINS(error_of(bad / "truncated.glb"), "truncated.glb: truncated binary glTF: the header says 2092 bytes, the file has 1046");
+  EXPECT_CONTAINS(error_of(bad / "index_out_of_range.gltf"),
+                  "index_out_of_range.gltf: meshes[0].primitives[0].indices: index 2 refers to vertex 5 of 3");
+  EXPECT_CONTAINS(error_of(bad / "required_extension.gltf"),
+                  "required_extension.gltf: requires extension KHR_draco_mesh_compression, which icvk does not support");
+}
+
 // --- node transforms ---------------------------------------------------------------------------
 
 TEST_F(GltfReader, NodeTransformsComposeMatrixAndTrs) {
