@@ -26,6 +26,7 @@ add_executable(icvk_core_tests
   core/trig_test.cpp
   core/rng_test.cpp
   core/bsdf_test.cpp
+  core/texture_test.cpp
   core/sampling_test.cpp
   core/frame_test.cpp
   core/chi2_test.cpp

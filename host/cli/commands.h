@@ -54,6 +54,7 @@ struct RenderCliOptions {
   std::string method;  // "pt" or "direct"; empty: the scene's default
   std::optional<uint32_t> spp, seed, max_depth, rr_start_depth;
   std::optional<uint32_t> camera;  // an index into the scene's cameras (glTF); empty: its first
+  std::optional<uint32_t> texture_memory_mb;  // RenderSettings::texture_budget_mb
   std::string resolution;  // "WxH"; empty: the scene camera's
   std::string backend = "gpu";
   float exposure = 0.0f;  // EV, for PNG output

@@ -236,6 +236,12 @@ void print_stats(const Scene& scene, const RenderOptions& options, const RenderR
   std::printf("method       %s, max depth %u, seed %u\n", method_name(options.method), effective_max_depth(options), options.seed);
   std::printf("resolution   %ux%u\n", r.width, r.height);
   std::printf("spp          %u of %u%s\n", r.samples_done, options.spp, r.interrupted ? " (interrupted)" : "");
+  if (r.textures.textures > 0) {
+    std::printf("textures     %u, %.2f MiB on the device of a %llu MiB budget (--texture-memory), %u halved to fit\n",
+                r.textures.textures, double(r.textures.bytes) / double(1 << 20),
+                static_cast<unsigned long long>(r.textures.budget >> 20), r.textures.downscaled);
+    for (const std::string& t : r.textures.sizes) std::printf("  %s\n", t.c_str());
+  }
   if (!r.passes.empty()) {
     std::printf("%-24s %10s %11s %12s\n", "GPU pass", "ms", "dispatches", "ms/dispatch");
     for (const PassTime& p : r.passes) {
@@ -293,6 +299,8 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
       {"pipelines", pipelines},
       {"wall_ms", r.wall_ms},
       {"rays", r.rays},
+      {"textures", {{"count", r.textures.textures}, {"bytes", r.textures.bytes}, {"budget_bytes", r.textures.budget},
+                    {"downscaled", r.textures.downscaled}, {"sizes", r.textures.sizes}}},
       {"mrays_per_s", mrays_per_s(r.rays, r.wall_ms)},
       {"gpu_mrays_per_s", mrays_per_s(r.rays, gpu)},
       {"samples_done", r.samples_done},
@@ -342,6 +350,9 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
   cmd->add_option("--method", r.method, method_list(MethodSet::All, true) + "; default: pt")
       ->check(CLI::IsMember(method_names()));
   cmd->add_option("--spp", r.spp, "Samples per pixel; default: the scene's")->check(CLI::Range(1u, 1000000u));
+  cmd->add_option("--texture-memory", r.texture_memory_mb,
+                  "Device memory for textures, MiB (default 256): larger textures are halved until they fit")
+      ->check(CLI::Range(1u, 65536u));
   cmd->add_option("--camera", r.camera, "Render from the scene file's camera N (0-based; glTF cameras); default: its first");
   cmd->add_option("--resolution", r.resolution, "Image size WxH, e.g. 640x480; default: the scene camera's")
       ->check(resolution_check());
@@ -401,6 +412,7 @@ int run_render(const GlobalOptions& global, const RenderCliOptions& cli) {
     for (const std::string& w : scene.warnings) std::cerr << "icvk: warning: " << w << "\n";
   }
   if (cli.camera) select_camera(scene, *cli.camera);
+  if (cli.texture_memory_mb) scene.settings.texture_budget_mb = *cli.texture_memory_mb;
   RenderOptions options = render_options(scene, cli);
   // An automatic camera frames the scene for the image shape actually rendered.
   if (scene.camera_framed) scene.camera = framed_camera(scene, options.width, options.height);

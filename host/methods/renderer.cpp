@@ -49,6 +49,7 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
   }
   r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   r.device = ctx.info().name;
+  r.textures = tables.textures;
   r.compiled = compiled_since(pipelines, dispatched_before);
   r.gpu_idle_ms = timings.idle_ms();
   return r;

@@ -34,7 +34,9 @@ std::vector<vk::SpecConstant> switch_constants(const KernelSwitches& s) {
   // Glossy lobes only where the scene has them: a diffuse scene's pipelines are what they were.
   for (const auto& [id, bit] : {std::pair{ICVK_SPEC_HAS_CONDUCTOR, gpu::k_feature_conductor},
                                 std::pair{ICVK_SPEC_HAS_PLASTIC, gpu::k_feature_plastic},
-                                std::pair{ICVK_SPEC_HAS_PHONG, gpu::k_feature_phong}}) {
+                                std::pair{ICVK_SPEC_HAS_PHONG, gpu::k_feature_phong},
+                                std::pair{ICVK_SPEC_HAS_TEXTURES, gpu::k_feature_textures},
+                                std::pair{ICVK_SPEC_HAS_NORMAL_MAPS, gpu::k_feature_normal_maps}}) {
     if ((s.features & bit) != 0u) c.push_back({static_cast<uint32_t>(id), 1u});
   }
   // The cache switches the kernel branches on (lib/ic_switches.glsl).
@@ -51,7 +53,8 @@ const std::vector<VkDescriptorType> k_render_bindings = {
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,       VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,       VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,       VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,       VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,       VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
 
 vk::Buffer image_buffer(vk::Context& ctx, size_t pixels, const char* name) {
   return vk::Buffer(ctx, pixels * sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, name);
@@ -67,7 +70,8 @@ RenderBuffers::RenderBuffers(vk::Context& ctx, const SceneTables& t, const gpu::
       frame(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryUse::DeviceLocal,
             "frame uniforms"),
       gbuffer{image_buffer(ctx, pixels, "gbuffer position"), image_buffer(ctx, pixels, "gbuffer normal"),
-              image_buffer(ctx, pixels, "gbuffer geometry"), image_buffer(ctx, pixels, "gbuffer albedo")},
+              image_buffer(ctx, pixels, "gbuffer geometry"), image_buffer(ctx, pixels, "gbuffer albedo"),
+              image_buffer(ctx, (t.feature_mask & gpu::k_feature_textures) ? pixels : 1, "gbuffer surface")},
       accum_color(image_buffer(ctx, pixels, "accumulated colour")),
       accum_direct(image_buffer(ctx, pixels, "accumulated direct")) {
   normals.buffer().upload(ctx, std::span<const glm::uvec4>(t.shading_normals));
@@ -87,6 +91,7 @@ std::vector<vk::Binding> RenderBuffers::bindings() const {
           vk::Binding::storage(gbuffer[1]),
           vk::Binding::storage(gbuffer[2]),
           vk::Binding::storage(gbuffer[3]),
+          vk::Binding::storage(gbuffer[4]),
           vk::Binding::storage(accum_color),
           vk::Binding::storage(accum_direct)};
 }
@@ -228,6 +233,8 @@ void download_gbuffer(vk::Context& ctx, const RenderBuffers& buffers, size_t pix
   acc.normal_material = buffers.gbuffer[1].download<glm::vec4>(ctx, pixels);
   acc.geometry_cone = buffers.gbuffer[2].download<glm::vec4>(ctx, pixels);
   acc.albedo_emission = buffers.gbuffer[3].download<glm::vec4>(ctx, pixels);
+  acc.surface = buffers.gbuffer[4].size() >= pixels * sizeof(glm::vec4) ? buffers.gbuffer[4].download<glm::vec4>(ctx, pixels)
+                                                                          : std::vector<glm::vec4>(pixels, glm::vec4(0.0f));
 }
 
 }  // namespace icvk

@@ -18,7 +18,7 @@
 
 namespace icvk {
 
-// Every render kernel binds the same twelve descriptors (shaders/shared/layout.h), whether it
+// Every render kernel binds the same thirteen descriptors (shaders/shared/layout.h), whether it
 // reads them or not: one binding list serves the primary, path-tracing and direct passes.
 extern const std::vector<VkDescriptorType> k_render_bindings;
 
@@ -27,7 +27,9 @@ struct RenderBuffers {
   GpuBvhBuffers bvh;
   vk::TexelBuffer normals;
   vk::Buffer materials, lights, frame;
-  vk::Buffer gbuffer[4];  // position_depth, normal_material, geometry_cone, albedo_emission
+  // position_depth, normal_material, geometry_cone, albedo_emission, surface (UV: a pixel-sized
+  // buffer only in scenes with textures, else one texel that no kernel reads)
+  vk::Buffer gbuffer[5];
   vk::Buffer accum_color, accum_direct;
 
   RenderBuffers(vk::Context& ctx, const SceneTables& t, const gpu::FrameUniforms& f, size_t pixels);

@@ -11,6 +11,7 @@ layout(std430, binding = ICVK_BINDING_GBUFFER_POSITION) readonly buffer G0 { vec
 layout(std430, binding = ICVK_BINDING_GBUFFER_NORMAL) readonly buffer G1 { vec4 g_normal[]; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_GEOMETRY) readonly buffer G2 { vec4 g_geometry[]; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_ALBEDO) readonly buffer G3 { vec4 g_albedo[]; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_SURFACE) readonly buffer G4 { vec4 g_surface[]; };
 layout(std430, binding = ICVK_BINDING_ACCUM_COLOR) buffer A0 { vec4 accum_color[]; };
 layout(std430, binding = ICVK_BINDING_ACCUM_DIRECT) buffer A1 { vec4 accum_direct[]; };
 
@@ -23,6 +24,7 @@ void main() {
   g.normal_material = g_normal[i];
   g.geometry_cone = g_geometry[i];
   g.albedo_emission = g_albedo[i];
+  g.surface = (c_features & k_feature_textures) != 0u ? g_surface[i] : vec4(0.0);
   vec4 color = accum_color[i];
   vec4 direct = accum_direct[i];
   for (uint k = 0u; k < pc.samples_per_dispatch; ++k) {

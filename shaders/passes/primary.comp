@@ -10,6 +10,7 @@ layout(std430, binding = ICVK_BINDING_GBUFFER_POSITION) writeonly buffer G0 { ve
 layout(std430, binding = ICVK_BINDING_GBUFFER_NORMAL) writeonly buffer G1 { vec4 g_normal[]; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_GEOMETRY) writeonly buffer G2 { vec4 g_geometry[]; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_ALBEDO) writeonly buffer G3 { vec4 g_albedo[]; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_SURFACE) writeonly buffer G4 { vec4 g_surface[]; };
 
 void main() {
   uvec2 p = tiled_pixel(flat_invocation_index(), (frame.width + 7u) / 8u);
@@ -20,4 +21,6 @@ void main() {
   g_normal[i] = g.normal_material;
   g_geometry[i] = g.geometry_cone;
   g_albedo[i] = g.albedo_emission;
+  // Only a scene with textures has a pixel-sized surface buffer.
+  if ((c_features & k_feature_textures) != 0u) g_surface[i] = g.surface;
 }

@@ -13,5 +13,7 @@ const uint k_feature_conductor = 8u;
 const uint k_feature_plastic = 16u;
 const uint k_feature_phong = 32u;
 const uint k_feature_glossy = 56u;  // any of the three
+const uint k_feature_textures = 64u;      // some material samples a texture (UVs are read)
+const uint k_feature_normal_maps = 128u;  // some material has a normal map (tangents are read)
 ICVK_END
 #endif

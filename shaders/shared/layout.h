@@ -15,6 +15,8 @@
 #define ICVK_BINDING_BVH_NODES 0
 #define ICVK_BINDING_BVH_TRIANGLES 1
 // Scene shading data (shaders/lib/scene_shading.glsl).
+// Shading data, one texel buffer (render/scene_tables.h): shading normals, and with textures the
+// triangles' UVs and tangents, the textures and the materials' texture references.
 #define ICVK_BINDING_SHADING_NORMALS 2
 #define ICVK_BINDING_MATERIALS 3
 #define ICVK_BINDING_LIGHTS 4
@@ -30,28 +32,31 @@
 #define ICVK_BINDING_GBUFFER_NORMAL (ICVK_BINDING_PASS0 + 1)
 #define ICVK_BINDING_GBUFFER_GEOMETRY (ICVK_BINDING_PASS0 + 2)
 #define ICVK_BINDING_GBUFFER_ALBEDO (ICVK_BINDING_PASS0 + 3)
-#define ICVK_BINDING_ACCUM_COLOR (ICVK_BINDING_PASS0 + 4)
-#define ICVK_BINDING_ACCUM_DIRECT (ICVK_BINDING_PASS0 + 5)
+// vec4 per pixel: the surface's UV (xy), for the passes that shade the G-buffer's surface again
+// (written and read only in scenes with textures).
+#define ICVK_BINDING_GBUFFER_SURFACE (ICVK_BINDING_PASS0 + 4)
+#define ICVK_BINDING_ACCUM_COLOR (ICVK_BINDING_PASS0 + 5)
+#define ICVK_BINDING_ACCUM_DIRECT (ICVK_BINDING_PASS0 + 6)
 
 // The irradiance-cache kernels (cache_sample, cache_splat, cache_resolve) bind the render bindings
-// 0..9 (scene and G-buffer) and these; each reads or writes the ones it needs.
-#define ICVK_BINDING_IC_SITES (ICVK_BINDING_PASS0 + 4)        // uvec4 per record: site pixel, raw index, rays, k_ic_site_*
-#define ICVK_BINDING_IC_RECORDS (ICVK_BINDING_PASS0 + 5)      // IcRecord[]
-#define ICVK_BINDING_IC_TILE_RANGES (ICVK_BINDING_PASS0 + 6)  // uint per tile + 1: CSR offsets
-#define ICVK_BINDING_IC_TILE_ENTRIES (ICVK_BINDING_PASS0 + 7) // uint record indices
-#define ICVK_BINDING_IC_RESULT (ICVK_BINDING_PASS0 + 8)       // vec4 per pixel: E (xyz), sum of weights (w)
-#define ICVK_BINDING_IC_DIRECT (ICVK_BINDING_PASS0 + 9)       // vec4 per pixel: direct-pass colour sums
-#define ICVK_BINDING_IC_IMAGE (ICVK_BINDING_PASS0 + 10)       // vec4 per pixel: the resolved image
+// 0..10 (scene and G-buffer) and these; each reads or writes the ones it needs.
+#define ICVK_BINDING_IC_SITES (ICVK_BINDING_PASS0 + 5)        // uvec4 per record: site pixel, raw index, rays, k_ic_site_*
+#define ICVK_BINDING_IC_RECORDS (ICVK_BINDING_PASS0 + 6)      // IcRecord[]
+#define ICVK_BINDING_IC_TILE_RANGES (ICVK_BINDING_PASS0 + 7)  // uint per tile + 1: CSR offsets
+#define ICVK_BINDING_IC_TILE_ENTRIES (ICVK_BINDING_PASS0 + 8) // uint record indices
+#define ICVK_BINDING_IC_RESULT (ICVK_BINDING_PASS0 + 9)       // vec4 per pixel: E (xyz), sum of weights (w)
+#define ICVK_BINDING_IC_DIRECT (ICVK_BINDING_PASS0 + 10)       // vec4 per pixel: direct-pass colour sums
+#define ICVK_BINDING_IC_IMAGE (ICVK_BINDING_PASS0 + 11)       // vec4 per pixel: the resolved image
 // The GPU-resident level loop (cache_select, cache_scan, cache_bin, cache_shape).
-#define ICVK_BINDING_IC_COUNTERS (ICVK_BINDING_PASS0 + 11)    // IcCounters
-#define ICVK_BINDING_IC_TAKEN (ICVK_BINDING_PASS0 + 12)       // uint per pixel: 1 once a site in this build
-#define ICVK_BINDING_IC_MEMO (ICVK_BINDING_PASS0 + 13)        // uint per pixel: raw index + 1 (budget search)
-#define ICVK_BINDING_IC_SELECT (ICVK_BINDING_PASS0 + 14)      // uint per grid point: k_ic_select_* bits
-#define ICVK_BINDING_IC_GROUPS (ICVK_BINDING_PASS0 + 15)      // uvec4 per select workgroup: counts, then offsets
-#define ICVK_BINDING_IC_RAW (ICVK_BINDING_PASS0 + 16)         // IcRecord[]: raw Hessian records (budget search)
-#define ICVK_BINDING_IC_TILE_RECTS (ICVK_BINDING_PASS0 + 17)  // uvec4 per record: its tile rectangle
-#define ICVK_BINDING_IC_TILE_CURSOR (ICVK_BINDING_PASS0 + 18) // uint per tile: entry counts, then fill cursors
-#define ICVK_IC_BINDING_COUNT (ICVK_BINDING_PASS0 + 19)
+#define ICVK_BINDING_IC_COUNTERS (ICVK_BINDING_PASS0 + 12)    // IcCounters
+#define ICVK_BINDING_IC_TAKEN (ICVK_BINDING_PASS0 + 13)       // uint per pixel: 1 once a site in this build
+#define ICVK_BINDING_IC_MEMO (ICVK_BINDING_PASS0 + 14)        // uint per pixel: raw index + 1 (budget search)
+#define ICVK_BINDING_IC_SELECT (ICVK_BINDING_PASS0 + 15)      // uint per grid point: k_ic_select_* bits
+#define ICVK_BINDING_IC_GROUPS (ICVK_BINDING_PASS0 + 16)      // uvec4 per select workgroup: counts, then offsets
+#define ICVK_BINDING_IC_RAW (ICVK_BINDING_PASS0 + 17)         // IcRecord[]: raw Hessian records (budget search)
+#define ICVK_BINDING_IC_TILE_RECTS (ICVK_BINDING_PASS0 + 18)  // uvec4 per record: its tile rectangle
+#define ICVK_BINDING_IC_TILE_CURSOR (ICVK_BINDING_PASS0 + 19) // uint per tile: entry counts, then fill cursors
+#define ICVK_IC_BINDING_COUNT (ICVK_BINDING_PASS0 + 20)
 
 // Specialization constants of the render passes: the scene's features (SceneFeatures), so code a
 // scene does not need is folded away when the pipeline is created.
@@ -62,6 +67,9 @@
 #define ICVK_SPEC_HAS_CONDUCTOR 11
 #define ICVK_SPEC_HAS_PLASTIC 12
 #define ICVK_SPEC_HAS_PHONG 13
+// Textures (UVs, base colour, metallic-roughness, emissive) and normal maps (tangents).
+#define ICVK_SPEC_HAS_TEXTURES 14
+#define ICVK_SPEC_HAS_NORMAL_MAPS 15
 // cache_splat.comp: 0 sums weights only (coverage), 1 interpolates irradiance too.
 #define ICVK_SPEC_IC_SPLAT_VALUE 5
 // cache_sample.comp: which Hessian mesh the records sum (k_ic_hessian_*; 0: none, so the

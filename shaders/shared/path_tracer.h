@@ -61,8 +61,8 @@ INLINE void continue_path(FrameUniforms f, uint features, uint stream, uint samp
       add_contribution(ps, throughput * sky_found(f, features, bsdf_pdf), depth);
       break;
     }
-    Surface s = surface_at(hit, dir, features);
-    GpuMaterial m = scene_material(s.material);
+    Surface s = surface_at(f, hit, dir, features);
+    GpuMaterial m = surface_material(features, s);
     add_contribution(ps, throughput * emission_found(features, s, m, dir, hit.t, bsdf_pdf), depth);
     if (depth >= f.max_depth) break;
 
@@ -113,6 +113,7 @@ struct GBufferTexel {
   vec4 geometry_cone;    // xyz geometric normal facing the camera, w ray-cone width at the hit
   vec4 albedo_emission;  // xyz the Lambert part the cache serves (bsdf_lambert_part), w luminance of the
                          // emission seen (front faces only)
+  vec4 surface;          // xy the UV (with textures: the direct pass samples the material there)
 };
 
 INLINE GBufferTexel primary_gbuffer(FrameUniforms f, uint features, uint x, uint y) {
@@ -124,15 +125,17 @@ INLINE GBufferTexel primary_gbuffer(FrameUniforms f, uint features, uint x, uint
     g.normal_material = vec4(0.0f, 0.0f, 0.0f, uintBitsToFloat(k_no_hit));
     g.geometry_cone = vec4(0.0f);
     g.albedo_emission = vec4(0.0f);
+    g.surface = vec4(0.0f);
     return g;
   }
-  Surface s = surface_at(hit, dir, features);
-  GpuMaterial m = scene_material(s.material);
+  Surface s = surface_at(f, hit, dir, features);
+  GpuMaterial m = surface_material(features, s);
   g.position_depth = vec4(s.position, hit.t);
   g.normal_material = vec4(s.ns, uintBitsToFloat(s.material));
   g.geometry_cone = vec4(s.ng, camera_cone_width(f, hit.t));
   vec3 wo = to_local(shading_frame(s), -dir);
   g.albedo_emission = vec4(bsdf_lambert_part(material_bsdf(features, m), wo), s.front ? luminance(m.emission) : 0.0f);
+  g.surface = vec4(s.uv.x, s.uv.y, 0.0f, 0.0f);
   return g;
 }
 
@@ -149,7 +152,7 @@ INLINE PathSample direct_sample(FrameUniforms f, uint features, uint flags, uint
     add_contribution(ps, sky_found(f, features, 0.0f), 0u);
     return ps;
   }
-  GpuMaterial m = scene_material(material);
+  GpuMaterial m = textured_material(features, scene_material(material), vec2(g.surface.x, g.surface.y));
   if (g.albedo_emission.w > 0.0f) add_contribution(ps, m.emission, 0u);
   Surface s;
   s.position = vec3(g.position_depth.x, g.position_depth.y, g.position_depth.z);
@@ -159,6 +162,7 @@ INLINE PathSample direct_sample(FrameUniforms f, uint features, uint flags, uint
   s.front = true;
   s.select_pdf = 0.0f;
   s.area = 0.0f;
+  s.uv = vec2(g.surface.x, g.surface.y);
   uint stream = y * f.width + x;
   ShadingFrame fr = shading_frame(s);
   Bsdf bsdf = material_bsdf(features, m);

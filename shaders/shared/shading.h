@@ -6,6 +6,7 @@
 //   GpuMaterial scene_material(uint id);
 //   GpuLight scene_light(uint index);
 //   uvec4 scene_normal_texel(uint index);  // 3 per triangle in BVH leaf order: n0, n1, n2 as float bits
+//   uvec4 scene_data_texel(uint index);    // the same shading-data buffer, for shared/textures.h
 // `features` is a mask of k_feature_* bits; the kernels pass specialization constants, so code for
 // features the scene lacks is folded away.
 #ifndef ICVK_SHARED_SHADING_H
@@ -19,6 +20,7 @@
 #include "ray.h"
 #include "rng.h"
 #include "sampling.h"
+#include "textures.h"
 #include "trig.h"
 #include "types.h"
 
@@ -34,6 +36,7 @@ struct Surface {
   bool front;         // the ray hit the front (emitting) face
   float select_pdf;   // probability the light sampler picks this triangle (0: not a light)
   float area;
+  vec2 uv;            // texture coordinates (0 without textures)
 };
 
 // Walker's alias method: O(1) choice of light i with probability select_pdf(i), from two uniform
@@ -51,8 +54,9 @@ INLINE uint choose_light(uint count, uint u_slot, uint u_coin) {
 
 INLINE vec3 texel_vec3(uvec4 t) { return vec3(uintBitsToFloat(t.x), uintBitsToFloat(t.y), uintBitsToFloat(t.z)); }
 
-// The surface a closest-hit query found, seen along `dir`.
-INLINE Surface surface_at(RayHit h, vec3 dir, uint features) {
+// The surface a closest-hit query found, seen along `dir`; with normal maps, its shading normal is
+// the material's bent one.
+INLINE Surface surface_at(FrameUniforms f, RayHit h, vec3 dir, uint features) {
   uint base = k_bvh_triangle_texels * h.prim;
   uvec4 a = bvh_triangle_texel(base);
   uvec4 b = bvh_triangle_texel(base + 1u);
@@ -83,6 +87,15 @@ INLINE Surface surface_at(RayHit h, vec3 dir, uint features) {
   s.material = b.w;
   s.select_pdf = uintBitsToFloat(c.w);
   s.area = 0.5f * len;
+  s.uv = vec2(0.0f);
+  if ((features & k_feature_textures) != 0u) s.uv = surface_uv(f.surface_base, h.prim, h.b1, h.b2);
+  if ((features & k_feature_normal_maps) != 0u) {
+    vec4 t = surface_tangent(f.surface_base, h.prim, h.b1, h.b2);
+    if (!s.front) t = vec4(-t.x, -t.y, -t.z, t.w);  // the frame flips with the normal
+    vec3 bent = normal_mapped(features, scene_material(s.material), s.uv, s.ns, t);
+    // A bent normal that faces away from the viewer's side is not used (it would shade the back).
+    if (dot(bent, s.ng) > 0.0f) s.ns = bent;
+  }
   return s;
 }
 
@@ -158,6 +171,11 @@ INLINE vec3 next_event(FrameUniforms f, uint features, Surface s, ShadingFrame f
     }
   }
   return sum;
+}
+
+// The material at surface s: the table's, times its textures at s.uv.
+INLINE GpuMaterial surface_material(uint features, Surface s) {
+  return textured_material(features, scene_material(s.material), s.uv);
 }
 
 // Emission found at surface s by a unit-direction ray `dir` of length t from a BSDF sample of

@@ -65,6 +65,7 @@ ICVK_STRUCT(RayHit)
 
 // Per-frame constants every render pass reads (one uniform buffer): the camera, the image, the
 // sky and the light list, and the path tracer's settings. Filled by src/render/frame_setup.cpp.
+// surface_base is the shading-data texel of the triangles' UVs and tangents (shared/textures.h).
 #define ICVK_FIELDS_FrameUniforms(F) \
   F(vec3, cam_position)              \
   F(float, cam_tan_half_fov)         \
@@ -83,12 +84,13 @@ ICVK_STRUCT(RayHit)
   F(float, light_total_power)        \
   F(float, scene_radius)             \
   F(uint, pixel_centres)             \
-  F(uint, reserved1)
+  F(uint, surface_base)
 ICVK_STRUCT(FrameUniforms)
 
 // A material (shared/bsdf.h reads it): flags & k_material_type_mask is the lobe (k_material_*),
 // roughness the glTF perceptual roughness (alpha = roughness^2), specular the lobe's F0 or ks,
-// exponent Phong's n. The reserved vec4 holds the participating medium of a later issue.
+// exponent Phong's n; texture_block the shading-data texel of its texture references
+// (shared/textures.h; 0: none). The reserved vec4 holds the participating medium of a later issue.
 #define ICVK_FIELDS_GpuMaterial(F) \
   F(vec3, albedo)                  \
   F(uint, flags)                   \
@@ -98,7 +100,7 @@ ICVK_STRUCT(FrameUniforms)
   F(float, metallic)               \
   F(float, specular_weight)        \
   F(float, exponent)               \
-  F(uint, reserved0)               \
+  F(uint, texture_block)           \
   F(uint, reserved1)               \
   F(vec4, medium_reserved)
 ICVK_STRUCT(GpuMaterial)

@@ -48,6 +48,7 @@ RenderResult render_cpu(const Scene& scene, const RenderOptions& options, const 
   acc.normal_material.resize(n);
   acc.geometry_cone.resize(n);
   acc.albedo_emission.resize(n);
+  acc.surface.resize(n);
 
   parallel_pixels(w, h, tables, threads, [&](uint32_t x, uint32_t y) {
     const size_t i = size_t{y} * w + x;
@@ -56,6 +57,7 @@ RenderResult render_cpu(const Scene& scene, const RenderOptions& options, const 
     acc.normal_material[i] = g.normal_material;
     acc.geometry_cone[i] = g.geometry_cone;
     acc.albedo_emission[i] = g.albedo_emission;
+    acc.surface[i] = g.surface;
   });
 
   RenderResult r;
@@ -66,7 +68,8 @@ RenderResult render_cpu(const Scene& scene, const RenderOptions& options, const 
     std::atomic<uint64_t> pass_rays{0};
     parallel_pixels(w, h, tables, threads, [&](uint32_t x, uint32_t y) {
       const size_t i = size_t{y} * w + x;
-      gpu::GBufferTexel g{acc.position_depth[i], acc.normal_material[i], acc.geometry_cone[i], acc.albedo_emission[i]};
+      gpu::GBufferTexel g{acc.position_depth[i], acc.normal_material[i], acc.geometry_cone[i], acc.albedo_emission[i],
+                          acc.surface[i]};
       const gpu::PathSample s = options.method == RenderMethod::Direct
                                     ? gpu::direct_sample(frame, features, 0u, x, y, samples, g)
                                     : gpu::path_trace_sample(frame, features, x, y, samples);
@@ -84,6 +87,7 @@ RenderResult render_cpu(const Scene& scene, const RenderOptions& options, const 
   finish_images(acc, w, h, samples, r);
   r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   r.device = "cpu (" + std::to_string(threads) + " threads)";
+  r.textures = tables.textures;
   return r;
 }
 

@@ -30,6 +30,7 @@ gpu::FrameUniforms frame_uniforms(const Scene& scene, const SceneTables& tables,
   f.sky_radiance = scene.sky_radiance;
   f.seed = options.seed;
   f.pixel_centres = options.pixel_centres ? 1u : 0u;
+  f.surface_base = tables.surface_base;
   f.max_depth = effective_max_depth(options);
   f.rr_start_depth = options.rr_start_depth;
   const bool has_lights = (tables.feature_mask & gpu::k_feature_lights) != 0u;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ic/ic_settings.h"
+#include "render/texture_tables.h"
 #include "scene/scene.h"
 #include "shared/types.h"
 
@@ -96,6 +97,7 @@ struct RenderResult {
   std::vector<CompiledPipeline> compiled;  // pipelines this render dispatched first
   double gpu_idle_ms = 0.0;     // GPU time between passes within submissions (timestamp gaps)
   std::string device;           // "llvmpipe (LLVM 15...)" or "cpu (2 threads)"
+  TextureTableStats textures;   // the textures on the device (fitted to the budget)
   // With RenderOptions::variance: per value (RGB), the variance of the pixel's estimate (of the
   // mean, not of one sample), of the colour and of the indirect light; and the image's relative
   // standard error (src/render/render_output.h).

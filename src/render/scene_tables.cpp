@@ -131,6 +131,8 @@ SceneTables build_scene_tables(const Scene& scene) {
     t.materials.push_back(g);
   }
 
+  const bool textures = t.features.has_textures;
+  bool unlisted_emitters = false;
   // Lights in BVH leaf order; each triangle's select pdf goes into its texel 2.w (read on hits).
   const uint32_t triangles = static_cast<uint32_t>(t.bvh.triangles.size() / gpu::k_bvh_triangle_texels);
   std::vector<double> power;
@@ -139,6 +141,12 @@ SceneTables build_scene_tables(const Scene& scene) {
     uint32_t material = t.bvh.triangles[3 * size_t{i} + 1].w;
     glm::vec3 e = scene.materials[material].emission;
     if (!(gpu::luminance(e) > 0.0f)) continue;
+    // An emissive texture varies over the triangle: next-event estimation, which knows each light
+    // by one emission, leaves it out (select_pdf 0), and paths find its light where they hit it.
+    if (textures && scene.materials[material].emissive_texture.used()) {
+      unlisted_emitters = true;
+      continue;
+    }
     glm::vec3 v0 = gpu::triangle_vertex(t.bvh.triangles[3 * size_t{i}]);
     glm::vec3 e1 = gpu::triangle_vertex(t.bvh.triangles[3 * size_t{i} + 1]) - v0;
     glm::vec3 e2 = gpu::triangle_vertex(t.bvh.triangles[3 * size_t{i} + 2]) - v0;
@@ -174,13 +182,20 @@ SceneTables build_scene_tables(const Scene& scene) {
   } else {
     t.shading_normals.push_back(glm::uvec4(0u));
   }
+  if (textures) {
+    std::vector<uint32_t> leaf_original(triangles);
+    for (uint32_t i = 0; i < triangles; ++i) leaf_original[i] = t.bvh.triangles[3 * size_t{i}].w;
+    t.surface_base = append_texture_tables(scene, leaf_original, t.shading_normals, t.materials, t.textures);
+  }
 
   t.feature_mask = (t.features.has_sky ? gpu::k_feature_sky : 0u) |
-                   (light_triangle.empty() ? 0u : gpu::k_feature_lights) |
+                   (light_triangle.empty() && !unlisted_emitters ? 0u : gpu::k_feature_lights) |
                    (scene.normals.empty() ? 0u : gpu::k_feature_normals) |
                    (t.features.has_lobe[uint32_t(MaterialType::conductor)] ? gpu::k_feature_conductor : 0u) |
                    (t.features.has_lobe[uint32_t(MaterialType::plastic)] ? gpu::k_feature_plastic : 0u) |
-                   (t.features.has_lobe[uint32_t(MaterialType::phong)] ? gpu::k_feature_phong : 0u);
+                   (t.features.has_lobe[uint32_t(MaterialType::phong)] ? gpu::k_feature_phong : 0u) |
+                   (textures ? gpu::k_feature_textures : 0u) |
+                   (t.features.has_normal_maps ? gpu::k_feature_normal_maps : 0u);
   t.scene_radius = 0.5f * glm::length(bounds.extent());
   return t;
 }

@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include "accel/gpu_bvh.h"
+#include "render/texture_tables.h"
 #include "scene/scene.h"
 #include "shared/types.h"
 
@@ -18,7 +19,11 @@ struct SceneTables {
   GpuBvh bvh;                                // triangle texel 2.w holds each triangle's light select pdf
   std::vector<gpu::GpuMaterial> materials;
   std::vector<gpu::GpuLight> lights;         // one dummy entry when the scene has none
-  std::vector<glm::uvec4> shading_normals;   // 3 per BVH triangle, or one dummy texel without normals
+  // The shading data: 3 normals per BVH triangle (or one dummy texel without normals), then with
+  // textures the surface attributes from surface_base on, the textures and the texture blocks.
+  std::vector<glm::uvec4> shading_normals;
+  uint32_t surface_base = 0;
+  TextureTableStats textures;
   SceneFeatures features;
   uint32_t feature_mask = 0;                 // k_feature_* bits
   float total_light_power = 0.0f;            // sum of pi * area * luminance(emission)

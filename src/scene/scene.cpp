@@ -7,6 +7,14 @@ namespace {
 
 bool any_positive(const glm::vec3& v) { return v.x > 0.0f || v.y > 0.0f || v.z > 0.0f; }
 
+const TextureRef& slot_texture(const Material& m, int slot) {
+  return slot == 0 ? m.base_color_texture : slot == 1 ? m.metallic_roughness_texture : slot == 2 ? m.normal_texture : m.emissive_texture;
+}
+
+bool valid_texture(const Scene& scene, const TextureRef& r) {
+  return r.used() && static_cast<size_t>(r.texture) < scene.textures.size();
+}
+
 }  // namespace
 
 uint64_t scene_content_hash(const Scene& scene) {
@@ -25,6 +33,22 @@ uint64_t scene_content_hash(const Scene& scene) {
     if (!m.glossy()) continue;
     h = hash_vec3(m.specular, hash_u32(static_cast<uint32_t>(m.type), h));
     for (float v : {m.roughness, m.metallic, m.specular_weight, m.exponent}) h = hash_vec3(glm::vec3(v), h);
+    for (int slot = 0; slot < 4; ++slot) {
+      const TextureRef& r = slot_texture(m, slot);
+      if (!r.used()) continue;
+      h = hash_u32(static_cast<uint32_t>(slot), hash_u32(static_cast<uint32_t>(r.texture), h));
+      h = hash_vec3(glm::vec3(r.offset, r.rotation), hash_vec3(glm::vec3(r.scale, r.strength), h));
+    }
+  }
+  // UVs, tangents and textures only when there are any (a scene without keeps its old hash).
+  if (!scene.uvs.empty()) h = hash_u32(1u, h);
+  for (const glm::vec2& uv : scene.uvs) h = hash_vec3(glm::vec3(uv, 0.0f), h);
+  if (!scene.tangents.empty()) h = hash_u32(2u, h);
+  for (const glm::vec4& t : scene.tangents) h = hash_vec3(glm::vec3(t.w), hash_vec3(glm::vec3(t), h));
+  for (const Texture& t : scene.textures) {
+    h = hash_u32(t.width, hash_u32(t.height, hash_u32(3u, h)));
+    h = hash_u32((t.repeat_s ? 1u : 0u) | (t.repeat_t ? 2u : 0u) | (t.nearest ? 4u : 0u), h);
+    h = fnv1a(t.rgba.data(), t.rgba.size(), h);
   }
   return hash_vec3(scene.sky_radiance, h);
 }
@@ -42,6 +66,16 @@ SceneFeatures scene_features(const Scene& scene) {
     if (lambert_part && any_positive(m.albedo)) f.has_diffuse = true;
   }
   f.has_emissive_triangles = f.emissive_triangle_count > 0;
+  std::vector<bool> used(scene.materials.size(), false);
+  for (uint32_t id : scene.material_ids) used[id] = true;
+  for (size_t i = 0; i < used.size(); ++i) {
+    if (!used[i]) continue;
+    const Material& m = scene.materials[i];
+    for (int slot = 0; slot < 4; ++slot) f.has_textures = f.has_textures || valid_texture(scene, slot_texture(m, slot));
+    f.has_normal_maps = f.has_normal_maps || valid_texture(scene, m.normal_texture);
+  }
+  f.has_textures = f.has_textures && !scene.uvs.empty();
+  f.has_normal_maps = f.has_normal_maps && f.has_textures && !scene.tangents.empty();
   f.has_shading_normals = !scene.normals.empty();
   return f;
 }
@@ -53,6 +87,8 @@ std::vector<std::string> feature_names(const SceneFeatures& features) {
     names.push_back("emissive-triangles (" + std::to_string(features.emissive_triangle_count) + ")");
   }
   if (features.has_shading_normals) names.push_back("shading-normals");
+  if (features.has_textures) names.push_back("textures");
+  if (features.has_normal_maps) names.push_back("normal-maps");
   static const char* const lobe_names[k_material_type_count] = {"", "conductor", "plastic", "phong"};
   for (uint32_t t = 1; t < k_material_type_count; ++t) {
     if (features.has_lobe[t]) names.push_back(lobe_names[t]);

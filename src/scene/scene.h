@@ -89,6 +89,7 @@ struct RenderSettings {
   uint32_t max_depth = 8;        // path vertices after the camera ray
   uint32_t rr_start_depth = 3;   // Russian roulette from this depth on
   uint32_t seed = 0;
+  uint32_t texture_budget_mb = 256;  // device memory for textures; larger ones are halved to fit
 };
 
 // A triangle soup. Triangle t has vertices positions[3t], [3t+1], [3t+2] (counter-clockwise seen
@@ -128,6 +129,8 @@ struct SceneFeatures {
   // is compiled into the kernels only when a triangle uses it.
   bool has_lobe[k_material_type_count] = {};
   bool has_glossy() const { return has_lobe[1] || has_lobe[2] || has_lobe[3]; }
+  bool has_textures = false;     // a material triangles use samples a texture (and there are UVs)
+  bool has_normal_maps = false;  // ... has a normal map (and there are tangents)
   // Later: has_media (volume records).
 };
 

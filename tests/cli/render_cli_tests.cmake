@@ -68,7 +68,7 @@ icvk_render_rejects(cli.render.missing_obj_file "data/no-such-mesh\\.obj: no suc
                     ${icvk_data}/no-such-mesh.obj ${icvk_tiny} -o out.exr)
 icvk_render_rejects(cli.render.unknown_scene_name "no scene named 'no-such-scene'; looked for:.*no-such-scene\\.json"
                     no-such-scene ${icvk_tiny} -o out.exr)
-icvk_render_rejects(cli.render.unsupported_scene_type "mtl_albedo_range\\.mtl: unsupported scene file type '\\.mtl' \\(expected \\.json or \\.obj\\)"
+icvk_render_rejects(cli.render.unsupported_scene_type "mtl_albedo_range\\.mtl: unsupported scene file type '\\.mtl' \\(expected \\.json, \\.obj, \\.gltf or \\.glb\\)"
                     ${icvk_bad}/mtl_albedo_range.mtl ${icvk_tiny} -o out.exr)
 icvk_render_rejects(cli.render.scene_is_a_directory "data/good: not a file" ${icvk_good} ${icvk_tiny} -o out.exr)
 icvk_render_usage_error(cli.render.scene_required "SCENE is required")

@@ -466,8 +466,10 @@ TEST_F(Cache, CornellIndirectIsWithinTheBiasBoundAndGradientsHelp) {
 // Glossy surfaces before radiance caching: the cache serves the Lambertian part and the direct
 // pass path-traces the rest per pixel, so the image is the path tracer's up to the cache's own
 // error on the diffuse part. A conductor pixel gets no record (its Lambertian part is 0).
-TEST_F(Cache, GlossySceneMatchesThePathTracer) {
-  const Scene scene = builtin("cornell-glossy");
+class GlossyCache : public Cache, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(GlossyCache, MatchesThePathTracer) {
+  const Scene scene = builtin(GetParam());
   const uint32_t size = 40;
   RenderOptions pt = ic_options(scene, size);
   pt.method = RenderMethod::PathTrace;
@@ -492,6 +494,15 @@ TEST_F(Cache, GlossySceneMatchesThePathTracer) {
   EXPECT_GT(channel_mean(r.indirect, 1).mean, 0.0);
   EXPECT_LT(channel_mean(direct.indirect, 1).mean, 1e-6);
 }
+
+// The glossy box, and the glTF room (textures: the G-buffer carries the UV the direct pass shades
+// with; normal maps; a metal sphere).
+INSTANTIATE_TEST_SUITE_P(Scenes, GlossyCache,
+                         ::testing::Values("cornell-glossy", ICVK_SOURCE_DIR "/assets/scenes/textured/textured.gltf"),
+                         [](const ::testing::TestParamInfo<const char*>& param) {
+                           return std::string(param.param).find("gltf") != std::string::npos ? std::string("textured")
+                                                                                                : std::string("cornellglossy");
+                         });
 
 TEST_F(Cache, RecordsAndPixelsStayFiniteInCornersAndAtGrazingAngles) {
   Scene scene = builtin("cornell-box");

@@ -96,8 +96,9 @@ TEST_F(Render, SameSeedIsBitIdenticalAndAnotherSeedIsNot) {
 // for pixel the results agree to float rounding, except where rounding flips a branch (a ray that
 // grazes an edge, a roulette draw at its threshold).
 TEST_F(Render, GpuMatchesCpuReferenceRenderer) {
-  // The diffuse box, and the glossy one with every lobe of shared/bsdf.h.
-  for (const char* name : {"cornell-box", "cornell-glossy"}) {
+  // The diffuse box, the glossy one with every lobe of shared/bsdf.h, and the glTF room with
+  // textures and normal maps.
+  for (const char* name : {"cornell-box", "cornell-glossy", ICVK_SOURCE_DIR "/assets/scenes/textured/textured.gltf"}) {
   SCOPED_TRACE(name);
   const Scene scene = builtin(name);
   for (RenderMethod method : {RenderMethod::PathTrace, RenderMethod::Direct}) {
