@@ -142,11 +142,12 @@ TEST_P(StoredReference, PatchMeansMatch) {
   std::ifstream in(ICVK_SOURCE_DIR "/tests/data/" + name + "-reference.json");
   ASSERT_TRUE(in) << "missing tests/data/" << name << "-reference.json";
   const nlohmann::json ref = nlohmann::json::parse(in);
-  const Scene scene = builtin(name.c_str());
+  const Scene scene = name == "textured" ? load_scene(ICVK_SOURCE_DIR "/assets/scenes/textured/textured.gltf")
+                                         : builtin(name.c_str());
   const uint32_t size = ref.at("resolution"), patch = ref.at("patch");
   // Glossy paths (light reflected off metal onto the walls) are heavy-tailed: the glossy box takes
   // more samples.
-  const uint32_t spp = name == "cornell-glossy" ? 64 : 16;
+  const uint32_t spp = name == "cornell-box" ? 16 : 64;
   const RenderResult a = render(scene, small(scene, size, spp, 101));
   const RenderResult b = render(scene, small(scene, size, spp, 202));
   const std::vector<PatchStats> patches = patch_means_from_pair(a.color, b.color, size, patch);
@@ -173,8 +174,9 @@ TEST_P(StoredReference, PatchMeansMatch) {
   EXPECT_LE(outside, 2 + patches.size() * 3 / 100) << "worst z " << worst;
 }
 
-// The diffuse box, and the glossy one (every lobe: its reference locks the BSDF layer's estimates).
-INSTANTIATE_TEST_SUITE_P(Scenes, StoredReference, ::testing::Values("cornell-box", "cornell-glossy"),
+// The diffuse box, the glossy one (every lobe: its reference locks the BSDF layer's estimates) and
+// the glTF room (textures, normal maps).
+INSTANTIATE_TEST_SUITE_P(Scenes, StoredReference, ::testing::Values("cornell-box", "cornell-glossy", "textured"),
                          [](const ::testing::TestParamInfo<const char*>& param) {
                            std::string s = param.param;
                            std::erase(s, '-');

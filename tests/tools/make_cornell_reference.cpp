@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
     }
     const nlohmann::json out = {
         {"description",
-         name + " (assets/scenes/" + name + ".json) patch means of the path tracer, for tests/gpu/render_test.cpp. "
+         "Scene " + name + " (a builtin name or a path from the build directory) patch means of the path tracer, "
+         "for tests/gpu/render_test.cpp. "
          "Made by tests/tools/make_cornell_reference.cpp: two GPU renders of " + std::to_string(spp) +
              " spp each (seeds 1000 and 2000, max depth " + std::to_string(o.max_depth) + ", Russian roulette from " +
              std::to_string(o.rr_start_depth) + "), averaged; error is the standard error of each mean, estimated "
