@@ -233,8 +233,6 @@ void download_gbuffer(vk::Context& ctx, const RenderBuffers& buffers, size_t pix
   acc.normal_material = buffers.gbuffer[1].download<glm::vec4>(ctx, pixels);
   acc.geometry_cone = buffers.gbuffer[2].download<glm::vec4>(ctx, pixels);
   acc.albedo_emission = buffers.gbuffer[3].download<glm::vec4>(ctx, pixels);
-  acc.surface = buffers.gbuffer[4].size() >= pixels * sizeof(glm::vec4) ? buffers.gbuffer[4].download<glm::vec4>(ctx, pixels)
-                                                                          : std::vector<glm::vec4>(pixels, glm::vec4(0.0f));
 }
 
 }  // namespace icvk

@@ -29,7 +29,6 @@ const uint c_features = (c_has_sky ? k_feature_sky : 0u) | (c_has_lights ? k_fea
 
 uvec4 bvh_node_texel(uint index) { return texelFetch(u_bvh_nodes, int(index)); }
 uvec4 bvh_triangle_texel(uint index) { return texelFetch(u_bvh_triangles, int(index)); }
-uvec4 scene_normal_texel(uint index) { return texelFetch(u_shading_normals, int(index)); }
 uvec4 scene_data_texel(uint index) { return texelFetch(u_shading_normals, int(index)); }
 GpuMaterial scene_material(uint id) { return materials[id]; }
 GpuLight scene_light(uint index) { return lights[index]; }

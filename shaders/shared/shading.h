@@ -5,8 +5,8 @@
 // The includer defines, besides the BVH texel readers (bvh_traverse.h):
 //   GpuMaterial scene_material(uint id);
 //   GpuLight scene_light(uint index);
-//   uvec4 scene_normal_texel(uint index);  // 3 per triangle in BVH leaf order: n0, n1, n2 as float bits
-//   uvec4 scene_data_texel(uint index);    // the same shading-data buffer, for shared/textures.h
+//   uvec4 scene_data_texel(uint index);  // the shading data: 3 normals per triangle in BVH leaf order
+//                                        // (n0, n1, n2 as float bits), then shared/textures.h's
 // `features` is a mask of k_feature_* bits; the kernels pass specialization constants, so code for
 // features the scene lacks is folded away.
 #ifndef ICVK_SHARED_SHADING_H
@@ -75,9 +75,9 @@ INLINE Surface surface_at(FrameUniforms f, RayHit h, vec3 dir, uint features) {
   s.position = v0 + h.b1 * e1 + h.b2 * e2;
   s.ns = s.ng;
   if ((features & k_feature_normals) != 0u) {
-    vec3 n0 = texel_vec3(scene_normal_texel(base));
-    vec3 n1 = texel_vec3(scene_normal_texel(base + 1u));
-    vec3 n2 = texel_vec3(scene_normal_texel(base + 2u));
+    vec3 n0 = texel_vec3(scene_data_texel(base));
+    vec3 n1 = texel_vec3(scene_data_texel(base + 1u));
+    vec3 n2 = texel_vec3(scene_data_texel(base + 2u));
     vec3 ns = (1.0f - h.b1 - h.b2) * n0 + h.b1 * n1 + h.b2 * n2;
     float l = length(ns);
     ns = s.front ? ns : -ns;

@@ -34,7 +34,6 @@ class CpuShadingBinding {
 namespace icvk::gpu {
 inline GpuMaterial scene_material(glm::uint id) { return t_cpu_shading.materials[id]; }
 inline GpuLight scene_light(glm::uint index) { return t_cpu_shading.lights[index]; }
-inline glm::uvec4 scene_normal_texel(glm::uint index) { return t_cpu_shading.normals[index]; }
 inline glm::uvec4 scene_data_texel(glm::uint index) { return t_cpu_shading.normals[index]; }
 }  // namespace icvk::gpu
 

@@ -10,18 +10,9 @@
 namespace icvk {
 namespace {
 
-const TextureRef* slot_ref(const Material& m, uint32_t slot) {
-  switch (slot) {
-    case gpu::k_slot_base_color: return &m.base_color_texture;
-    case gpu::k_slot_metallic_roughness: return &m.metallic_roughness_texture;
-    case gpu::k_slot_normal: return &m.normal_texture;
-    default: return &m.emissive_texture;
-  }
-}
-
-bool valid(const Scene& scene, const TextureRef& r) {
-  return r.used() && static_cast<size_t>(r.texture) < scene.textures.size();
-}
+static_assert(gpu::k_slot_base_color == 0 && gpu::k_slot_metallic_roughness == 1 && gpu::k_slot_normal == 2 &&
+                  gpu::k_slot_emissive == 3 && k_texture_slots == 4,
+              "Material::texture's slot order is the shading data's");
 
 uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
 
@@ -87,9 +78,9 @@ uint32_t append_texture_tables(const Scene& scene, const std::vector<uint32_t>& 
   std::vector<int32_t> used_index(scene.textures.size(), -1);
   std::vector<Texture> used;
   for (uint32_t id = 0; id < scene.materials.size(); ++id)
-    for (uint32_t slot = 0; slot < 4; ++slot) {
-      const TextureRef& r = *slot_ref(scene.materials[id], slot);
-      if (!valid(scene, r) || used_index[size_t(r.texture)] >= 0) continue;
+    for (uint32_t slot = 0; slot < k_texture_slots; ++slot) {
+      const TextureRef& r = scene.materials[id].texture(slot);
+      if (!scene.has_texture(r) || used_index[size_t(r.texture)] >= 0) continue;
       used_index[size_t(r.texture)] = static_cast<int32_t>(used.size());
       used.push_back(scene.textures[size_t(r.texture)]);
     }
@@ -124,12 +115,12 @@ uint32_t append_texture_tables(const Scene& scene, const std::vector<uint32_t>& 
   for (uint32_t id = 0; id < scene.materials.size(); ++id) {
     const Material& m = scene.materials[id];
     bool any = false;
-    for (uint32_t slot = 0; slot < 4; ++slot) any = any || valid(scene, *slot_ref(m, slot));
+    for (uint32_t slot = 0; slot < k_texture_slots; ++slot) any = any || scene.has_texture(m.texture(slot));
     if (!any) continue;
     materials[id].texture_block = static_cast<uint32_t>(texels.size());
-    for (uint32_t slot = 0; slot < 4; ++slot) {
-      const TextureRef& r = *slot_ref(m, slot);
-      const bool on = valid(scene, r);
+    for (uint32_t slot = 0; slot < k_texture_slots; ++slot) {
+      const TextureRef& r = m.texture(slot);
+      const bool on = scene.has_texture(r);
       // uv' = T(offset) R(rotation) S(scale) uv, KHR_texture_transform's order and sign.
       const float c = std::cos(r.rotation), s = std::sin(r.rotation);
       const glm::mat2 rs(glm::vec2(c * r.scale.x, -s * r.scale.x), glm::vec2(s * r.scale.y, c * r.scale.y));

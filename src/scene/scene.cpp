@@ -7,14 +7,6 @@ namespace {
 
 bool any_positive(const glm::vec3& v) { return v.x > 0.0f || v.y > 0.0f || v.z > 0.0f; }
 
-const TextureRef& slot_texture(const Material& m, int slot) {
-  return slot == 0 ? m.base_color_texture : slot == 1 ? m.metallic_roughness_texture : slot == 2 ? m.normal_texture : m.emissive_texture;
-}
-
-bool valid_texture(const Scene& scene, const TextureRef& r) {
-  return r.used() && static_cast<size_t>(r.texture) < scene.textures.size();
-}
-
 }  // namespace
 
 uint64_t scene_content_hash(const Scene& scene) {
@@ -33,8 +25,8 @@ uint64_t scene_content_hash(const Scene& scene) {
     if (!m.glossy()) continue;
     h = hash_vec3(m.specular, hash_u32(static_cast<uint32_t>(m.type), h));
     for (float v : {m.roughness, m.metallic, m.specular_weight, m.exponent}) h = hash_vec3(glm::vec3(v), h);
-    for (int slot = 0; slot < 4; ++slot) {
-      const TextureRef& r = slot_texture(m, slot);
+    for (uint32_t slot = 0; slot < k_texture_slots; ++slot) {
+      const TextureRef& r = m.texture(slot);
       if (!r.used()) continue;
       h = hash_u32(static_cast<uint32_t>(slot), hash_u32(static_cast<uint32_t>(r.texture), h));
       h = hash_vec3(glm::vec3(r.offset, r.rotation), hash_vec3(glm::vec3(r.scale, r.strength), h));
@@ -56,23 +48,23 @@ uint64_t scene_content_hash(const Scene& scene) {
 SceneFeatures scene_features(const Scene& scene) {
   SceneFeatures f;
   f.has_sky = any_positive(scene.sky_radiance);
+  // Per triangle only what counts triangles; the rest once per material triangles use.
+  std::vector<bool> used(scene.materials.size(), false);
   for (uint32_t id : scene.material_ids) {
     if (any_positive(scene.materials[id].emission)) ++f.emissive_triangle_count;
-    const Material& m = scene.materials[id];
+    used[id] = true;
+  }
+  f.has_emissive_triangles = f.emissive_triangle_count > 0;
+  for (size_t i = 0; i < used.size(); ++i) {
+    if (!used[i]) continue;
+    const Material& m = scene.materials[i];
     const MaterialType type = effective_type(m);
     f.has_lobe[static_cast<uint32_t>(type)] = true;
     const bool lambert_part = type == MaterialType::diffuse || type == MaterialType::phong ||
                               (type == MaterialType::plastic && m.metallic < 1.0f);
     if (lambert_part && any_positive(m.albedo)) f.has_diffuse = true;
-  }
-  f.has_emissive_triangles = f.emissive_triangle_count > 0;
-  std::vector<bool> used(scene.materials.size(), false);
-  for (uint32_t id : scene.material_ids) used[id] = true;
-  for (size_t i = 0; i < used.size(); ++i) {
-    if (!used[i]) continue;
-    const Material& m = scene.materials[i];
-    for (int slot = 0; slot < 4; ++slot) f.has_textures = f.has_textures || valid_texture(scene, slot_texture(m, slot));
-    f.has_normal_maps = f.has_normal_maps || valid_texture(scene, m.normal_texture);
+    for (uint32_t slot = 0; slot < k_texture_slots; ++slot) f.has_textures = f.has_textures || scene.has_texture(m.texture(slot));
+    f.has_normal_maps = f.has_normal_maps || scene.has_texture(m.normal_texture);
   }
   f.has_textures = f.has_textures && !scene.uvs.empty();
   f.has_normal_maps = f.has_normal_maps && f.has_textures && !scene.tangents.empty();

@@ -75,7 +75,12 @@ struct Material {
   // A later issue adds a participating medium here; docs/scene-format.md reserves "medium".
 
   bool glossy() const { return type != MaterialType::diffuse; }
+  // Slot s of the four above, in that order (shared/texture_layout.h's k_slot_*).
+  const TextureRef& texture(uint32_t slot) const {
+    return slot == 0 ? base_color_texture : slot == 1 ? metallic_roughness_texture : slot == 2 ? normal_texture : emissive_texture;
+  }
 };
+inline constexpr uint32_t k_texture_slots = 4;
 
 // The lobe a material renders with: a plastic with no specular (KHR_materials_specular
 // specularFactor 0) and no metal is exactly Lambertian, and costs no glossy code.
@@ -115,6 +120,8 @@ struct Scene {
   std::vector<std::string> warnings;
 
   size_t triangle_count() const { return material_ids.size(); }
+  // r names one of this scene's textures.
+  bool has_texture(const TextureRef& r) const { return r.used() && static_cast<size_t>(r.texture) < textures.size(); }
 };
 
 // Which effects a scene calls for. Passes and specialization constants follow from it, so a scene

@@ -487,12 +487,25 @@ TEST_P(GlossyCache, MatchesThePathTracer) {
     EXPECT_NEAR(got_all, want_all, 0.03 * want_all) << "channel " << c;
   }
   for (float v : r.color) ASSERT_TRUE(std::isfinite(v));
-  // Without the per-pixel rest, the image would miss the glossy indirect light: check it is there.
-  RenderOptions no_rest = o;
-  no_rest.method = RenderMethod::Direct;
-  const RenderResult direct = render(scene, no_rest);
-  EXPECT_GT(channel_mean(r.indirect, 1).mean, 0.0);
-  EXPECT_LT(channel_mean(direct.indirect, 1).mean, 1e-6);
+  // On metal (Lambertian part 0: albedo layer 0) no record serves anything, so all of the pixel's
+  // indirect light is the per-pixel rest: it must be there, and match the path tracer's.
+  double got_metal = 0.0, want_metal = 0.0;
+  size_t metal = 0;
+  for (size_t i = 0; i < size_t{size} * size; ++i) {
+    const bool hit = std::isfinite(r.depth[i]);
+    const bool no_lambert = r.albedo[3 * i] == 0.0f && r.albedo[3 * i + 1] == 0.0f && r.albedo[3 * i + 2] == 0.0f;
+    if (!hit || !no_lambert) continue;
+    ++metal;
+    got_metal += r.indirect[3 * i + 1];
+    want_metal += ref.indirect[3 * i + 1];
+  }
+  std::printf("%zu metal pixels: mean indirect (green) %.5f, path tracer %.5f\n", metal, got_metal / double(metal),
+              want_metal / double(metal));
+  ASSERT_GE(metal, 50u) << "the scene should show metal";
+  EXPECT_GT(got_metal, 0.0);
+  // At these sample counts the metal pixels' mean is noisy: +7.8 % (glossy box) and +4.2 % (glTF
+  // room) here, -0.9 % for the box with 512 spp against 2048.
+  EXPECT_NEAR(got_metal, want_metal, 0.15 * want_metal);
 }
 
 // The glossy box, and the glTF room (textures: the G-buffer carries the UV the direct pass shades
