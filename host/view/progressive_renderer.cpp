@@ -48,18 +48,14 @@ struct ProgressiveRenderer::State {
   Scene scene;
   SceneTables tables;
   RenderBuffers buffers;
-  // The cache's records so far, and the options they were made with.
-  std::shared_ptr<const std::vector<gpu::IcRecord>> records;
-  RenderOptions records_options;
-
   State(const vk::ContextOptions& o, const Scene& s, const RenderOptions& first)
       : ctx(o), pipelines(ctx), scene(s), tables(build_scene_tables(scene)),
         buffers(ctx, tables, frame_uniforms(scene, tables, first), size_t{first.width} * first.height) {}
 };
 
 ProgressiveRenderer::ProgressiveRenderer(const vk::ContextOptions& options, const Scene& scene, uint32_t width,
-                                         uint32_t height)
-    : width_(width), height_(height) {
+                                         uint32_t height, KeptRecords initial)
+    : width_(width), height_(height), kept_(std::move(initial)) {
   RenderOptions first = default_render_options(scene);
   first.width = width;
   first.height = height;
@@ -91,6 +87,11 @@ uint64_t ProgressiveRenderer::submit(const ViewJob& job) {
 std::shared_ptr<const ViewSnapshot> ProgressiveRenderer::snapshot() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return snapshot_;
+}
+
+KeptRecords ProgressiveRenderer::kept_records() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return kept_;
 }
 
 std::string ProgressiveRenderer::status() const {
@@ -166,7 +167,8 @@ void ProgressiveRenderer::run_job(const ViewJob& job, uint64_t generation) {
   const MethodInfo& method = method_info(o.method);
   if (method.render_cache) {
     RenderOptions with_records = o;
-    if (st.records && same_records(st.records_options, o)) with_records.ic_initial_records = st.records;
+    const KeptRecords kept = kept_records();
+    if (kept.records && same_records(kept.options, o)) with_records.ic_initial_records = kept.records;
     const RenderProgress progress = [&](uint32_t samples, uint64_t) {
       set_status(std::string(method.name) + ": direct pass " + std::to_string(samples) + " of " + std::to_string(o.spp) +
                  " spp");
@@ -181,8 +183,9 @@ void ProgressiveRenderer::run_job(const ViewJob& job, uint64_t generation) {
                         progress, cache_progress);
     // Records made before an interruption are as valid as the others: the next view keeps them.
     if (!r.ic_records.empty()) {
-      st.records = std::make_shared<const std::vector<gpu::IcRecord>>(r.ic_records);
-      st.records_options = o;
+      std::lock_guard<std::mutex> lock(mutex_);
+      kept_.records = std::make_shared<const std::vector<gpu::IcRecord>>(r.ic_records);
+      kept_.options = o;
     }
     if (r.interrupted || superseded(generation)) return;
     auto s = std::make_shared<ViewSnapshot>();

@@ -29,6 +29,13 @@ struct ViewJob {
   RenderOptions options;
 };
 
+// The cache's records and the options they were made with: kept from view to view, and across a
+// new renderer of another image size (a window resize), since records are world-space.
+struct KeptRecords {
+  std::shared_ptr<const std::vector<gpu::IcRecord>> records;
+  RenderOptions options;
+};
+
 // A finished or partial image of one job.
 struct ViewSnapshot {
   uint64_t job = 0;       // the generation submit() returned for it
@@ -41,7 +48,9 @@ struct ViewSnapshot {
 class ProgressiveRenderer {
  public:
   // Creates the render device and the scene's tables and buffers for width x height images.
-  ProgressiveRenderer(const vk::ContextOptions& options, const Scene& scene, uint32_t width, uint32_t height);
+  // `initial`: records to start from (another renderer's kept_records()).
+  ProgressiveRenderer(const vk::ContextOptions& options, const Scene& scene, uint32_t width, uint32_t height,
+                      KeptRecords initial = {});
   ~ProgressiveRenderer();
   ProgressiveRenderer(const ProgressiveRenderer&) = delete;
   ProgressiveRenderer& operator=(const ProgressiveRenderer&) = delete;
@@ -55,6 +64,8 @@ class ProgressiveRenderer {
   // Rethrows on the caller's thread an error the render thread met.
   void check() const;
   const std::string& device_name() const { return device_name_; }
+  // The records made so far (those of an interrupted job included), for a successor renderer.
+  KeptRecords kept_records() const;
 
  private:
   struct State;
@@ -74,6 +85,7 @@ class ProgressiveRenderer {
   uint64_t generation_ = 0;
   bool stop_ = false;
   std::shared_ptr<const ViewSnapshot> snapshot_;
+  KeptRecords kept_;  // the cache's records so far (written by the render thread)
   std::string status_ = "starting";
   std::exception_ptr error_;
   std::thread thread_;
