@@ -10,6 +10,7 @@ add_library(icvk_core STATIC
   util/progress.cpp
   util/interrupt.cpp
   util/fault.cpp
+  util/slice_budget.cpp
   scene/scene.cpp
   scene/scene_loader.cpp scene/json_reader.cpp scene/obj_reader.cpp scene/triangulate.cpp scene/scene_geometry.cpp scene/scene_materials.cpp
   scene/gltf_reader.cpp scene/gltf_accessors.cpp scene/gltf_materials.cpp scene/gltf_images.cpp scene/tangent_frames.cpp

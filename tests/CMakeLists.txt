@@ -35,6 +35,7 @@ add_executable(icvk_core_tests
   core/gltf_reader_test.cpp
   core/image_io_test.cpp
   core/progress_test.cpp
+  core/slice_budget_test.cpp
   core/bvh_build_test.cpp
   core/traverse_test.cpp
   core/light_table_test.cpp

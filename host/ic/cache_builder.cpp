@@ -25,6 +25,13 @@ constexpr float k_budget_first_error = 0.05f;
 // Workgroup size of the build-step kernels (cache_select's per-workgroup counts assume it).
 constexpr uint32_t k_step_lanes = ICVK_DEFAULT_LOCAL_SIZE_X;
 
+// A slice budget's first guesses, before it has timed any slice of the work: a quarter of a
+// 512 x 512 image's tiled invocations, and a few records.
+constexpr uint64_t k_first_pixel_slice = 65536;
+constexpr uint64_t k_first_record_slice = 8;
+// Pixel slices are whole 8 x 8 tiles of tiled_pixel (shared/pixel_tiles.h).
+constexpr uint64_t k_tile_invocations = 64;
+
 // How often the host looks at the record kernel's progress during a level.
 constexpr std::chrono::milliseconds k_progress_every{200};
 
@@ -173,14 +180,16 @@ gpu::IcStepPush CacheBuilder::step_push(const Level& level) const {
 
 // ---- The steps of a level ----
 
-void CacheBuilder::record_coverage(vk::CommandBatch& batch) {
+void CacheBuilder::record_coverage(vk::CommandBatch& batch, uint64_t first, uint64_t count) {
   gpu::IcPush p = push_;
   p.tiles_x = tiles_x_;
+  p.dispatch_first = static_cast<uint32_t>(first);
   const vk::ComputePipeline& pipeline =
       kernel(kind_.interpolate_kernel, kind_.interpolate_switches, {{ICVK_SPEC_IC_SPLAT_VALUE, 0u}});
   const std::vector<vk::Binding> b = bindings();
   batch.begin_pass("ic coverage");
-  const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(pipeline, gpu::tiled_invocations(frame_.width, frame_.height));
+  const uint64_t all = gpu::tiled_invocations(frame_.width, frame_.height);
+  const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(pipeline, count > 0 ? count : all);
   batch.dispatch(pipeline, std::span<const vk::Binding>(b), p, grid.x, grid.y);
   batch.end_pass();
   batch.barrier();
@@ -205,16 +214,22 @@ void CacheBuilder::record_select_sites(vk::CommandBatch& batch, const Level& lev
   batch.barrier();
 }
 
-void CacheBuilder::record_sample(vk::CommandBatch& batch, const Level& level) {
+void CacheBuilder::record_sample(vk::CommandBatch& batch, const Level& level, uint32_t first, uint32_t count) {
   gpu::IcPush p = push_;
   p.level = level.index;
+  p.dispatch_first = first;
   const vk::ComputePipeline& pipeline =
       kernel(kind_.sample_kernel, kind_.sample_switches,
              {{ICVK_SPEC_IC_HESSIAN, push_.hessian}, {ICVK_SPEC_IC_MEMO, memo()}}, sizeof(gpu::IcPush),
              kind_.sample_lanes);
   const std::vector<vk::Binding> b = bindings();
   batch.begin_pass("ic records");
-  batch.dispatch_indirect(pipeline, std::span<const vk::Binding>(b), p, counters_, offsetof(gpu::IcCounters, sample_groups));
+  if (count == 0) {
+    batch.dispatch_indirect(pipeline, std::span<const vk::Binding>(b), p, counters_, offsetof(gpu::IcCounters, sample_groups));
+  } else {
+    const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(pipeline, uint64_t{count} * kind_.sample_lanes);
+    batch.dispatch(pipeline, std::span<const vk::Binding>(b), p, grid.x, grid.y);
+  }
   batch.end_pass();
   batch.barrier();
 }
@@ -284,7 +299,7 @@ TileBins CacheBuilder::bins() const {
   return b;
 }
 
-void CacheBuilder::splat(bool with_value, const glm::vec3& fallback) {
+bool CacheBuilder::splat(bool with_value, const glm::vec3& fallback, const std::function<bool()>& keep_going) {
   gpu::IcPush p = push_;
   p.tiles_x = tiles_x_;
   p.fallback = glm::vec4(fallback, 0.0f);
@@ -292,12 +307,28 @@ void CacheBuilder::splat(bool with_value, const glm::vec3& fallback) {
       kernel(kind_.interpolate_kernel, kind_.interpolate_switches, {{ICVK_SPEC_IC_SPLAT_VALUE, with_value ? 1u : 0u}});
   const std::vector<vk::Binding> b = bindings();
   const char* name = with_value ? "ic splat" : "ic coverage";
-  vk::CommandBatch batch(ctx_, name, &timings_);
-  batch.begin_pass(name);
-  const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(pipeline, gpu::tiled_invocations(frame_.width, frame_.height));
-  batch.dispatch(pipeline, std::span<const vk::Binding>(b), p, grid.x, grid.y);
-  batch.end_pass();
+  const uint64_t all = gpu::tiled_invocations(frame_.width, frame_.height);
+  const SliceBudget whole;
+  const SliceBudget& budget = budget_ ? *budget_ : whole;
+  for (uint64_t first = 0; first < all;) {
+    const uint64_t n = budget.next(name, all - first, k_tile_invocations, k_first_pixel_slice);
+    p.dispatch_first = static_cast<uint32_t>(first);
+    vk::CommandBatch batch(ctx_, name, &timings_);
+    batch.begin_pass(name);
+    const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(pipeline, n);
+    batch.dispatch(pipeline, std::span<const vk::Binding>(b), p, grid.x, grid.y);
+    batch.end_pass();
+    submit_slice(batch, name, n);
+    first += n;
+    if (first < all && keep_going && !keep_going()) return false;
+  }
+  return true;
+}
+
+void CacheBuilder::submit_slice(vk::CommandBatch& batch, const char* work, uint64_t units) {
+  const Clock::time_point t0 = Clock::now();
   batch.submit_and_wait();
+  if (budget_) budget_->timed(work, units, ms_since(t0));
 }
 
 std::vector<gpu::IcRecord> CacheBuilder::compute_records(const std::vector<uint32_t>& sites, uint32_t level,
@@ -372,8 +403,20 @@ bool CacheBuilder::build_levels(IcStats& stats, std::vector<PassTime>& host_pass
     level.grid_x = level.offset < frame_.width ? div_up(frame_.width - level.offset, level.spacing) : 0u;
     level.grid_y = level.offset < frame_.height ? div_up(frame_.height - level.offset, level.spacing) : 0u;
     // The whole level in one submission; the host only watches the record count while it runs.
+    // With a slice budget, in submissions of about the budget, with the progress asked between them.
     bool stop = false;
-    {
+    if (budget_) {
+      bool selected = false;
+      const auto keep_going = [&] {
+        return !progress || progress(index, levels, before + (live ? live->done : 0u), stats.gather_rays);
+      };
+      stop = !run_level_sliced(level, keep_going, selected);
+      if (stop && !selected) {  // stopped in the coverage pass: the level made nothing
+        records_ = download_records(before);
+        stats.records = before;
+        return false;
+      }
+    } else {
       vk::CommandBatch batch(ctx_, "ic level " + std::to_string(index), &timings_);
       record_coverage(batch);
       record_select_sites(batch, level);
@@ -424,6 +467,10 @@ bool CacheBuilder::build_levels(IcStats& stats, std::vector<PassTime>& host_pass
     stats.levels.push_back(ls);
     stats.records = c.records;
     before = c.records;
+    if (level_hook_) {
+      records_ = download_records(c.records);
+      if (!level_hook_(index + 1, levels)) return false;
+    }
     if (progress && !progress(index + 1, levels, c.records, stats.gather_rays)) {
       records_ = download_records(c.records);
       return false;
@@ -436,6 +483,46 @@ bool CacheBuilder::build_levels(IcStats& stats, std::vector<PassTime>& host_pass
   for (const gpu::IcRecord& r : records_)
     if (r.level_flags & gpu::k_ic_record_neighbor_clamped) ++stats.neighbor_clamped;
   return true;
+}
+
+bool CacheBuilder::run_level_sliced(const Level& level, const std::function<bool()>& keep_going, bool& selected) {
+  selected = false;
+  const uint64_t invocations = gpu::tiled_invocations(frame_.width, frame_.height);
+  for (uint64_t first = 0; first < invocations;) {
+    const uint64_t n = budget_->next("ic coverage", invocations - first, k_tile_invocations, k_first_pixel_slice);
+    vk::CommandBatch batch(ctx_, "ic coverage", &timings_);
+    record_coverage(batch, first, n);
+    submit_slice(batch, "ic coverage", n);
+    first += n;
+    if (!keep_going()) return false;
+  }
+  {
+    vk::CommandBatch batch(ctx_, "ic select", &timings_);
+    record_select_sites(batch, level);
+    batch.submit_and_wait();
+  }
+  selected = true;
+  const uint32_t sites = counters().level_sites;
+  bool stopped = false;
+  for (uint32_t first = 0; first < sites;) {
+    const uint32_t n = static_cast<uint32_t>(budget_->next("ic records", sites - first, 1, k_first_record_slice));
+    vk::CommandBatch batch(ctx_, "ic records", &timings_);
+    record_sample(batch, level, first, n);
+    submit_slice(batch, "ic records", n);
+    first += n;
+    if (first < sites && !keep_going()) {
+      stopped = true;
+      break;
+    }
+  }
+  // Shaped and binned whether or not it was stopped: the finished records are kept (as after a
+  // cancel within one submission).
+  vk::CommandBatch batch(ctx_, "ic bin", &timings_);
+  if (kind_.needs_shape(push_)) record_shape(batch, level);
+  const gpu::IcCounters c = counters();
+  record_bin(batch, std::min(capacity_, c.level_first + c.level_sites));
+  batch.submit_and_wait();
+  return !stopped;
 }
 
 void CacheBuilder::keep_finished_records(const gpu::IcCounters& c) {

@@ -13,14 +13,19 @@
 // build_to_budget (below) searches the knob for a record count: Hessian records are kept raw per
 // site on the GPU across its tries (a per-pixel memo), so a site's rays are traced once and only
 // the radii are re-shaped.
+// The preview (host/view/) gives the builder a slice budget: each level's coverage, record and
+// splat dispatches are then cut into submissions of about the budget (the same records, the same
+// bits: a record or pixel depends only on its own index), and a level hook shows each level.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "ic/cache_build_steps.h"
 #include "ic/ic_settings.h"
 #include "ic/record_kind.h"
 #include "render/render_passes.h"
+#include "util/slice_budget.h"
 
 namespace icvk {
 
@@ -36,8 +41,17 @@ class CacheBuilder {
   // One coarse-to-fine build at the current knob, adding to the records there are.
   bool build_levels(IcStats& stats, std::vector<PassTime>& host_passes, const CacheProgress& progress);
 
-  // Pass 2 (with_value) or the coverage alone into result(): xyz E, w the weight sum.
-  void splat(bool with_value, const glm::vec3& fallback);
+  // Pass 2 (with_value) or the coverage alone into result(): xyz E, w the weight sum. With a slice
+  // budget, in slices, asking keep_going between them; false when it said stop.
+  bool splat(bool with_value, const glm::vec3& fallback, const std::function<bool()>& keep_going = {});
+
+  // Cuts the build's and the splat's dispatches to `budget` (null: one submission a level, the
+  // headless render). The budget learns the costs, so it outlives the builder.
+  void set_slice_budget(SliceBudget* budget) { budget_ = budget; }
+  // Called after each finished level (records() holds the cache so far, binned on the GPU);
+  // returning false stops the build as a false progress does.
+  using LevelHook = std::function<bool(uint32_t levels_done, uint32_t levels)>;
+  void set_level_hook(LevelHook hook) { level_hook_ = std::move(hook); }
 
   const std::vector<gpu::IcRecord>& records() const { return records_; }
   // Replaces the records (tests: splat given records; the budget search's tries) and bins them.
@@ -70,12 +84,19 @@ class CacheBuilder {
     uint32_t points() const { return grid_x * grid_y; }
   };
   // The steps of a level, each recording into the caller's batch.
-  void record_coverage(vk::CommandBatch& batch);
+  // first, count: a slice of the dispatch (coverage: tiled invocations; sample: the level's
+  // records); count 0 is all of it (the sample pass then dispatches from the GPU's own count).
+  void record_coverage(vk::CommandBatch& batch, uint64_t first = 0, uint64_t count = 0);
   void record_select_sites(vk::CommandBatch& batch, const Level& level);
-  void record_sample(vk::CommandBatch& batch, const Level& level);
+  void record_sample(vk::CommandBatch& batch, const Level& level, uint32_t first = 0, uint32_t count = 0);
   void record_shape(vk::CommandBatch& batch, const Level& level);
   void record_bin(vk::CommandBatch& batch, uint32_t max_records);
   gpu::IcStepPush step_push(const Level& level) const;
+  // One level in submissions of the slice budget; false when `keep_going` stopped it. `selected` says
+  // whether the level's select ran (the counters then describe its sites).
+  bool run_level_sliced(const Level& level, const std::function<bool()>& keep_going, bool& selected);
+  // A timed submission of `units` of `work` for the slice budget.
+  void submit_slice(vk::CommandBatch& batch, const char* work, uint64_t units);
   // ICVK_SPEC_IC_MEMO: 1 when raw records go to the budget search's memo store.
   uint32_t memo() const { return raw_capacity_ > 0 ? 1u : 0u; }
 
@@ -102,6 +123,8 @@ class CacheBuilder {
   uint32_t raw_capacity_ = 0;  // the budget search's memo store (0: no memo)
   uint32_t tiles_x_, tiles_y_;
   std::vector<gpu::IcRecord> records_;
+  SliceBudget* budget_ = nullptr;
+  LevelHook level_hook_;
   vk::Buffer sites_, records_gpu_, tile_ranges_, tile_entries_, result_, direct_, image_;
   vk::Buffer counters_, taken_, memo_, select_, groups_, raw_, tile_rects_, tile_cursor_;
 };

@@ -24,84 +24,98 @@ glm::vec3 mean_irradiance(const std::vector<gpu::IcRecord>& records) {
   return records.empty() ? glm::vec3(0.0f) : glm::vec3(sum / double(records.size()));
 }
 
-}  // namespace
-
-void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables, const gpu::FrameUniforms& frame,
-               RenderBuffers& buffers, const RenderOptions& options, uint64_t invocations, vk::TimingTable& timings,
-               RenderAccumulators& acc, RenderResult& r, const RenderProgress& progress,
-               const CacheProgress& cache_progress) {
-  const IcSettings& s = options.ic;
-  validate(s);
-  const uint32_t w = options.width, h = options.height;
-  const size_t pixels = size_t{w} * h;
-  gpu::IcPush push = ic_push(s, 2.0f * tables.scene_radius, effective_max_depth(options));
-  download_gbuffer(ctx, buffers, pixels, acc);
-
-  // The direct pass (emission seen, one-bounce light) per pixel, unless the records hold it. On
-  // glossy surfaces it also path-traces the indirect light of the BSDF's non-Lambertian rest, which
-  // the irradiance records cannot serve (shared/path_tracer.h direct_sample): slower, never wrong.
-  const bool glossy = (tables.feature_mask & gpu::k_feature_glossy) != 0u;
-  if (glossy && s.cache_direct) {
-    throw std::invalid_argument(
-        "--ic-cache-direct needs a diffuse scene: the records hold irradiance, and this scene has glossy "
-        "materials (whose direct light the cache cannot serve); leave it off");
+// The irradiance cache's steps after the primary pass (render/cache_steps.h).
+class IcSteps final : public CacheSteps {
+ public:
+  IcSteps(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables, const gpu::FrameUniforms& frame,
+          RenderBuffers& buffers, const RenderOptions& options, vk::TimingTable& timings)
+      : ctx_(ctx),
+        options_(options),
+        frame_(frame),
+        timings_(timings),
+        glossy_((tables.feature_mask & gpu::k_feature_glossy) != 0u),
+        builder_(ctx, pipelines, tables, frame, buffers, checked(options.ic, glossy_),
+                 ic_push(options.ic, 2.0f * tables.scene_radius, effective_max_depth(options)), timings) {
+    // The direct pass (emission seen, one-bounce light) per pixel, unless the records hold it. On
+    // glossy surfaces it also path-traces the indirect light of the BSDF's non-Lambertian rest, which
+    // the irradiance records cannot serve (shared/path_tracer.h direct_sample): slower, never wrong.
+    if (!options.ic.cache_direct) direct_ = &render_pipeline(pipelines, "passes/direct", tables.feature_mask);
+    // The scene's features decide which record passes run (record_kinds_for): with nothing that
+    // reflects light, none does, and no record pipeline is made.
+    const std::vector<const RecordKind*> kinds = record_kinds_for(tables.features);
+    irradiance_ = std::find(kinds.begin(), kinds.end(), &irradiance_records()) != kinds.end();
+    if (options.ic_initial_records) builder_.set_records(*options.ic_initial_records);
   }
-  const std::vector<vk::Binding> render_bindings = buffers.bindings();
-  uint32_t samples = 0;
-  if (!s.cache_direct) {
-    const vk::ComputePipeline& direct = render_pipeline(pipelines, "passes/direct", tables.feature_mask);
-    fault_phase("direct");
-    samples = accumulate_samples(ctx, direct, "direct", buffers, render_bindings, options, invocations, timings, acc, r,
-                                 progress, glossy ? gpu::k_sample_glossy_indirect : 0u);
-    add_pass_time(r.passes, timings, "direct", samples);
-  } else {
-    acc.color.assign(pixels, glm::dvec4(0.0));
-    acc.direct.assign(pixels, glm::dvec4(0.0));
-  }
-  finish_images(acc, w, h, samples, r);  // colour and direct = the direct pass's mean, the AOVs
-  if (r.interrupted) return;
 
-  const auto cache_start = std::chrono::steady_clock::now();
-  CacheBuilder builder(ctx, pipelines, tables, frame, buffers, s, push, timings);
-  if (options.ic_initial_records) {
-    builder.set_records(*options.ic_initial_records);
-    r.ic.initial_records = static_cast<uint32_t>(options.ic_initial_records->size());
-  }
-  // The scene's features decide which record passes run (record_kinds_for): with nothing that
-  // reflects light, none does, and no record pipeline is made.
-  const std::vector<const RecordKind*> kinds = record_kinds_for(tables.features);
-  const bool irradiance = std::find(kinds.begin(), kinds.end(), &irradiance_records()) != kinds.end();
-  if (options.ic_records_only || !irradiance) {
-    r.ic.records = static_cast<uint32_t>(builder.records().size());
-    r.ic.strata = ic_strata(s.rays);  // the settings' (the build, skipped here, would set it)
-  } else if (!builder.build(r.ic, r.host_passes, cache_progress)) {
-    r.interrupted = true;
-  }
-  fault_phase("splat");
-  builder.splat(true, mean_irradiance(builder.records()));
+  const vk::ComputePipeline* direct_pipeline() const override { return direct_; }
+  uint32_t direct_flags() const override { return glossy_ ? gpu::k_sample_glossy_indirect : 0u; }
+  void set_slice_budget(SliceBudget* budget) override { builder_.set_slice_budget(budget); }
+  void set_level_hook(std::function<bool(uint32_t, uint32_t)> hook) override { builder_.set_level_hook(std::move(hook)); }
 
+  bool build(RenderResult& r, const CacheProgress& progress) override {
+    r.ic.initial_records = options_.ic_initial_records ? static_cast<uint32_t>(options_.ic_initial_records->size()) : 0u;
+    if (options_.ic_records_only || !irradiance_) {
+      r.ic.records = static_cast<uint32_t>(builder_.records().size());
+      r.ic.strata = ic_strata(options_.ic.rays);  // the settings' (the build, skipped here, would set it)
+      return true;
+    }
+    return builder_.build(r.ic, r.host_passes, progress);
+  }
+
+  std::vector<gpu::IcRecord> records() const override { return builder_.records(); }
+
+  bool splat(const std::function<bool()>& keep_going) override {
+    fault_phase("splat");
+    return builder_.splat(true, mean_irradiance(builder_.records()), keep_going);
+  }
+
+  void resolve(const RenderAccumulators& acc, RenderResult& r) override;
+
+ private:
+  static const IcSettings& checked(const IcSettings& s, bool glossy) {
+    validate(s);
+    if (glossy && s.cache_direct) {
+      throw std::invalid_argument(
+          "--ic-cache-direct needs a diffuse scene: the records hold irradiance, and this scene has glossy "
+          "materials (whose direct light the cache cannot serve); leave it off");
+    }
+    return s;
+  }
+
+  vk::Context& ctx_;
+  const RenderOptions& options_;
+  gpu::FrameUniforms frame_;
+  vk::TimingTable& timings_;
+  bool glossy_;
+  CacheBuilder builder_;
+  const vk::ComputePipeline* direct_ = nullptr;
+  bool irradiance_ = false;
+};
+
+void IcSteps::resolve(const RenderAccumulators& acc, RenderResult& r) {
+  const IcSettings& s = options_.ic;
+  const size_t pixels = size_t{options_.width} * options_.height;
   // Resolve: the direct pass's colour (direct light, and on glossy surfaces the indirect light of
   // the BSDF's rest) + albedo / pi * E.
   std::vector<glm::vec4> direct_mean(pixels);
   for (size_t i = 0; i < pixels; ++i)
     direct_mean[i] = glm::vec4(r.color[3 * i], r.color[3 * i + 1], r.color[3 * i + 2], 0.0f);
-  builder.direct().upload(ctx, std::span<const glm::vec4>(direct_mean));
+  builder_.direct().upload(ctx_, std::span<const glm::vec4>(direct_mean));
   {
     const RecordKind& kind = irradiance_records();
-    const vk::ComputePipeline& resolve = builder.kernel(kind.resolve_kernel, kind.resolve_switches);
-    gpu::IcPush p = builder.push();
+    const vk::ComputePipeline& resolve = builder_.kernel(kind.resolve_kernel, kind.resolve_switches);
+    gpu::IcPush p = builder_.push();
     p.direct_scale = 1.0f;
-    const std::vector<vk::Binding> b = builder.bindings();
-    vk::CommandBatch batch(ctx, "ic resolve", &timings);
+    const std::vector<vk::Binding> b = builder_.bindings();
+    vk::CommandBatch batch(ctx_, "ic resolve", &timings_);
     batch.begin_pass("ic resolve");
     const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(resolve, pixels);
     batch.dispatch(resolve, std::span<const vk::Binding>(b), p, grid.x, grid.y);
     batch.end_pass();
     batch.submit_and_wait();
   }
-  const std::vector<glm::vec4> image = builder.image().download<glm::vec4>(ctx, pixels);
-  const std::vector<glm::vec4> result = builder.result().download<glm::vec4>(ctx, pixels);
-  r.ic_wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cache_start).count();
+  const std::vector<glm::vec4> image = builder_.image().download<glm::vec4>(ctx_, pixels);
+  const std::vector<glm::vec4> result = builder_.result().download<glm::vec4>(ctx_, pixels);
 
   r.ic_irradiance.assign(3 * pixels, 0.0f);
   r.ic_coverage.assign(pixels, 0.0f);
@@ -125,21 +139,56 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
     // No direct pass: "direct" is exactly what the resolve added for the pixel itself (the emission
     // of a front face, or the sky; cache_resolve.comp wrote it back), and "indirect" all the
     // reflected light the cache gave.
-    const std::vector<glm::vec4> own = builder.direct().download<glm::vec4>(ctx, pixels);
+    const std::vector<glm::vec4> own = builder_.direct().download<glm::vec4>(ctx_, pixels);
     for (size_t i = 0; i < pixels; ++i)
       for (int c = 0; c < 3; ++c) {
         r.direct[3 * i + c] = own[i][c];
         r.indirect[3 * i + c] = r.color[3 * i + c] - own[i][c];
       }
   }
-  r.ic_records = builder.records();
-  r.ic_overlay = record_overlay(r.color, frame, builder.push().accuracy, r.ic_records);
+  r.ic_records = builder_.records();
+  r.ic_overlay = record_overlay(r.color, frame_, builder_.push().accuracy, r.ic_records);
   r.rays += r.ic.gather_rays;
   for (const char* pass : {"ic coverage", "ic select", "ic records", "ic shape", "ic bin", "ic splat", "ic resolve"}) {
-    const vk::PassTiming* t = timings.find(pass);
-    add_pass_time(r.passes, timings, pass, t ? t->count : 0);
+    const vk::PassTiming* t = timings_.find(pass);
+    add_pass_time(r.passes, timings_, pass, t ? t->count : 0);
     if (t) r.ic_gpu_ms += t->total_ms;
   }
+}
+
+}  // namespace
+
+std::unique_ptr<CacheSteps> make_ic_steps(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables,
+                                          const gpu::FrameUniforms& frame, RenderBuffers& buffers,
+                                          const RenderOptions& options, vk::TimingTable& timings) {
+  return std::make_unique<IcSteps>(ctx, pipelines, tables, frame, buffers, options, timings);
+}
+
+void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables, const gpu::FrameUniforms& frame,
+               RenderBuffers& buffers, const RenderOptions& options, uint64_t invocations, vk::TimingTable& timings,
+               RenderAccumulators& acc, RenderResult& r, const RenderProgress& progress,
+               const CacheProgress& cache_progress) {
+  const size_t pixels = size_t{options.width} * options.height;
+  download_gbuffer(ctx, buffers, pixels, acc);
+  IcSteps steps(ctx, pipelines, tables, frame, buffers, options, timings);
+  uint32_t samples = 0;
+  if (const vk::ComputePipeline* direct = steps.direct_pipeline()) {
+    fault_phase("direct");
+    samples = accumulate_samples(ctx, *direct, "direct", buffers, buffers.bindings(), options, invocations, timings, acc,
+                                 r, progress, steps.direct_flags());
+    add_pass_time(r.passes, timings, "direct", samples);
+  } else {
+    acc.color.assign(pixels, glm::dvec4(0.0));
+    acc.direct.assign(pixels, glm::dvec4(0.0));
+  }
+  finish_images(acc, options.width, options.height, samples, r);  // colour and direct = the direct pass's mean, the AOVs
+  if (r.interrupted) return;
+
+  const auto cache_start = std::chrono::steady_clock::now();
+  if (!steps.build(r, cache_progress)) r.interrupted = true;
+  steps.splat({});
+  steps.resolve(acc, r);
+  r.ic_wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cache_start).count();
   r.samples_done = samples;
 }
 

@@ -10,10 +10,10 @@ namespace {
 
 // clang-format off
 const std::array<MethodInfo, 3> k_methods = {{
-    // method                         name      description              kernel              pass         cache render  cpu    preview
-    {RenderMethod::PathTrace,       "pt",     "path tracer",           "passes/pathtrace", "pathtrace", nullptr,      true,  true},
-    {RenderMethod::Direct,          "direct", "direct lighting only",  "passes/direct",    "direct",    nullptr,      true,  false},
-    {RenderMethod::IrradianceCache, "ic",     "irradiance cache",      nullptr,            nullptr,     render_ic,    false, true},
+    // method                         name      description              kernel              pass         cache render  cache steps    cpu    preview
+    {RenderMethod::PathTrace,       "pt",     "path tracer",           "passes/pathtrace", "pathtrace", nullptr,      nullptr,       true,  true},
+    {RenderMethod::Direct,          "direct", "direct lighting only",  "passes/direct",    "direct",    nullptr,      nullptr,       true,  false},
+    {RenderMethod::IrradianceCache, "ic",     "irradiance cache",      nullptr,            nullptr,     render_ic,    make_ic_steps, false, true},
 }};
 // clang-format on
 

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "render/cache_steps.h"
 #include "render/render_passes.h"
 
 namespace icvk {
@@ -27,6 +28,7 @@ struct MethodInfo {
   const char* kernel;  // "passes/pathtrace"; null for a cache method
   const char* pass;    // "pathtrace"
   CacheRender render_cache;  // cache methods: everything after the primary pass; null otherwise
+  MakeCacheSteps cache_steps;  // cache methods: the same as steps, for the preview; null otherwise
   bool cpu_backend;          // `icvk render --backend cpu` renders it (src/render/cpu_renderer.h)
   bool preview;              // `icvk view` offers it
 };

@@ -113,7 +113,7 @@ IcSums load_sums(uint lane) {
 }
 
 void main() {
-  uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+  uint group = pc.dispatch_first + gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
   if (group >= counters.level_sites) return;  // the same for the whole workgroup: no barrier is skipped by part of it
   uint lane = gl_LocalInvocationID.x;
   uint lanes = gl_WorkGroupSize.x;

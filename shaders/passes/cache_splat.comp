@@ -34,7 +34,7 @@ uvec2 ic_tile_range(uint tile) { return uvec2(tile_offsets[tile], tile_offsets[t
 #include "shared/pixel_tiles.h"
 
 void main() {
-  uvec2 p = tiled_pixel(flat_invocation_index(), (frame.width + 7u) / 8u);
+  uvec2 p = tiled_pixel(pc.dispatch_first + flat_invocation_index(), (frame.width + 7u) / 8u);
   if (p.x >= frame.width || p.y >= frame.height) return;
   uint i = p.y * frame.width + p.x;
   vec4 gn = g_normal[i];

@@ -11,7 +11,7 @@ layout(std430, binding = ICVK_BINDING_ACCUM_COLOR) buffer A0 { vec4 accum_color[
 layout(std430, binding = ICVK_BINDING_ACCUM_DIRECT) buffer A1 { vec4 accum_direct[]; };
 
 void main() {
-  uvec2 p = tiled_pixel(flat_invocation_index(), (frame.width + 7u) / 8u);
+  uvec2 p = tiled_pixel(pc.invocation_first + flat_invocation_index(), (frame.width + 7u) / 8u);
   if (p.x >= frame.width || p.y >= frame.height) return;
   uint i = p.y * frame.width + p.x;
   vec4 color = accum_color[i];

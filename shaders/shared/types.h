@@ -120,11 +120,13 @@ ICVK_STRUCT(GpuMaterial)
 ICVK_STRUCT(GpuLight)
 
 // Push constants of the sample passes: which sample of the progressive render this dispatch adds.
+// invocation_first: the first (tiled) invocation of a dispatch that covers part of the image, so
+// that the preview can cut a sample into slices that fit its frame budget; 0 for a whole image.
 #define ICVK_FIELDS_SamplePush(F) \
   F(uint, sample_index)           \
   F(uint, samples_per_dispatch)   \
   F(uint, flags)                  \
-  F(uint, reserved1)
+  F(uint, invocation_first)
 ICVK_STRUCT(SamplePush)
 // SamplePush.flags of the direct pass: also path-trace, per pixel, the indirect light the
 // non-Lambertian rest of the BSDF reflects, the part of a glossy surface the irradiance cache does
@@ -179,9 +181,10 @@ const uint k_sample_glossy_indirect = 1u;
 ICVK_STRUCT(IcRecord)
 
 // Push constants of the cache kernels (cache_sample, cache_shape, cache_splat, cache_resolve).
-// (reserved0/1 held the record kernel's first record and count; the counters hold them now.)
+// dispatch_first: where a dispatch cut into slices (the preview's frame budget) starts: the record
+// kernel's first workgroup within the level, the splat's first tiled invocation; 0 when uncut.
 #define ICVK_FIELDS_IcPush(F) \
-  F(uint, reserved0)          \
+  F(uint, dispatch_first)     \
   F(uint, reserved1)          \
   F(uint, strata_m)           \
   F(uint, strata_n)           \
