@@ -95,9 +95,9 @@ struct StudyCliOptions {
 
 // `icvk view`: the interactive preview (host/view/); unset values keep the scene's own settings.
 struct ViewCliOptions {
-  std::string scene, method, resolution, camera_path, screenshot, stats_json, reference, ic_metric;
-  std::optional<uint32_t> spp, seed, max_depth, frames, camera;
-  std::optional<float> ic_accuracy, ic_error;
+  std::string scene, method, resolution, camera_path, screenshot, stats_json, reference, ic_metric, level_screenshots;
+  std::optional<uint32_t> spp, seed, max_depth, frames, camera, advance_at_level;
+  std::optional<float> ic_accuracy, ic_error, frame_budget;
   float exposure = 0.0f;
   bool no_gradients = false, neighbor_clamp = false, no_panel = false;
 };

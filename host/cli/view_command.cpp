@@ -48,6 +48,10 @@ view::ViewSettings view_settings(const GlobalOptions& global, const ViewCliOptio
   s.frames = cli.frames.value_or(0);
   if (!cli.screenshot.empty() && s.frames == 0) throw std::runtime_error("--screenshot needs --frames (a scripted run)");
   s.screenshot = cli.screenshot;
+  s.level_screenshots = cli.level_screenshots;
+  s.advance_at_level = cli.advance_at_level.value_or(0);
+  if ((!s.level_screenshots.empty() || s.advance_at_level > 0) && s.frames == 0)
+    throw std::runtime_error("--level-screenshots and --advance-at-level need --frames (a scripted run)");
   s.stats_json = cli.stats_json;
   if (!s.screenshot.empty()) check_writable(s.screenshot);
   if (!s.stats_json.empty()) check_writable(s.stats_json);
@@ -62,6 +66,7 @@ view::ViewSettings view_settings(const GlobalOptions& global, const ViewCliOptio
     s.reference = main->data;
   }
   s.exposure = cli.exposure;
+  s.frame_budget_ms = cli.frame_budget.value_or(-1.0f);
   s.panel = !cli.no_panel;
   s.quiet = global.quiet;
   return s;
@@ -88,6 +93,9 @@ CLI::App* add_view_command(CLI::App& app, ViewCliOptions& v) {
   cmd->add_flag("--no-gradients", v.no_gradients, "Interpolate without gradients");
   cmd->add_flag("--neighbor-clamp", v.neighbor_clamp, "Neighbour clamping of record radii");
   cmd->add_option("--exposure", v.exposure, "Exposure in stops")->check(CLI::Range(-64.0f, 64.0f));
+  cmd->add_option("--frame-budget", v.frame_budget,
+                  "Longest GPU submission of the renderer in ms (0: whole passes); default 50 on a CPU device, 8 on a GPU")
+      ->check(CLI::Range(0.0f, 10000.0f));
   cmd->add_option("--reference", v.reference, "An EXR of the same size for the error view");
   cmd->add_flag("--no-panel", v.no_panel, "No overlay panel (the window shows the image alone)");
   const char* script = "Scripted runs (tests)";
@@ -97,6 +105,13 @@ CLI::App* add_view_command(CLI::App& app, ViewCliOptions& v) {
   cmd->add_option("--camera-path", v.camera_path, "JSON array of keyframes {\"position\", \"target\", \"up\"}")->group(script);
   cmd->add_option("--screenshot", v.screenshot, "Write the last frame's swapchain image to this PNG")->group(script);
   cmd->add_option("--stats-json", v.stats_json, "Write per-frame times, record counts and pass times as JSON")->group(script);
+  cmd->add_option("--level-screenshots", v.level_screenshots,
+                  "PNG prefix: PREFIX-keyK-levelL.png of the first frame showing each level before the build is done")
+      ->group(script);
+  cmd->add_option("--advance-at-level", v.advance_at_level,
+                  "Move to the next keyframe as soon as this level of the build is shown (a move during the build)")
+      ->check(CLI::Range(1u, 64u))
+      ->group(script);
   return cmd;
 }
 

@@ -8,7 +8,9 @@
 #include "render/frame_setup.h"
 #include "render/render_passes.h"
 #include "render/scene_tables.h"
+#include "render/cache_steps.h"
 #include "shared/pixel_tiles.h"
+#include "view/sample_slicer.h"
 #include "vk/pipeline.h"
 
 namespace icvk::view {
@@ -16,16 +18,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-// The headless render's samples per submission (host/render/render_passes.cpp): the GPU sums that
-// many samples in float before the host adds them in double. The preview submits one sample at a
-// time but adds them in float in the same groups, so its finished image has the same bits.
-uint32_t headless_group(const RenderOptions& o, size_t pixels) {
-  constexpr uint64_t k_pixel_samples = uint64_t{1} << 20;
-  constexpr uint32_t k_max = 64;
-  if (o.samples_per_submission > 0) return std::min(o.samples_per_submission, k_max);
-  return static_cast<uint32_t>(std::clamp<uint64_t>(k_pixel_samples / pixels, 1, k_max));
-}
 
 // Records made with these options may serve a render with those: everything a record depends
 // on but the camera. The cache settings are those ICVK_IC_SETTINGS_FIELDS marks as shaping the
@@ -36,10 +28,6 @@ bool same_records(const RenderOptions& a, const RenderOptions& b) {
          same_record_settings(a.ic, b.ic);
 }
 
-void add_float(std::vector<glm::vec4>& sums, const std::vector<glm::vec4>& batch) {
-  for (size_t i = 0; i < sums.size(); ++i) sums[i] += batch[i];
-}
-
 }  // namespace
 
 struct ProgressiveRenderer::State {
@@ -48,6 +36,7 @@ struct ProgressiveRenderer::State {
   Scene scene;
   SceneTables tables;
   RenderBuffers buffers;
+  SliceBudget budget;  // learns the costs from job to job while the frame budget stays the same
   State(const vk::ContextOptions& o, const Scene& s, const RenderOptions& first)
       : ctx(o), pipelines(ctx), scene(s), tables(build_scene_tables(scene)),
         buffers(ctx, tables, frame_uniforms(scene, tables, first), size_t{first.width} * first.height) {}
@@ -62,6 +51,7 @@ ProgressiveRenderer::ProgressiveRenderer(const vk::ContextOptions& options, cons
   state_ = std::make_unique<State>(options, scene, first);
   check_image_fits(state_->ctx, width, height);
   device_name_ = state_->ctx.info().name;
+  cpu_device_ = state_->ctx.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   thread_ = std::thread([this] { run(); });
 }
 
@@ -116,7 +106,19 @@ void ProgressiveRenderer::publish(std::shared_ptr<const ViewSnapshot> s) {
 
 void ProgressiveRenderer::set_status(std::string s) {
   std::lock_guard<std::mutex> lock(mutex_);
-  status_ = std::move(s);
+  status_ = s;
+  progress_.stage = std::move(s);
+  if (state_) progress_.slice_ms = state_->budget.last_ms();
+}
+
+void ProgressiveRenderer::update_progress(const std::function<void(ViewProgress&)>& change) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  change(progress_);
+}
+
+ViewProgress ProgressiveRenderer::progress() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return progress_;
 }
 
 void ProgressiveRenderer::run() {
@@ -143,112 +145,161 @@ void ProgressiveRenderer::run() {
   }
 }
 
+// One job's state, shared by its steps.
+struct ProgressiveRenderer::JobContext {
+  const ViewJob& job;
+  uint64_t generation;
+  Clock::time_point start;
+  gpu::FrameUniforms frame;
+  vk::TimingTable timings;
+  RenderAccumulators acc;  // the G-buffer (colour and direct filled per snapshot)
+  RenderResult base;       // device, compile time, the primary pass
+};
+
 void ProgressiveRenderer::run_job(const ViewJob& job, uint64_t generation) {
   State& st = *state_;
-  const Clock::time_point start = Clock::now();
   const RenderOptions& o = job.options;
-  const uint32_t w = o.width, h = o.height;
-  const size_t pixels = size_t{w} * h;
-  const uint64_t invocations = gpu::tiled_invocations(w, h);
   Scene scene = st.scene;
   scene.camera = job.camera;
-  const gpu::FrameUniforms frame = frame_uniforms(scene, st.tables, o);
-  st.buffers.frame.upload(st.ctx, &frame, sizeof frame);
-  const std::vector<vk::Binding> bindings = st.buffers.bindings();
+  JobContext j{job, generation, Clock::now(), frame_uniforms(scene, st.tables, o), {}, {}, {}};
+  st.buffers.frame.upload(st.ctx, &j.frame, sizeof j.frame);
+  if (st.budget.budget_ms() != job.frame_budget_ms) st.budget = SliceBudget(job.frame_budget_ms);
+  update_progress([&](ViewProgress& p) { p = ViewProgress{}; p.budget_ms = job.frame_budget_ms; p.spp = o.spp; });
 
-  vk::TimingTable timings;
-  RenderResult r;
-  r.device = device_name_;
+  j.base.device = device_name_;
   set_status("primary pass");
-  r.compile_ms += run_primary_pass(st.ctx, st.pipelines, st.tables, bindings, invocations, timings);
-  add_pass_time(r.passes, timings, "primary", 1);
-  RenderAccumulators acc;
+  j.base.compile_ms += run_primary_pass(st.ctx, st.pipelines, st.tables, st.buffers.bindings(),
+                                        gpu::tiled_invocations(o.width, o.height), j.timings);
+  add_pass_time(j.base.passes, j.timings, "primary", 1);
+  download_gbuffer(st.ctx, st.buffers, size_t{o.width} * o.height, j.acc);
+  if (method_info(o.method).cache_steps) run_cache_job(j);
+  else run_sample_job(j);
+}
 
+// A cache method: the first direct sample and the kept records at once, then each level of the
+// build as it lands, then the rest of the direct pass.
+void ProgressiveRenderer::run_cache_job(JobContext& j) {
+  State& st = *state_;
+  const RenderOptions& o = j.job.options;
   const MethodInfo& method = method_info(o.method);
-  if (method.render_cache) {
-    RenderOptions with_records = o;
-    const KeptRecords kept = kept_records();
-    if (kept.records && same_records(kept.options, o)) with_records.ic_initial_records = kept.records;
-    const RenderProgress progress = [&](uint32_t samples, uint64_t) {
-      set_status(std::string(method.name) + ": direct pass " + std::to_string(samples) + " of " + std::to_string(o.spp) +
-                 " spp");
-      return !superseded(generation);
-    };
-    const CacheProgress cache_progress = [&](uint32_t level, uint32_t levels, uint32_t records, uint64_t) {
-      set_status(std::string(method.name) + ": level " + std::to_string(level) + " of " + std::to_string(levels) + ", " +
-                 std::to_string(records) + " records");
-      return !superseded(generation);
-    };
-    method.render_cache(st.ctx, st.pipelines, st.tables, frame, st.buffers, with_records, invocations, timings, acc, r,
-                        progress, cache_progress);
-    // Records made before an interruption are as valid as the others: the next view keeps them.
-    if (!r.ic_records.empty()) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      kept_.records = std::make_shared<const std::vector<gpu::IcRecord>>(r.ic_records);
-      kept_.options = o;
-    }
-    if (r.interrupted || superseded(generation)) return;
-    auto s = std::make_shared<ViewSnapshot>();
-    s->job = generation;
-    s->options = o;
-    s->result = std::move(r);
-    s->result.wall_ms = ms_since(start);
-    s->complete = true;
-    s->job_ms = ms_since(start);
-    publish(std::move(s));
-    return;
-  }
+  const uint64_t generation = j.generation;
+  RenderOptions with_records = o;
+  const KeptRecords kept = kept_records();
+  if (kept.records && same_records(kept.options, o)) with_records.ic_initial_records = kept.records;
+  const std::unique_ptr<CacheSteps> steps =
+      method.cache_steps(st.ctx, st.pipelines, st.tables, j.frame, st.buffers, with_records, j.timings);
+  steps->set_slice_budget(&st.budget);
+  std::optional<SampleSlicer> direct;
+  if (const vk::ComputePipeline* kernel = steps->direct_pipeline())
+    direct.emplace(st.ctx, st.buffers, *kernel, "direct", steps->direct_flags(), o, j.timings, st.budget);
+  const auto keep_going = [&] { return !superseded(generation); };
+  const auto samples = [&] { return direct ? direct->samples() : 0u; };
 
-  // A per-pixel sample method (the path tracer, direct lighting): one sample per submission.
-  const char* pass = method.pass;
-  const vk::ComputePipeline& sampler = render_pipeline(st.pipelines, method.kernel, st.tables.feature_mask);
-  download_gbuffer(st.ctx, st.buffers, pixels, acc);
-  acc.color.assign(pixels, glm::dvec4(0.0));
-  acc.direct.assign(pixels, glm::dvec4(0.0));
-  RenderAccumulators shown = acc;  // acc plus the group in progress, for the partial images
-  std::vector<glm::vec4> group_color(pixels, glm::vec4(0.0f)), group_direct(pixels, glm::vec4(0.0f));
-  const uint32_t group = headless_group(o, pixels);
-  uint32_t in_group = 0;
-  for (uint32_t s = 0; s < o.spp; ++s) {
-    if (superseded(generation)) return;
-    set_status(std::string(pass) + ": " + std::to_string(s) + " of " + std::to_string(o.spp) + " spp");
-    {
-      vk::CommandBatch batch(st.ctx, "view samples", &timings);
-      batch.fill_buffer(st.buffers.accum_color, 0u);
-      batch.fill_buffer(st.buffers.accum_direct, 0u);
-      batch.barrier();
-      batch.begin_pass(pass);
-      const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(sampler, invocations);
-      const gpu::SamplePush push{s, 1u, 0u, 0u};
-      batch.dispatch(sampler, std::span<const vk::Binding>(bindings), push, grid.x, grid.y);
-      batch.end_pass();
-      batch.submit_and_wait();
-    }
-    add_float(group_color, st.buffers.accum_color.download<glm::vec4>(st.ctx, pixels));
-    add_float(group_direct, st.buffers.accum_direct.download<glm::vec4>(st.ctx, pixels));
-    const bool last = s + 1 == o.spp;
-    if (++in_group == group || last) {
-      add_sums(acc.color, group_color);
-      add_sums(acc.direct, group_direct);
-      std::fill(group_color.begin(), group_color.end(), glm::vec4(0.0f));
-      std::fill(group_direct.begin(), group_direct.end(), glm::vec4(0.0f));
-      in_group = 0;
-    }
-    shown.color = acc.color;
-    shown.direct = acc.direct;
-    add_sums(shown.color, group_color);
-    add_sums(shown.direct, group_direct);
+  RenderResult build = j.base;  // the build's stats and host passes
+  uint32_t levels_done = 0, levels = 0;
+  Clock::time_point last_shown = Clock::now();
+  // The image from the last splat and the direct pass so far.
+  const auto show = [&](std::string stage, bool complete) {
     auto snap = std::make_shared<ViewSnapshot>();
     snap->job = generation;
     snap->options = o;
-    finish_images(shown, w, h, s + 1, snap->result);
+    snap->stage = std::move(stage);
+    snap->levels_done = levels_done;
+    snap->levels = levels;
+    snap->complete = complete;
+    RenderAccumulators shown = j.acc;
+    if (direct) direct->shown(shown);
+    else shown.color.assign(j.acc.position_depth.size(), glm::dvec4(0.0)), shown.direct = shown.color;
+    RenderResult& r = snap->result;
+    r = build;
+    finish_images(shown, o.width, o.height, samples(), r);
+    steps->resolve(shown, r);
+    r.samples_done = samples();
+    if (direct) add_pass_time(r.passes, j.timings, "direct", samples());
+    r.wall_ms = snap->job_ms = ms_since(j.start);
+    r.ic_wall_ms = r.wall_ms;
+    last_shown = Clock::now();
+    publish(std::move(snap));
+  };
+  const auto keep = [&] {
+    // Records made before an interruption are as valid as the others: the next view keeps them.
+    std::vector<gpu::IcRecord> records = steps->records();
+    if (records.empty()) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    kept_.records = std::make_shared<const std::vector<gpu::IcRecord>>(std::move(records));
+    kept_.options = o;
+  };
+  const auto direct_status = [&] {
+    set_status(std::string(method.name) + ": direct pass " + std::to_string(samples()) + " of " + std::to_string(o.spp) +
+               " spp");
+    update_progress([&](ViewProgress& p) { p.samples = samples(); });
+  };
+
+  // 1. The first image: one direct sample, and the kept records (none: the fallback).
+  direct_status();
+  if (direct && !direct->add_sample(keep_going)) return;
+  direct_status();
+  if (!steps->splat(keep_going)) return;
+  show(with_records.ic_initial_records ? "kept records, before the build" : "direct light only, before the build", false);
+
+  // 2. The build, one image per level.
+  steps->set_level_hook([&](uint32_t done, uint32_t all) {
+    levels_done = done, levels = all;
+    update_progress([&](ViewProgress& p) { p.levels_done = done, p.levels = all; });
+    if (!steps->splat(keep_going)) return false;
+    show("level " + std::to_string(done) + " of " + std::to_string(all), false);
+    return keep_going();
+  });
+  const CacheProgress cache_progress = [&](uint32_t level, uint32_t all, uint32_t records, uint64_t) {
+    set_status(std::string(method.name) + ": level " + std::to_string(level + 1 > all ? all : level + 1) + " of " +
+               std::to_string(all) + ", " + std::to_string(records) + " records");
+    update_progress([&](ViewProgress& p) { p.levels = all, p.records = records; });
+    return keep_going();
+  };
+  const bool built = steps->build(build, cache_progress);
+  keep();
+  if (!built || superseded(generation)) return;
+  levels_done = levels = static_cast<uint32_t>(build.ic.levels.size());
+  if (!steps->splat(keep_going)) return;
+
+  // 3. The rest of the direct pass over the finished cache: an image every quarter second.
+  constexpr double k_show_every_ms = 250.0;
+  while (direct && !direct->done()) {
+    if (!direct->add_sample(keep_going)) return;
+    direct_status();
+    if (!direct->done() && ms_since(last_shown) >= k_show_every_ms) show("direct pass over the final cache", false);
+  }
+  show("final", true);
+}
+
+// A per-pixel sample method (the path tracer, direct lighting): one sample at a time.
+void ProgressiveRenderer::run_sample_job(JobContext& j) {
+  State& st = *state_;
+  const RenderOptions& o = j.job.options;
+  const MethodInfo& method = method_info(o.method);
+  const char* pass = method.pass;
+  const vk::ComputePipeline& sampler = render_pipeline(st.pipelines, method.kernel, st.tables.feature_mask);
+  SampleSlicer slicer(st.ctx, st.buffers, sampler, pass, 0u, o, j.timings, st.budget);
+  const auto keep_going = [&] { return !superseded(j.generation); };
+  while (!slicer.done()) {
+    if (superseded(j.generation)) return;
+    set_status(std::string(pass) + ": " + std::to_string(slicer.samples()) + " of " + std::to_string(o.spp) + " spp");
+    if (!slicer.add_sample(keep_going)) return;
+    update_progress([&](ViewProgress& p) { p.samples = slicer.samples(); });
+    RenderAccumulators shown = j.acc;
+    slicer.shown(shown);
+    auto snap = std::make_shared<ViewSnapshot>();
+    snap->job = j.generation;
+    snap->options = o;
+    finish_images(shown, o.width, o.height, slicer.samples(), snap->result);
     snap->result.device = device_name_;
-    snap->result.compile_ms = r.compile_ms;
-    snap->result.passes = r.passes;
-    add_pass_time(snap->result.passes, timings, pass, s + 1);
-    snap->result.wall_ms = ms_since(start);
-    snap->complete = last;
-    snap->job_ms = ms_since(start);
+    snap->result.compile_ms = j.base.compile_ms;
+    snap->result.passes = j.base.passes;
+    add_pass_time(snap->result.passes, j.timings, pass, slicer.samples());
+    snap->result.wall_ms = ms_since(j.start);
+    snap->complete = slicer.done();
+    snap->stage = snap->complete ? "final" : std::to_string(slicer.samples()) + " of " + std::to_string(o.spp) + " spp";
+    snap->job_ms = ms_since(j.start);
     publish(std::move(snap));
   }
 }

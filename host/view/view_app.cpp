@@ -26,6 +26,14 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
 }
 
 constexpr double k_frame_s = 1.0 / 60.0;  // frames are capped at 60 per second: the rest is the renderer's
+// With no input and no new image, the window presents only this often (the panel's progress):
+// on lavapipe a 512 x 512 present costs about 8 ms of CPU, which the renderer shares.
+constexpr double k_idle_present_ms = 200.0;
+
+bool any_input(const FrameInput& in) {
+  return in.mouse_dx != 0.0 || in.mouse_dy != 0.0 || in.left || in.right || in.scroll != 0.0 || !in.keys_pressed.empty() ||
+         in.w || in.a || in.s || in.d || in.q || in.e;
+}
 constexpr float k_exposure_step = 0.5f;
 constexpr float k_max_exposure = 64.0f;  // as icvk render's --exposure
 
@@ -60,6 +68,10 @@ RenderOptions job_options(const RenderOptions& base, const PanelControls& c) {
 struct KeyframeStats {
   uint32_t frames = 0;
   double first_image_ms = -1.0;  // from the keyframe's job start to its first image (responsiveness)
+  double first_level_ms = -1.0;  // ... to its first image with a level of new records (cache)
+  uint32_t last_level_saved = 0;  // --level-screenshots: the last level written
+  bool advanced = false;          // --advance-at-level moved on while the build ran
+  nlohmann::json level_frames = nlohmann::json::array();  // frames that first showed each level
   std::shared_ptr<const ViewSnapshot> final;
 };
 
@@ -128,6 +140,8 @@ int run_view(const ViewSettings& settings) {
   // The scene camera keeps its fov and resolution; keyframes set its position and frame. Until the
   // camera moves, a run without a path renders the scene's camera itself, not its look-at (whose
   // direction would differ by rounding): the same pixels as `icvk render` of the scene.
+  const double frame_budget_ms =
+      settings.frame_budget_ms >= 0.0 ? settings.frame_budget_ms : renderer.default_frame_budget_ms();
   const uint64_t home_version = controls.version();
   auto submit = [&] {
     ViewJob job;
@@ -135,6 +149,7 @@ int run_view(const ViewSettings& settings) {
     job.camera = scene_camera ? scene.camera : to_camera(controls.look_at(), scene.camera);
     job.camera.width = w, job.camera.height = h;
     job.options = job_options(settings.options, c);
+    job.frame_budget_ms = frame_budget_ms;
     return renderer.submit(job);
   };
   uint64_t job = submit();
@@ -151,7 +166,7 @@ int run_view(const ViewSettings& settings) {
   size_t key = 0;
   bool save_png = false, save_exr = false;
   uint32_t saved = 0;
-  Clock::time_point last = Clock::now();
+  Clock::time_point last = Clock::now(), last_present = last;
 
   while (!window.should_close()) {
     const Clock::time_point frame_start = Clock::now();
@@ -192,6 +207,9 @@ int run_view(const ViewSettings& settings) {
 
     // The image: the newest snapshot, re-encoded only when it, the mode or the exposure changed.
     std::shared_ptr<const ViewSnapshot> snap = renderer.snapshot();
+    const bool news = snap != shown || c.mode != shown_mode || c.exposure != shown_exposure || any_input(in);
+    if (!news && !save_png && !save_exr && ms_between(last_present, now) < k_idle_present_ms) continue;
+    last_present = now;
     const Clock::time_point encode_start = Clock::now();
     if (snap && (snap != shown || c.mode != shown_mode || c.exposure != shown_exposure)) {
       display = display_image(snap->result, c.mode, c.exposure, settings.reference, presenter.bgra());
@@ -199,6 +217,8 @@ int run_view(const ViewSettings& settings) {
     }
     const bool current_done = shown && shown->job == job && shown->complete;
     if (scripted && shown && shown->job == job && keys[key].first_image_ms < 0.0) keys[key].first_image_ms = shown->job_ms;
+    if (scripted && shown && shown->job == job && shown->levels_done > 0 && keys[key].first_level_ms < 0.0)
+      keys[key].first_level_ms = shown->job_ms;
 
     bool settings_changed = false;
     if (panel) {
@@ -214,10 +234,13 @@ int run_view(const ViewSettings& settings) {
       settings_changed = panel->build(c, f);
     }
 
-    // Scripted: the last frame of the last keyframe is read back.
+    // Scripted: the last frame of the last keyframe is read back, and with --level-screenshots each
+    // frame that first shows a new level of the build (before the build is done).
     const bool final_frame = scripted && key + 1 == path.size() && current_done && keys[key].frames + 1 >= settings.frames;
+    const bool new_level = scripted && shown && shown->job == job && shown->levels_done > keys[key].last_level_saved;
+    const bool save_level = new_level && !settings.level_screenshots.empty() && shown->levels_done < shown->levels;
     std::vector<uint8_t> shot;
-    const bool read_back = final_frame || save_png;
+    const bool read_back = final_frame || save_png || save_level;
     const Clock::time_point present_start = Clock::now();
     const double encode_ms = ms_between(encode_start, present_start);
     presenter.frame(display.pixels, [&](VkCommandBuffer cmd) { if (panel) panel->draw(cmd); }, read_back ? &shot : nullptr);
@@ -229,7 +252,9 @@ int run_view(const ViewSettings& settings) {
     frames_json.push_back({{"frame", frame_ms.size() - 1}, {"ms", ms}, {"poll_ms", poll_ms}, {"encode_ms", encode_ms},
                            {"present_ms", ms_between(present_start, frame_end)}, {"keyframe", key}, {"job", job},
                            {"samples", shown ? shown->result.samples_done : 0u},
-                           {"records", shown ? shown->result.ic.records : 0u}, {"complete", current_done}});
+                           {"records", shown ? shown->result.ic.records : 0u}, {"complete", current_done},
+                           {"stage", shown ? shown->stage : ""}, {"levels_done", shown ? shown->levels_done : 0u},
+                           {"levels", shown ? shown->levels : 0u}, {"shown_job", shown ? shown->job : 0u}});
 
     if (save_png && !final_frame) {
       const std::string name = "view-" + scene.name + "-" + std::to_string(saved++) + ".png";
@@ -237,6 +262,17 @@ int run_view(const ViewSettings& settings) {
       if (!settings.quiet) std::fprintf(stderr, "icvk view: wrote %s\n", name.c_str());
     }
     save_png = false;
+    if (new_level) {
+      keys[key].last_level_saved = shown->levels_done;
+      keys[key].level_frames.push_back({{"level", shown->levels_done}, {"levels", shown->levels},
+                                        {"frame", frame_ms.size() - 1}, {"records", shown->result.ic.records},
+                                        {"job_ms", shown->job_ms}, {"complete", shown->complete}});
+      if (save_level) {
+        const std::string name = settings.level_screenshots.string() + "-key" + std::to_string(key) + "-level" +
+                                 std::to_string(shown->levels_done) + ".png";
+        write_png8(name, presenter.extent().width, presenter.extent().height, shot);
+      }
+    }
     if (save_exr && shown) {
       const std::string name = "view-" + scene.name + "-" + std::to_string(saved++) + ".exr";
       write_exr_of(name, scene, *shown);
@@ -244,7 +280,16 @@ int run_view(const ViewSettings& settings) {
     }
     save_exr = false;
 
-    if (scripted) {
+    // --advance-at-level: the next keyframe as soon as this one shows that level (a camera move
+    // during the build, which cancels it).
+    const bool advance = scripted && settings.advance_at_level > 0 && key + 1 < path.size() && shown &&
+                         shown->job == job && !shown->complete && shown->levels_done >= settings.advance_at_level;
+    if (advance) {
+      ++keys[key].frames;
+      keys[key].advanced = true;
+      keys[key].final = shown;
+      controls.set(path[++key]);
+    } else if (scripted) {
       ++keys[key].frames;
       if (current_done && keys[key].frames >= settings.frames) {
         keys[key].final = shown;
@@ -265,10 +310,13 @@ int run_view(const ViewSettings& settings) {
   // Figures: per keyframe and frame times (scripted runs print them; the tests read the JSON).
   nlohmann::json keys_json = nlohmann::json::array();
   for (size_t k = 0; k < keys.size(); ++k) {
-    nlohmann::json j = {{"index", k}, {"frames", keys[k].frames}, {"first_image_ms", keys[k].first_image_ms}};
+    nlohmann::json j = {{"index", k}, {"frames", keys[k].frames}, {"first_image_ms", keys[k].first_image_ms},
+                        {"advanced", keys[k].advanced}, {"level_frames", keys[k].level_frames},
+                        {"first_level_ms", keys[k].first_level_ms}};
     if (const ViewSnapshot* s = keys[k].final.get()) {
       const IcStats& ic = s->result.ic;
       j.update({{"samples", s->result.samples_done}, {"job_ms", s->job_ms}, {"records", ic.records},
+                {"complete", s->complete}, {"levels_done", s->levels_done}, {"levels", s->levels},
                 {"initial_records", ic.initial_records}, {"new_records", ic.records - ic.initial_records},
                 {"fallback_pixels", ic.fallback_pixels}, {"passes", passes_json(s->result.passes)}});
       if (scripted && !settings.quiet)

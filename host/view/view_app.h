@@ -22,8 +22,14 @@ struct ViewSettings {
   std::vector<LookAt> path;
   uint32_t frames = 0;
   std::filesystem::path screenshot, stats_json;
+  // Scripted: PNGs PREFIX-keyK-levelL.png of the first frame that shows each level before the
+  // build is done; and a move to the next keyframe as soon as a level this high is shown (0: off).
+  std::filesystem::path level_screenshots;
+  uint32_t advance_at_level = 0;
   std::vector<float> reference;  // RGB, same size, for the error view (empty: none)
   float exposure = 0.0f;
+  // The renderer's longest submission (ms): < 0 the device's default (progressive_renderer.h), 0 none.
+  double frame_budget_ms = -1.0;
   bool panel = true;
   bool quiet = false;
 };

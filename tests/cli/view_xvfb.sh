@@ -140,7 +140,55 @@ print("records", k0["records"], "->", k1["records"], "new", k1["new_records"])
 PY
 python3 png_diff.py view-ic.png render-ic.png 1.5 || fail "ic screenshot after the move differs from a fresh render"
 
-# 4. The panel draws over the image (the screenshot differs from the image alone).
+# 4. Progressive display: the window shows each level of the build as it lands. A frame showing
+#    the first levels (fewer records than the final cache) comes before the build is done, and its
+#    screenshot is the scene (not black); the finished image still has the headless render's
+#    bytes, though the frame budget cut the work into slices (the slices change no bits).
+xvfb "$icvk" view cornell-box --method ic --resolution 128x128 --frames 2 --camera-path path0.json --no-panel \
+  --frame-budget 20 --level-screenshots level --screenshot view-prog.png --stats-json view-prog.json > view-prog.txt
+"$icvk" render camera0.json --method ic --resolution 128x128 -o render-prog.png -q
+python3 png_diff.py view-prog.png render-prog.png 0.01 || fail "sliced ic screenshot differs from icvk render"
+python3 - <<'PY' || fail "progressive levels: $(cat view-prog.txt)"
+import json, os
+exec(open("png_diff.py").read().split("wa, ha, a")[0])
+d = json.load(open("view-prog.json"))
+k = d["keyframes"][0]
+assert k["complete"] and k["levels_done"] == k["levels"] > 1, k
+early = [f for f in k["level_frames"] if f["level"] < f["levels"]]
+assert early, ("no frame showed a level before the build was done", k["level_frames"])
+first = early[0]
+assert 0 < first["records"] < k["records"], (first, k["records"])
+assert 0 <= k["first_image_ms"] <= k["first_level_ms"] < k["job_ms"], k
+done_frames = [f["frame"] for f in d["frames"] if f["complete"]]
+assert first["frame"] < done_frames[0], (first, done_frames[:1])
+name = f"level-key0-level{first['level']}.png"
+level_px, final_px = read_png(name)[2], read_png("view-prog.png")[2]
+assert sum(level_px) > 0.5 * sum(final_px), ("the level image is too dark", sum(level_px), sum(final_px))
+print(f"progressive: level {first['level']} of {first['levels']} shown at frame {first['frame']} with",
+      f"{first['records']} of {k['records']} records; first image {k['first_image_ms']:.0f} ms,",
+      f"first level {k['first_level_ms']:.0f} ms, final {k['job_ms']:.0f} ms")
+PY
+
+# 5. A camera move while the cache builds cancels the build between slices: the next view starts
+#    from every record finished by then (at least those the window showed) and completes; its image
+#    matches a fresh headless render of the second camera within the tolerance of part 3.
+xvfb "$icvk" view cornell-box --method ic --resolution 128x128 --frames 2 --camera-path path.json --no-panel \
+  --frame-budget 20 --advance-at-level 1 --screenshot view-cancel.png --stats-json view-cancel.json > view-cancel.txt
+"$icvk" render camera1.json --method ic --resolution 128x128 -o render-cancel.png -q
+python3 - <<'PY' || fail "move during the build: $(cat view-cancel.txt)"
+import json
+k0, k1 = json.load(open("view-cancel.json"))["keyframes"]
+full = json.load(open("view-prog.json"))["keyframes"][0]["records"]
+assert k0["advanced"] and not k0["complete"] and 1 <= k0["levels_done"] < k0["levels"], k0
+assert k1["complete"] and not k1["advanced"], k1
+assert k0["records"] <= k1["initial_records"] < full, (k0["records"], k1["initial_records"], full)
+assert k1["new_records"] > 0, k1
+print(f"cancel: moved at level {k0['levels_done']} of {k0['levels']} ({k0['records']} records shown);",
+      f"the next view kept {k1['initial_records']} (a full build makes {full}) and added {k1['new_records']}")
+PY
+python3 png_diff.py view-cancel.png render-cancel.png 1.5 || fail "ic screenshot after a cancelled build differs"
+
+# 6. The panel draws over the image (the screenshot differs from the image alone).
 xvfb "$icvk" view cornell-box --resolution 64x64 --spp 2 --frames 2 --camera-path path0.json \
   --screenshot view-panel.png > view-panel.txt
 xvfb "$icvk" view cornell-box --resolution 64x64 --spp 2 --frames 2 --camera-path path0.json --no-panel \
@@ -148,7 +196,7 @@ xvfb "$icvk" view cornell-box --resolution 64x64 --spp 2 --frames 2 --camera-pat
 if python3 png_diff.py view-panel.png view-nopanel.png 0.0 > panel-diff.txt 2>&1; then
   fail "the panel drew nothing: $(cat panel-diff.txt)"
 fi
-# 5. Interactive input, where libXtst (X's input-faking extension; libxtst6) is there to send it:
+# 7. Interactive input, where libXtst (X's input-faking extension; libxtst6) is there to send it:
 #    P saves the window, a left drag orbits (the render restarts), = raises the exposure, Esc quits.
 if python3 -c 'import ctypes; ctypes.CDLL("libXtst.so.6"); ctypes.CDLL("libX11.so.6")' 2> /dev/null; then
   cat > drive.py <<'PY'
