@@ -95,7 +95,7 @@ struct StudyCliOptions {
 
 // `icvk view`: the interactive preview (host/view/); unset values keep the scene's own settings.
 struct ViewCliOptions {
-  std::string scene, method, resolution, camera_path, screenshot, stats_json, reference, ic_metric;
+  std::string scene, method, resolution, camera_path, screenshot, stats_json, reference, ic_metric, panel;
   std::optional<uint32_t> spp, seed, max_depth, frames, camera;
   std::optional<float> ic_accuracy, ic_error;
   float exposure = 0.0f;

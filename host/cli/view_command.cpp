@@ -62,7 +62,13 @@ view::ViewSettings view_settings(const GlobalOptions& global, const ViewCliOptio
     s.reference = main->data;
   }
   s.exposure = cli.exposure;
-  s.panel = !cli.no_panel;
+  // --no-panel is --panel off; the two together only if they agree.
+  s.panel = cli.panel.empty() ? view::PanelMode::Over : *view::parse_panel_mode(cli.panel);
+  if (cli.no_panel) {
+    if (!cli.panel.empty() && s.panel != view::PanelMode::Off)
+      throw std::runtime_error("--no-panel contradicts --panel " + cli.panel);
+    s.panel = view::PanelMode::Off;
+  }
   s.quiet = global.quiet;
   return s;
 }
@@ -78,7 +84,9 @@ CLI::App* add_view_command(CLI::App& app, ViewCliOptions& v) {
   cmd->add_option("--method", v.method, method_list(MethodSet::Preview, true) + "; default: pt")
       ->check(CLI::IsMember(method_names(MethodSet::Preview)));
   cmd->add_option("--spp", v.spp, "Samples per pixel to accumulate (ic: of the direct pass)")->check(CLI::Range(1u, 1000000u));
-  cmd->add_option("--resolution", v.resolution, "Window and image size WxH; default: the scene camera's")
+  cmd->add_option("--resolution", v.resolution,
+                  "Starting window size WxH (the image: the window's pixels, less a docked panel); "
+                  "default: the scene camera's")
       ->check(resolution_check());
   cmd->add_option("--seed", v.seed, "Random seed; default: the scene's");
   cmd->add_option("--max-depth", v.max_depth, "Bounces, 1 = direct lighting only")->check(CLI::Range(1u, 64u));
@@ -89,12 +97,17 @@ CLI::App* add_view_command(CLI::App& app, ViewCliOptions& v) {
   cmd->add_flag("--neighbor-clamp", v.neighbor_clamp, "Neighbour clamping of record radii");
   cmd->add_option("--exposure", v.exposure, "Exposure in stops")->check(CLI::Range(-64.0f, 64.0f));
   cmd->add_option("--reference", v.reference, "An EXR of the same size for the error view");
-  cmd->add_flag("--no-panel", v.no_panel, "No overlay panel (the window shows the image alone)");
+  cmd->add_option("--panel", v.panel,
+                  "over: the panel floats over the image (default); dock: in a column beside it; off: none")
+      ->check(CLI::IsMember({"over", "dock", "off"}));
+  cmd->add_flag("--no-panel", v.no_panel, "No panel (the window shows the image alone): --panel off");
   const char* script = "Scripted runs (tests)";
   cmd->add_option("--frames", v.frames, "Show each keyframe for at least N frames and until its render is done, then exit")
       ->check(CLI::Range(1u, 1000000u))
       ->group(script);
-  cmd->add_option("--camera-path", v.camera_path, "JSON array of keyframes {\"position\", \"target\", \"up\"}")->group(script);
+  cmd->add_option("--camera-path", v.camera_path,
+                  "JSON array of keyframes {\"position\", \"target\", \"up\", \"size\": [w, h] (resizes the window)}")
+      ->group(script);
   cmd->add_option("--screenshot", v.screenshot, "Write the last frame's swapchain image to this PNG")->group(script);
   cmd->add_option("--stats-json", v.stats_json, "Write per-frame times, record counts and pass times as JSON")->group(script);
   return cmd;

@@ -34,6 +34,25 @@ glm::vec3 read_vec3(const nlohmann::json& k, const char* key, const std::string&
   return v;
 }
 
+// "size": [w, h], whole numbers in [k_min_keyframe_size, k_max_keyframe_size].
+void read_size(const nlohmann::json& k, const std::string& where, Keyframe& key) {
+  const auto it = k.find("size");
+  if (it == k.end()) return;
+  const std::string expected = "'size' must be [width, height], whole numbers from " +
+                               std::to_string(k_min_keyframe_size) + " to " + std::to_string(k_max_keyframe_size);
+  if (!it->is_array() || it->size() != 2) throw std::runtime_error(where + ": " + expected);
+  uint32_t v[2] = {0, 0};
+  for (size_t i = 0; i < 2; ++i) {
+    const nlohmann::json& x = (*it)[i];
+    // 128.0 is accepted (JSON writers may add the fraction), 128.5 is not.
+    const double d = x.is_number() ? x.get<double>() : -1.0;
+    if (!x.is_number() || d != std::floor(d) || d < k_min_keyframe_size || d > k_max_keyframe_size)
+      throw std::runtime_error(where + ": " + expected + " (got " + it->dump() + ")");
+    v[i] = static_cast<uint32_t>(d);
+  }
+  key.width = v[0], key.height = v[1];
+}
+
 }  // namespace
 
 Camera to_camera(const LookAt& l, const Camera& base) {
@@ -104,7 +123,7 @@ void CameraControls::set(const LookAt& l) {
   ++version_;
 }
 
-std::vector<LookAt> read_camera_path(const std::filesystem::path& path) {
+std::vector<Keyframe> read_camera_path(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path.string() + ": cannot open the camera path");
   nlohmann::json doc;
@@ -115,15 +134,16 @@ std::vector<LookAt> read_camera_path(const std::filesystem::path& path) {
   }
   if (!doc.is_array() || doc.empty())
     throw std::runtime_error(path.string() + ": expected a non-empty JSON array of keyframes");
-  std::vector<LookAt> keys;
+  std::vector<Keyframe> keys;
   for (size_t i = 0; i < doc.size(); ++i) {
     const std::string where = path.string() + ": keyframe " + std::to_string(i);
     const nlohmann::json& k = doc[i];
     if (!k.is_object()) throw std::runtime_error(where + ": expected an object with 'position' and 'target'");
     for (const auto& item : k.items())
-      if (item.key() != "position" && item.key() != "target" && item.key() != "up")
-        throw std::runtime_error(where + ": unknown key '" + item.key() + "' (expected position, target, up)");
-    LookAt l;
+      if (item.key() != "position" && item.key() != "target" && item.key() != "up" && item.key() != "size")
+        throw std::runtime_error(where + ": unknown key '" + item.key() + "' (expected position, target, up, size)");
+    Keyframe key;
+    LookAt& l = key.camera;
     l.position = read_vec3(k, "position", where);
     l.target = read_vec3(k, "target", where);
     if (k.contains("up")) l.up = read_vec3(k, "up", where);
@@ -132,7 +152,8 @@ std::vector<LookAt> read_camera_path(const std::filesystem::path& path) {
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(where + ": " + e.what());
     }
-    keys.push_back(l);
+    read_size(k, where, key);
+    keys.push_back(key);
   }
   return keys;
 }

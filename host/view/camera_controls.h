@@ -50,8 +50,16 @@ class CameraControls {
   uint64_t version_ = 0;
 };
 
+// A keyframe of a scripted run: the camera, and optionally the window size to switch to first.
+struct Keyframe {
+  LookAt camera;
+  uint32_t width = 0, height = 0;  // "size": [w, h], 16 to 8192 each; 0: keep the window's size
+};
+constexpr uint32_t k_min_keyframe_size = 16, k_max_keyframe_size = 8192;
+
 // A camera path: a JSON array of keyframes {"position": [x,y,z], "target": [x,y,z], "up": [x,y,z]
-// (optional)}. Throws std::runtime_error naming the file, the keyframe and the problem.
-std::vector<LookAt> read_camera_path(const std::filesystem::path& path);
+// (optional), "size": [w, h] (optional)}. Throws std::runtime_error naming the file, the keyframe
+// and the problem.
+std::vector<Keyframe> read_camera_path(const std::filesystem::path& path);
 
 }  // namespace icvk::view

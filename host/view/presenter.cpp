@@ -17,8 +17,8 @@ void barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineStageFlags
 
 }  // namespace
 
-Presenter::Presenter(vk::Context& ctx, VkSurfaceKHR surface, uint32_t width, uint32_t height)
-    : ctx_(ctx), surface_(surface), width_(width), height_(height) {
+Presenter::Presenter(vk::Context& ctx, VkSurfaceKHR surface, Size2 framebuffer)
+    : ctx_(ctx), surface_(surface), wanted_(framebuffer) {
   try {
     VkBool32 supported = VK_FALSE;
     VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(ctx.physical_device(), ctx.queue_family(), surface, &supported));
@@ -86,9 +86,7 @@ Presenter::Presenter(vk::Context& ctx, VkSurfaceKHR surface, uint32_t width, uin
     ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     ai.commandBufferCount = 1;
     VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &ai, &cmd_));
-    const VkDeviceSize bytes = VkDeviceSize{width} * height * 4;
-    staging_ = vk::Buffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUse::Upload, "view staging");
-    create_swapchain();
+    if (!create_swapchain()) stale_ = true;  // minimized at the start: made on the first frame that can
   } catch (...) {
     release();
     throw;
@@ -110,17 +108,19 @@ void Presenter::release() {
   surface_ = VK_NULL_HANDLE;
 }
 
-void Presenter::create_swapchain() {
+bool Presenter::create_swapchain() {
   VkSurfaceCapabilitiesKHR caps{};
   VK_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(ctx_.physical_device(), surface_, &caps));
   const VkImageUsageFlags usage =
       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   if ((caps.supportedUsageFlags & usage) != usage)
     throw std::runtime_error("the window's swapchain images cannot be copied to and from (transfer usage missing)");
-  extent_ = caps.currentExtent;
-  if (extent_.width == UINT32_MAX) extent_ = {width_, height_};
-  extent_.width = std::clamp(extent_.width, caps.minImageExtent.width, caps.maxImageExtent.width);
-  extent_.height = std::clamp(extent_.height, caps.minImageExtent.height, caps.maxImageExtent.height);
+  VkExtent2D extent = caps.currentExtent;
+  if (extent.width == UINT32_MAX) extent = {wanted_.width, wanted_.height};
+  extent.width = std::clamp(extent.width, caps.minImageExtent.width, caps.maxImageExtent.width);
+  extent.height = std::clamp(extent.height, caps.minImageExtent.height, caps.maxImageExtent.height);
+  if (extent.width == 0 || extent.height == 0) return false;  // minimized: no swapchain can be made
+  extent_ = extent;
   min_images_ = std::max(2u, caps.minImageCount);
   uint32_t count = caps.minImageCount + 1;
   if (caps.maxImageCount > 0) count = std::min(count, caps.maxImageCount);
@@ -170,6 +170,24 @@ void Presenter::create_swapchain() {
   }
   readback_ = vk::Buffer(ctx_, VkDeviceSize{extent_.width} * extent_.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                          vk::MemoryUse::Readback, "view screenshot");
+  return true;
+}
+
+bool Presenter::recreate_swapchain() {
+  // Nothing of the old swapchain may be in use: the one frame in flight is waited for, and the
+  // presentation engine is done with its images once the queue is idle.
+  VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
+  destroy_swapchain();
+  const bool made = create_swapchain();
+  stale_ = !made;
+  if (made) ++recreations_;
+  return made;
+}
+
+void Presenter::resize(Size2 framebuffer) {
+  if (framebuffer.empty() || framebuffer == wanted_) return;
+  wanted_ = framebuffer;
+  stale_ = true;
 }
 
 void Presenter::destroy_swapchain() {
@@ -182,23 +200,38 @@ void Presenter::destroy_swapchain() {
   swapchain_ = VK_NULL_HANDLE;
 }
 
-double Presenter::frame(const std::vector<uint8_t>& pixels, const std::function<void(VkCommandBuffer)>& overlay,
-                        std::vector<uint8_t>* readback) {
+double Presenter::frame(const std::vector<uint8_t>& pixels, Size2 image_size,
+                        const std::function<void(VkCommandBuffer)>& overlay, std::vector<uint8_t>* readback) {
+  if (pixels.size() != size_t{image_size.width} * image_size.height * 4)
+    throw std::logic_error("Presenter::frame: the pixels are not " + std::to_string(image_size.width) + "x" +
+                           std::to_string(image_size.height) + "x4 bytes");
+  if (readback) readback->clear();
   VkDevice d = ctx_.device();
   const auto t0 = std::chrono::steady_clock::now();
   VK_CHECK(vkWaitForFences(d, 1, &fence_, VK_TRUE, UINT64_MAX));
   const double waited = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  // Re-created here, after the wait and before the acquire: never between a frame's submission
+  // and its readback, which reads the buffer that frame copied into.
+  if ((stale_ || !swapchain_) && !recreate_swapchain()) return waited;  // minimized: nothing to draw into
   uint32_t index = 0;
   VkResult r = vkAcquireNextImageKHR(d, swapchain_, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
   if (r == VK_ERROR_OUT_OF_DATE_KHR) {
-    vkDeviceWaitIdle(d);
-    destroy_swapchain();
-    create_swapchain();
-    return waited;  // this frame is skipped; the next one draws into the new swapchain
+    // The window changed since the swapchain was made: once more with one of the new size (an
+    // unsignalled semaphore may be reused).
+    if (!recreate_swapchain()) return waited;
+    r = vkAcquireNextImageKHR(d, swapchain_, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
+    if (r == VK_ERROR_OUT_OF_DATE_KHR) {
+      stale_ = true;
+      return waited;  // this frame is skipped; the next one tries again
+    }
   }
-  if (r != VK_SUBOPTIMAL_KHR) VK_CHECK(r);
+  if (r == VK_SUBOPTIMAL_KHR) stale_ = true;  // still presentable: this frame draws, the next re-creates
+  else VK_CHECK(r);
   VK_CHECK(vkResetFences(d, 1, &fence_));
-  if (pixels.size() == staging_.size()) std::memcpy(staging_.mapped_data(), pixels.data(), pixels.size());
+  // The previous frame is done with the staging buffer (the fence), so it may be replaced.
+  if (staging_.size() != pixels.size())
+    staging_ = vk::Buffer(ctx_, pixels.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUse::Upload, "view staging");
+  std::memcpy(staging_.mapped_data(), pixels.data(), pixels.size());
 
   VK_CHECK(vkResetCommandBuffer(cmd_, 0));
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
@@ -207,8 +240,10 @@ double Presenter::frame(const std::vector<uint8_t>& pixels, const std::function<
   VkImage image = images_[index];
   barrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
           vk::color_image_barrier(image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0, VK_ACCESS_TRANSFER_WRITE_BIT));
-  // Where the window is not the render's size (a window manager's choice), the rest is black.
-  const bool exact = extent_.width == width_ && extent_.height == height_;
+  // Where the image does not cover the window (a docked panel's column, a resize whose render is
+  // not there yet), the rest is black.
+  const Size2 fits = copy_extent(image_size, {extent_.width, extent_.height});
+  const bool exact = fits.width == extent_.width && fits.height == extent_.height;
   if (!exact) {
     const VkClearColorValue black{{0.0f, 0.0f, 0.0f, 1.0f}};
     const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
@@ -218,11 +253,12 @@ double Presenter::frame(const std::vector<uint8_t>& pixels, const std::function<
                           VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_WRITE_BIT));
   }
   VkBufferImageCopy copy{};
-  copy.bufferRowLength = width_;
-  copy.bufferImageHeight = height_;
+  copy.bufferRowLength = image_size.width;  // rows of the whole image, of which the first fits.width are copied
+  copy.bufferImageHeight = image_size.height;
   copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  copy.imageExtent = {std::min(width_, extent_.width), std::min(height_, extent_.height), 1};
-  vkCmdCopyBufferToImage(cmd_, staging_.handle(), image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+  copy.imageExtent = {fits.width, fits.height, 1};
+  if (!fits.empty())
+    vkCmdCopyBufferToImage(cmd_, staging_.handle(), image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
   barrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
           vk::color_image_barrier(image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                         VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT));
@@ -276,13 +312,9 @@ double Presenter::frame(const std::vector<uint8_t>& pixels, const std::function<
   present.pSwapchains = &swapchain_;
   present.pImageIndices = &index;
   r = vkQueuePresentKHR(ctx_.queue(), &present);
-  if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) {
-    vkDeviceWaitIdle(d);
-    destroy_swapchain();
-    create_swapchain();
-  } else {
-    VK_CHECK(r);
-  }
+  // Out of date: re-created at the start of the next frame, after this one's readback.
+  if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) stale_ = true;
+  else VK_CHECK(r);
 
   if (readback) {
     VK_CHECK(vkWaitForFences(d, 1, &fence_, VK_TRUE, UINT64_MAX));

@@ -8,12 +8,15 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
 
 #include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "view/presenter.h"
-#include "view/progressive_renderer.h"
+#include "view/resizable_renderer.h"
 #include "view/view_image.h"
+#include "view/view_layout.h"
 #include "view/view_panel.h"
 #include "view/view_window.h"
 
@@ -99,21 +102,25 @@ nlohmann::json passes_json(const std::vector<PassTime>& passes) {
 
 int run_view(const ViewSettings& settings) {
   const Scene& scene = settings.scene;
-  const uint32_t w = settings.options.width, h = settings.options.height;
   const bool scripted = settings.frames > 0;
 
-  Window window(w, h, "icvk view: " + scene.name);
+  Window window(settings.options.width, settings.options.height, "icvk view: " + scene.name);
   vk::ContextOptions present_options = settings.context;
   present_options.instance_extensions = window.instance_extensions();
   present_options.swapchain = true;
   vk::Context present_ctx(present_options);
-  Presenter presenter(present_ctx, window.create_surface(present_ctx.instance()), w, h);
+  // Framebuffer pixels, not window coordinates: on a HiDPI display the render has the display's
+  // resolution. 0x0 only while minimized, which a new window is not.
+  Size2 framebuffer = window.framebuffer_size();
+  if (framebuffer.empty()) framebuffer = {settings.options.width, settings.options.height};
+  Presenter presenter(present_ctx, window.create_surface(present_ctx.instance()), framebuffer);
   std::unique_ptr<Panel> panel;
-  if (settings.panel) panel = std::make_unique<Panel>(window.handle(), present_ctx, presenter);
-  ProgressiveRenderer renderer(settings.context, scene, w, h);
+  float panel_scale = window.content_scale();
+  if (settings.panel != PanelMode::Off) {
+    panel = std::make_unique<Panel>(window.handle(), present_ctx, presenter);
+    panel->set_scale(panel_scale);
+  }
 
-  const std::vector<LookAt> path = settings.path.empty() ? std::vector<LookAt>{home_of(scene)} : settings.path;
-  CameraControls controls(path[0], scene_extent(scene).first);
   PanelControls c;
   c.method = settings.options.method;
   c.metric = settings.options.ic.metric;
@@ -123,26 +130,38 @@ int run_view(const ViewSettings& settings) {
   c.neighbor_clamp = settings.options.ic.neighbor_clamp;
   c.max_depth = static_cast<int>(settings.options.max_depth);
   c.exposure = settings.exposure;
-  c.visible = settings.panel;
+  c.visible = panel != nullptr;
+  c.docked = settings.panel == PanelMode::Dock;
+  // The image's size: the framebuffer, less the docked panel's column.
+  auto layout_of = [&](Size2 fb) { return view_layout(fb, panel && c.visible && c.docked, window.content_scale()); };
+  ViewLayout layout = layout_of(framebuffer);
+  ResizableRenderer renderer(settings.context, scene, layout.image);
 
-  // The scene camera keeps its fov and resolution; keyframes set its position and frame. Until the
-  // camera moves, a run without a path renders the scene's camera itself, not its look-at (whose
-  // direction would differ by rounding): the same pixels as `icvk render` of the scene.
+  const std::vector<Keyframe> path =
+      settings.path.empty() ? std::vector<Keyframe>{Keyframe{home_of(scene), 0, 0}} : settings.path;
+  CameraControls controls(path[0].camera, scene_extent(scene).first);
+
+  // The scene camera keeps its fov; keyframes set its position and frame, the renderer's size its
+  // resolution. Until the camera moves, a run without a path renders the scene's camera itself,
+  // not its look-at (whose direction would differ by rounding): the same pixels as `icvk render`.
   const uint64_t home_version = controls.version();
   auto submit = [&] {
+    const Size2 size = renderer.size();
     ViewJob job;
     const bool scene_camera = settings.path.empty() && controls.version() == home_version;
     job.camera = scene_camera ? scene.camera : to_camera(controls.look_at(), scene.camera);
-    job.camera.width = w, job.camera.height = h;
+    job.camera.width = size.width, job.camera.height = size.height;
     job.options = job_options(settings.options, c);
+    job.options.width = size.width, job.options.height = size.height;
     return renderer.submit(job);
   };
   uint64_t job = submit();
   uint64_t camera_version = controls.version();
 
-  std::shared_ptr<const ViewSnapshot> shown;
+  ShownImage shown;
   DisplayImage display;
-  display.pixels.assign(size_t{w} * h * 4, 0);
+  display.width = layout.image.width, display.height = layout.image.height;
+  display.pixels.assign(size_t{display.width} * display.height * 4, 0);
   ViewMode shown_mode = c.mode;
   float shown_exposure = c.exposure;
   std::vector<double> frame_ms;
@@ -153,6 +172,19 @@ int run_view(const ViewSettings& settings) {
   uint32_t saved = 0;
   Clock::time_point last = Clock::now();
 
+  // A scripted keyframe with a size resizes the window as a user would; it counts no frames until
+  // the window has that size and the render is of it (the same path as a drag, debounce included).
+  std::optional<Size2> awaited_size;
+  Clock::time_point awaited_since;
+  auto enter_keyframe = [&](size_t k) {
+    if (k > 0) controls.set(path[k].camera);  // the first is the controls' home, already rendering
+    if (path[k].width == 0) return;
+    awaited_size = Size2{path[k].width, path[k].height};
+    awaited_since = Clock::now();
+    window.set_size(*awaited_size);
+  };
+  enter_keyframe(0);
+
   while (!window.should_close()) {
     const Clock::time_point frame_start = Clock::now();
     const double budget = k_frame_s - ms_between(last, frame_start) / 1000.0;
@@ -161,7 +193,14 @@ int run_view(const ViewSettings& settings) {
     const double poll_ms = ms_between(frame_start, now);
     const float dt = static_cast<float>(ms_between(last, now) / 1000.0);
     last = now;
-    renderer.check();
+    renderer.current().check();
+    framebuffer = window.framebuffer_size();
+    if (framebuffer.empty()) continue;  // minimized: nothing to present; the render goes on
+    presenter.resize(framebuffer);
+    if (panel && window.content_scale() != panel_scale) {
+      panel_scale = window.content_scale();
+      panel->set_scale(panel_scale);
+    }
 
     const bool mouse_free = !panel || !panel->wants_mouse();
     const bool keys_free = !panel || !panel->wants_keyboard();
@@ -184,21 +223,38 @@ int run_view(const ViewSettings& settings) {
         else if (k >= GLFW_KEY_1 && k < GLFW_KEY_1 + k_view_mode_count) c.mode = static_cast<ViewMode>(k - GLFW_KEY_1);
         else if (k == GLFW_KEY_P) save_png = true;
         else if (k == GLFW_KEY_H) save_exr = true;
-        else if (k == GLFW_KEY_TAB) c.visible = !c.visible;
+        else if (k == GLFW_KEY_TAB) c.visible = panel && !c.visible;
+        else if (k == GLFW_KEY_F2) c.docked = !c.docked;
       }
     }
 
     c.exposure = std::clamp(c.exposure, -k_max_exposure, k_max_exposure);
 
+    // The render's size follows the layout once it has settled; the new renderer gets the job at
+    // once, before this frame looks at images, so no image of the old size passes for the job's.
+    layout = layout_of(framebuffer);
+    if (renderer.want(layout.image, now)) {
+      job = submit();
+      camera_version = controls.version();
+    }
+    if (awaited_size && window.size() == *awaited_size && renderer.settled()) awaited_size.reset();
+    if (awaited_size && now - awaited_since > std::chrono::seconds(20))
+      throw std::runtime_error("the window system did not resize the window to " + std::to_string(awaited_size->width) +
+                               "x" + std::to_string(awaited_size->height) + " (keyframe " + std::to_string(key) + ")");
+
     // The image: the newest snapshot, re-encoded only when it, the mode or the exposure changed.
-    std::shared_ptr<const ViewSnapshot> snap = renderer.snapshot();
+    // Until a new renderer's first image, the old renderer's stays (another size: the presenter
+    // copies it to the top-left and clears the rest).
+    const ShownImage snap = renderer.snapshot();
     const Clock::time_point encode_start = Clock::now();
-    if (snap && (snap != shown || c.mode != shown_mode || c.exposure != shown_exposure)) {
-      display = display_image(snap->result, c.mode, c.exposure, settings.reference, presenter.bgra());
+    if (snap.snapshot && (snap.snapshot != shown.snapshot || c.mode != shown_mode || c.exposure != shown_exposure)) {
+      display = display_image(snap.snapshot->result, c.mode, c.exposure, settings.reference, presenter.bgra());
       shown = snap, shown_mode = c.mode, shown_exposure = c.exposure;
     }
-    const bool current_done = shown && shown->job == job && shown->complete;
-    if (scripted && shown && shown->job == job && keys[key].first_image_ms < 0.0) keys[key].first_image_ms = shown->job_ms;
+    const bool counting = !awaited_size;  // a scripted keyframe's frames count at its size only
+    const bool current_done = shown.snapshot && shown.job == job && shown.snapshot->complete;
+    if (scripted && counting && shown.snapshot && shown.job == job && keys[key].first_image_ms < 0.0)
+      keys[key].first_image_ms = shown.snapshot->job_ms;
 
     bool settings_changed = false;
     if (panel) {
@@ -207,20 +263,28 @@ int run_view(const ViewSettings& settings) {
       double sum = 0.0;
       for (double m : frame_ms) sum += m;
       f.frame_ms_mean = frame_ms.empty() ? 0.0 : sum / static_cast<double>(frame_ms.size());
-      f.status = renderer.status();
-      f.device = renderer.device_name();
+      f.status = renderer.current().status();
+      f.device = renderer.current().device_name();
       f.note = display.note;
-      f.snapshot = shown.get();
+      f.snapshot = shown.snapshot.get();
+      f.image = renderer.size();
+      f.layout = layout;
+      f.framebuffer = framebuffer;
       settings_changed = panel->build(c, f);
     }
 
     // Scripted: the last frame of the last keyframe is read back.
-    const bool final_frame = scripted && key + 1 == path.size() && current_done && keys[key].frames + 1 >= settings.frames;
+    const bool final_frame = scripted && counting && key + 1 == path.size() && current_done &&
+                             keys[key].frames + 1 >= settings.frames;
     std::vector<uint8_t> shot;
     const bool read_back = final_frame || save_png;
     const Clock::time_point present_start = Clock::now();
     const double encode_ms = ms_between(encode_start, present_start);
-    presenter.frame(display.pixels, [&](VkCommandBuffer cmd) { if (panel) panel->draw(cmd); }, read_back ? &shot : nullptr);
+    const auto overlay = [&](VkCommandBuffer cmd) {
+      if (panel) panel->draw(cmd);
+    };
+    presenter.frame(display.pixels, {display.width, display.height}, overlay, read_back ? &shot : nullptr);
+    const bool presented = !shot.empty();  // a frame skipped (out of date surface) reads nothing back
     const Clock::time_point frame_end = Clock::now();
     const double ms = ms_between(frame_start, frame_end);
     frame_ms.push_back(ms);
@@ -228,32 +292,36 @@ int run_view(const ViewSettings& settings) {
     // copy, the overlay pass, the fence and vkQueuePresentKHR.
     frames_json.push_back({{"frame", frame_ms.size() - 1}, {"ms", ms}, {"poll_ms", poll_ms}, {"encode_ms", encode_ms},
                            {"present_ms", ms_between(present_start, frame_end)}, {"keyframe", key}, {"job", job},
-                           {"samples", shown ? shown->result.samples_done : 0u},
-                           {"records", shown ? shown->result.ic.records : 0u}, {"complete", current_done}});
+                           {"width", display.width}, {"height", display.height},
+                           {"samples", shown.snapshot ? shown.snapshot->result.samples_done : 0u},
+                           {"records", shown.snapshot ? shown.snapshot->result.ic.records : 0u}, {"complete", current_done}});
 
-    if (save_png && !final_frame) {
+    if (save_png && !final_frame && presented) {
       const std::string name = "view-" + scene.name + "-" + std::to_string(saved++) + ".png";
       write_png8(name, presenter.extent().width, presenter.extent().height, shot);
       if (!settings.quiet) std::fprintf(stderr, "icvk view: wrote %s\n", name.c_str());
     }
-    save_png = false;
-    if (save_exr && shown) {
+    if (presented || !save_png) save_png = false;  // a skipped frame's P is tried again
+    if (save_exr && shown.snapshot) {
       const std::string name = "view-" + scene.name + "-" + std::to_string(saved++) + ".exr";
-      write_exr_of(name, scene, *shown);
+      write_exr_of(name, scene, *shown.snapshot);
       if (!settings.quiet) std::fprintf(stderr, "icvk view: wrote %s\n", name.c_str());
     }
     save_exr = false;
 
-    if (scripted) {
+    if (scripted && counting) {
       ++keys[key].frames;
       if (current_done && keys[key].frames >= settings.frames) {
-        keys[key].final = shown;
-        if (final_frame) {
+        if (final_frame && presented) {
+          keys[key].final = shown.snapshot;
           if (!settings.screenshot.empty())
             write_png8(settings.screenshot, presenter.extent().width, presenter.extent().height, shot);
           break;
         }
-        controls.set(path[++key]);
+        if (key + 1 < path.size()) {
+          keys[key].final = shown.snapshot;
+          enter_keyframe(++key);
+        }
       }
     }
     if (settings_changed || controls.version() != camera_version) {
@@ -268,12 +336,14 @@ int run_view(const ViewSettings& settings) {
     nlohmann::json j = {{"index", k}, {"frames", keys[k].frames}, {"first_image_ms", keys[k].first_image_ms}};
     if (const ViewSnapshot* s = keys[k].final.get()) {
       const IcStats& ic = s->result.ic;
-      j.update({{"samples", s->result.samples_done}, {"job_ms", s->job_ms}, {"records", ic.records},
+      j.update({{"width", s->result.width}, {"height", s->result.height}, {"samples", s->result.samples_done},
+                {"job_ms", s->job_ms}, {"records", ic.records},
                 {"initial_records", ic.initial_records}, {"new_records", ic.records - ic.initial_records},
                 {"fallback_pixels", ic.fallback_pixels}, {"passes", passes_json(s->result.passes)}});
       if (scripted && !settings.quiet)
-        std::printf("keyframe %zu: %u spp, %u records (%u kept, %u new), done in %.0f ms\n", k, s->result.samples_done,
-                    ic.records, ic.initial_records, ic.records - ic.initial_records, s->job_ms);
+        std::printf("keyframe %zu: %ux%u, %u spp, %u records (%u kept, %u new), done in %.0f ms\n", k, s->result.width,
+                    s->result.height, s->result.samples_done, ic.records, ic.initial_records,
+                    ic.records - ic.initial_records, s->job_ms);
     }
     keys_json.push_back(j);
   }
@@ -283,11 +353,22 @@ int run_view(const ViewSettings& settings) {
   if (scripted && !settings.quiet)
     std::printf("frames %zu: mean %.1f ms, median %.1f ms, 95th percentile %.1f ms, max %.1f ms\n", frame_ms.size(), mean,
                 percentile(frame_ms, 0.5), percentile(frame_ms, 0.95), percentile(frame_ms, 1.0));
+  // Each new renderer of another size (a resize, or docking the panel): how long it took to make.
+  nlohmann::json changes_json = nlohmann::json::array();
+  for (const RendererChange& ch : renderer.changes()) {
+    changes_json.push_back(
+        {{"width", ch.size.width}, {"height", ch.size.height}, {"ms", ch.ms}, {"kept_records", ch.kept_records}});
+    if (scripted && !settings.quiet)
+      std::printf("renderer re-created for %ux%u in %.0f ms, %u records kept\n", ch.size.width, ch.size.height, ch.ms,
+                  ch.kept_records);
+  }
   if (!settings.stats_json.empty()) {
-    nlohmann::json out = {{"render_device", renderer.device_name()},
+    nlohmann::json out = {{"render_device", renderer.current().device_name()},
                           {"present_device", present_ctx.info().name},
+                          {"panel", panel ? (c.visible && c.docked ? "dock" : c.visible ? "over" : "hidden") : "off"},
                           {"swapchain", {{"width", presenter.extent().width}, {"height", presenter.extent().height},
-                                         {"bgra", presenter.bgra()}}},
+                                         {"bgra", presenter.bgra()}, {"recreations", presenter.recreations()}}},
+                          {"renderers", changes_json},
                           {"frame_ms", {{"mean", mean}, {"median", percentile(frame_ms, 0.5)},
                                         {"p95", percentile(frame_ms, 0.95)}, {"max", percentile(frame_ms, 1.0)}}},
                           {"keyframes", keys_json},

@@ -8,23 +8,25 @@
 #include "render/render_types.h"
 #include "scene/scene.h"
 #include "view/camera_controls.h"
+#include "view/view_layout.h"
 #include "vk/context.h"
 
 namespace icvk::view {
 
 struct ViewSettings {
   Scene scene;
-  RenderOptions options;  // width x height is the window's size
+  RenderOptions options;  // width x height is the window's starting size; the render follows the window
   vk::ContextOptions context;
   // Scripted mode (frames > 0): each keyframe of `path` (none: the scene's camera) is shown for at
-  // least `frames` frames and until its render is complete; then the last frame is read back into
+  // least `frames` frames and until its render is complete (a keyframe with a size first resizes
+  // the window and waits for the render of that size); then the last frame is read back into
   // `screenshot` and the window closes.
-  std::vector<LookAt> path;
+  std::vector<Keyframe> path;
   uint32_t frames = 0;
   std::filesystem::path screenshot, stats_json;
   std::vector<float> reference;  // RGB, same size, for the error view (empty: none)
   float exposure = 0.0f;
-  bool panel = true;
+  PanelMode panel = PanelMode::Over;
   bool quiet = false;
 };
 

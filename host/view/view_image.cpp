@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 namespace icvk::view {
 namespace {
@@ -96,7 +97,10 @@ DisplayImage display_image(const RenderResult& r, ViewMode mode, float exposure,
     mode = ViewMode::Final;
   }
   if (mode == ViewMode::Error && reference.size() != r.color.size()) {
-    d.note = "error: no reference loaded (--reference FILE.exr); showing the final image";
+    // A resized window (or a docked panel) renders another size than the reference's.
+    d.note = reference.empty() ? "error: no reference loaded (--reference FILE.exr); showing the final image"
+                               : "error: the reference is not the image's size (" + std::to_string(r.width) + "x" +
+                                     std::to_string(r.height) + "); showing the final image";
     mode = ViewMode::Final;
   }
   switch (mode) {

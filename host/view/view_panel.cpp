@@ -71,63 +71,96 @@ Panel::~Panel() {
 bool Panel::wants_mouse() const { return ImGui::GetIO().WantCaptureMouse; }
 bool Panel::wants_keyboard() const { return ImGui::GetIO().WantCaptureKeyboard; }
 
+void Panel::set_scale(float content_scale) {
+  scale_ = content_scale > 0.0f ? content_scale : 1.0f;
+  // From the unscaled style each time: ScaleAllSizes multiplies what is there. The font is the
+  // built-in one, scaled when drawn (a rebuilt atlas would need a new font texture upload).
+  ImGuiStyle style;
+  ImGui::StyleColorsDark(&style);
+  style.ScaleAllSizes(scale_);
+  ImGui::GetStyle() = style;
+  ImGui::GetIO().FontGlobalScale = scale_;
+}
+
 bool Panel::build(PanelControls& c, const PanelFigures& f) {
   ImGui_ImplVulkan_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
   bool changed = false;
   if (c.visible) {
-    ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowBgAlpha(0.8f);
-    ImGui::Begin("icvk view", &c.visible, ImGuiWindowFlags_AlwaysAutoResize);
-    int method = c.method == RenderMethod::IrradianceCache ? 1 : 0;
-    changed |= ImGui::RadioButton("pt", &method, 0);
-    ImGui::SameLine();
-    changed |= ImGui::RadioButton("ic", &method, 1);
-    c.method = method == 1 ? RenderMethod::IrradianceCache : RenderMethod::PathTrace;
-    changed |= ImGui::SliderInt("bounces", &c.max_depth, 1, 16);
-    if (c.method == RenderMethod::IrradianceCache) {
-      int metric = static_cast<int>(c.metric);
-      changed |= ImGui::Combo("metric", &metric, "ward\0tl\0hessian\0");
-      c.metric = static_cast<IcMetric>(metric);
-      // Applied on release: every value while dragging would restart the build.
-      if (c.metric == IcMetric::Hessian)
-        ImGui::SliderFloat("eps", &c.error, 1e-6f, 1e-2f, "%.1e", ImGuiSliderFlags_Logarithmic);
-      else
-        ImGui::SliderFloat("accuracy", &c.accuracy, 0.05f, 1.0f, "%.2f");
-      changed |= ImGui::IsItemDeactivatedAfterEdit();
-      changed |= ImGui::Checkbox("gradients", &c.gradients);
-      changed |= ImGui::Checkbox("neighbour clamping", &c.neighbor_clamp);
+    // ImGui's coordinates are the window's; the layout is in framebuffer pixels (HiDPI: larger).
+    const ImVec2 fb_scale = ImGui::GetIO().DisplayFramebufferScale;
+    const float sx = fb_scale.x > 0.0f ? fb_scale.x : 1.0f, sy = fb_scale.y > 0.0f ? fb_scale.y : 1.0f;
+    ImGuiWindowFlags flags = 0;
+    if (c.docked && f.layout.column_width > 0) {
+      // The column: fixed, the whole height; collapsing still works (the title bar stays).
+      ImGui::SetNextWindowPos(ImVec2(static_cast<float>(f.layout.column_x) / sx, 0.0f), ImGuiCond_Always);
+      const ImVec2 size(static_cast<float>(f.layout.column_width) / sx, static_cast<float>(f.framebuffer.height) / sy);
+      ImGui::SetNextWindowSize(size, ImGuiCond_Always);
+      ImGui::SetNextWindowBgAlpha(1.0f);
+      flags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize;
+      was_docked_ = true;
+    } else {
+      // Back over the image at its corner after the column; where the user drags it otherwise.
+      ImGui::SetNextWindowPos(ImVec2(8.0f * scale_, 8.0f * scale_), was_docked_ ? ImGuiCond_Always : ImGuiCond_FirstUseEver);
+      ImGui::SetNextWindowBgAlpha(0.8f);
+      flags = ImGuiWindowFlags_AlwaysAutoResize;
+      was_docked_ = false;
     }
-    int mode = static_cast<int>(c.mode);
-    ImGui::Combo("view", &mode, "final image\0indirect only\0coverage heatmap\0records\0error vs reference\0");
-    c.mode = static_cast<ViewMode>(mode);
-    ImGui::SliderFloat("exposure", &c.exposure, -8.0f, 8.0f, "%.1f EV");
-    ImGui::Separator();
-    ImGui::Text("%s", f.device.c_str());
-    ImGui::Text("frame %.1f ms (mean %.1f)", f.frame_ms, f.frame_ms_mean);
-    ImGui::TextWrapped("%s", f.status.c_str());
-    if (!f.note.empty()) ImGui::TextWrapped("%s", f.note.c_str());
-    if (const ViewSnapshot* s = f.snapshot) {
-      const RenderResult& r = s->result;
-      ImGui::Text("%s, %u spp%s, %.0f ms", s->options.method == RenderMethod::IrradianceCache ? "ic" : "pt",
-                  r.samples_done, s->complete ? " (done)" : "", s->job_ms);
-      if (s->options.method == RenderMethod::IrradianceCache)
-        ImGui::Text("records %u (%u kept, %u new), fallback %u px", r.ic.records, r.ic.initial_records,
-                    r.ic.records - r.ic.initial_records, r.ic.fallback_pixels);
-      if (ImGui::BeginTable("passes", 2)) {
-        for (const PassTime& p : r.passes) {
-          ImGui::TableNextRow();
-          ImGui::TableNextColumn();
-          ImGui::TextUnformatted(p.name.c_str());
-          ImGui::TableNextColumn();
-          ImGui::Text("%.1f ms", p.ms);
-        }
-        ImGui::EndTable();
+    // Collapsed (the title bar's arrow), Begin returns false and only the title bar is drawn;
+    // ImGui keeps the state from frame to frame, docked or not.
+    if (ImGui::Begin("icvk view", &c.visible, flags)) {
+      int method = c.method == RenderMethod::IrradianceCache ? 1 : 0;
+      changed |= ImGui::RadioButton("pt", &method, 0);
+      ImGui::SameLine();
+      changed |= ImGui::RadioButton("ic", &method, 1);
+      c.method = method == 1 ? RenderMethod::IrradianceCache : RenderMethod::PathTrace;
+      changed |= ImGui::SliderInt("bounces", &c.max_depth, 1, 16);
+      if (c.method == RenderMethod::IrradianceCache) {
+        int metric = static_cast<int>(c.metric);
+        changed |= ImGui::Combo("metric", &metric, "ward\0tl\0hessian\0");
+        c.metric = static_cast<IcMetric>(metric);
+        // Applied on release: every value while dragging would restart the build.
+        if (c.metric == IcMetric::Hessian)
+          ImGui::SliderFloat("eps", &c.error, 1e-6f, 1e-2f, "%.1e", ImGuiSliderFlags_Logarithmic);
+        else
+          ImGui::SliderFloat("accuracy", &c.accuracy, 0.05f, 1.0f, "%.2f");
+        changed |= ImGui::IsItemDeactivatedAfterEdit();
+        changed |= ImGui::Checkbox("gradients", &c.gradients);
+        changed |= ImGui::Checkbox("neighbour clamping", &c.neighbor_clamp);
       }
+      int mode = static_cast<int>(c.mode);
+      ImGui::Combo("view", &mode, "final image\0indirect only\0coverage heatmap\0records\0error vs reference\0");
+      c.mode = static_cast<ViewMode>(mode);
+      ImGui::SliderFloat("exposure", &c.exposure, -8.0f, 8.0f, "%.1f EV");
+      ImGui::Checkbox("dock beside the image (F2)", &c.docked);
+      ImGui::Separator();
+      ImGui::Text("%s", f.device.c_str());
+      ImGui::Text("frame %.1f ms (mean %.1f), image %ux%u", f.frame_ms, f.frame_ms_mean, f.image.width,
+                  f.image.height);
+      ImGui::TextWrapped("%s", f.status.c_str());
+      if (!f.note.empty()) ImGui::TextWrapped("%s", f.note.c_str());
+      if (const ViewSnapshot* s = f.snapshot) {
+        const RenderResult& r = s->result;
+        ImGui::Text("%s, %u spp%s, %.0f ms", s->options.method == RenderMethod::IrradianceCache ? "ic" : "pt",
+                    r.samples_done, s->complete ? " (done)" : "", s->job_ms);
+        if (s->options.method == RenderMethod::IrradianceCache)
+          ImGui::Text("records %u (%u kept, %u new), fallback %u px", r.ic.records, r.ic.initial_records,
+                      r.ic.records - r.ic.initial_records, r.ic.fallback_pixels);
+        if (ImGui::BeginTable("passes", 2)) {
+          for (const PassTime& p : r.passes) {
+            ImGui::TableNextRow();
+            ImGui::TableNextColumn();
+            ImGui::TextUnformatted(p.name.c_str());
+            ImGui::TableNextColumn();
+            ImGui::Text("%.1f ms", p.ms);
+          }
+          ImGui::EndTable();
+        }
+      }
+      ImGui::TextDisabled("drag: orbit  right-drag: look  WASD/QE: fly  scroll: zoom");
+      ImGui::TextDisabled("R reset  +/- exposure  1-5 view  P png  H exr  Tab panel  F2 dock");
     }
-    ImGui::TextDisabled("drag: orbit  right-drag: look  WASD/QE: fly  scroll: zoom");
-    ImGui::TextDisabled("R reset  +/- exposure  1-5 view  P png  H exr  Tab panel");
     ImGui::End();
   }
   ImGui::Render();

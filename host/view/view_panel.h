@@ -1,6 +1,6 @@
-// view_panel.h: the preview's overlay panel (Dear ImGui, GLFW and Vulkan backends): the render
-// settings it lets one change, and the figures of the current image (status, per-pass GPU times,
-// record counts, frame times).
+// view_panel.h: the preview's panel (Dear ImGui, GLFW and Vulkan backends), over the image or
+// docked in a column beside it: the render settings it lets one change, and the figures of the
+// current image (status, per-pass GPU times, record counts, frame times).
 #pragma once
 #include <vulkan/vulkan.h>
 
@@ -8,6 +8,7 @@
 
 #include "view/progressive_renderer.h"
 #include "view/view_image.h"
+#include "view/view_layout.h"
 
 struct GLFWwindow;
 
@@ -27,6 +28,7 @@ struct PanelControls {
   ViewMode mode = ViewMode::Final;
   float exposure = 0.0f;
   bool visible = true;
+  bool docked = false;  // in its own column (view_layout.h), not over the image
 };
 
 struct PanelFigures {
@@ -34,6 +36,9 @@ struct PanelFigures {
   std::string status, device, note;
   const ViewSnapshot* snapshot = nullptr;  // the image shown (may be null)
   uint32_t records_before = 0;             // records the view started from (ic)
+  Size2 image;                             // the render's size
+  ViewLayout layout;                       // where the docked column is, in framebuffer pixels
+  Size2 framebuffer;
 };
 
 class Panel {
@@ -43,7 +48,11 @@ class Panel {
   Panel(const Panel&) = delete;
   Panel& operator=(const Panel&) = delete;
 
-  // Builds this frame's widgets. Returns true when a render setting changed (not mode or exposure).
+  // Scales the font and the style's sizes for a display's content scale (1: none); at the start
+  // and whenever the window moves to a display of another scale.
+  void set_scale(float content_scale);
+  // Builds this frame's widgets. Returns true when a render setting changed (not mode, exposure
+  // or docking, which changes the layout instead).
   bool build(PanelControls& c, const PanelFigures& f);
   // Records the panel's draws (inside the presenter's render pass).
   void draw(VkCommandBuffer cmd);
@@ -54,6 +63,8 @@ class Panel {
   vk::Context& ctx_;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
   bool drawn_ = false;
+  bool was_docked_ = false;  // to put the window back where it floated when it leaves the column
+  float scale_ = 1.0f;
 };
 
 }  // namespace icvk::view

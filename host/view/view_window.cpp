@@ -3,6 +3,7 @@
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -35,7 +36,7 @@ Window::Window(uint32_t width, uint32_t height, const std::string& title) {
     throw std::runtime_error("GLFW finds no Vulkan loader that can present to this display");
   }
   glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
-  glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
+  glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
   window_ = glfwCreateWindow(static_cast<int>(width), static_cast<int>(height), title.c_str(), nullptr, nullptr);
   if (!window_) {
     glfwTerminate();
@@ -45,6 +46,12 @@ Window::Window(uint32_t width, uint32_t height, const std::string& title) {
   // Installed before the ImGui backend, which chains to them.
   glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int, int action, int) { owner(w)->on_key(key, action); });
   glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double dy) { owner(w)->on_scroll(dy); });
+  // Not one the ImGui backend installs: ours alone.
+  glfwSetWindowContentScaleCallback(window_,
+                                    [](GLFWwindow* w, float x, float y) { owner(w)->on_content_scale(x, y); });
+  float x = 1.0f, y = 1.0f;
+  glfwGetWindowContentScale(window_, &x, &y);
+  on_content_scale(x, y);
 }
 
 Window::~Window() {
@@ -74,6 +81,26 @@ void Window::on_key(int key, int action) {
 }
 
 void Window::on_scroll(double dy) { pending_.scroll += dy; }
+
+void Window::on_content_scale(float x, float y) {
+  // The larger axis: text must stay readable in both directions.
+  const float s = std::max(x, y);
+  content_scale_ = s > 0.0f ? s : 1.0f;
+}
+
+Size2 Window::framebuffer_size() const {
+  int w = 0, h = 0;
+  glfwGetFramebufferSize(window_, &w, &h);
+  return {static_cast<uint32_t>(std::max(w, 0)), static_cast<uint32_t>(std::max(h, 0))};
+}
+
+Size2 Window::size() const {
+  int w = 0, h = 0;
+  glfwGetWindowSize(window_, &w, &h);
+  return {static_cast<uint32_t>(std::max(w, 0)), static_cast<uint32_t>(std::max(h, 0))};
+}
+
+void Window::set_size(Size2 s) { glfwSetWindowSize(window_, static_cast<int>(s.width), static_cast<int>(s.height)); }
 
 FrameInput Window::poll(double timeout_s) {
   if (timeout_s > 0.0) glfwWaitEventsTimeout(timeout_s);

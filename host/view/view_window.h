@@ -1,5 +1,5 @@
-// view_window.h: the GLFW window of `icvk view`: display detection, the window (not resizable: it
-// is the render's size, pixel for pixel), its Vulkan surface, and the input of each frame.
+// view_window.h: the GLFW window of `icvk view`: display detection, the window (resizable; the
+// render follows its framebuffer size, view_app.cpp), its Vulkan surface, and the input of each frame.
 #pragma once
 #include <vulkan/vulkan.h>
 
@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "view/view_layout.h"
 
 struct GLFWwindow;
 
@@ -20,7 +22,7 @@ class NoDisplayError : public std::runtime_error {
 
 // Input since the previous frame.
 struct FrameInput {
-  double mouse_dx = 0.0, mouse_dy = 0.0;  // cursor motion in pixels
+  double mouse_dx = 0.0, mouse_dy = 0.0;  // cursor motion in window coordinates (not framebuffer pixels)
   bool left = false, right = false;        // buttons held
   double scroll = 0.0;                     // wheel steps
   std::vector<int> keys_pressed;           // GLFW_KEY_* pressed (or repeated) this frame
@@ -30,6 +32,7 @@ struct FrameInput {
 
 class Window {
  public:
+  // `width` x `height` in window coordinates (on a HiDPI display the framebuffer may be larger).
   // Throws NoDisplayError when there is no DISPLAY or WAYLAND_DISPLAY, or GLFW cannot open one.
   Window(uint32_t width, uint32_t height, const std::string& title);
   ~Window();
@@ -45,14 +48,26 @@ class Window {
   // Polls events (waiting at most `timeout_s` for one) and returns the input since the last call.
   FrameInput poll(double timeout_s);
 
+  // In pixels, what a swapchain and the render use; 0x0 while minimized.
+  Size2 framebuffer_size() const;
+  // In window coordinates, what set_size() asks for.
+  Size2 size() const;
+  // Asks the window system for a new size (window coordinates); it arrives with later events.
+  void set_size(Size2 s);
+  // The display's scale of the window's content (1 on a standard display, 2 on a typical HiDPI
+  // one): the panel's font and spacing follow it. Updated by GLFW's callback.
+  float content_scale() const { return content_scale_; }
+
   // Called by the GLFW callbacks.
   void on_key(int key, int action);
   void on_scroll(double dy);
+  void on_content_scale(float x, float y);
 
  private:
   GLFWwindow* window_ = nullptr;
   double last_x_ = 0.0, last_y_ = 0.0;
   bool have_cursor_ = false;
+  float content_scale_ = 1.0f;
   FrameInput pending_;
 };
 
