@@ -2,8 +2,10 @@
 # `icvk view` end to end under Xvfb: scripted runs open the window, render, and read the swapchain
 # image back. Checks: the path tracer's screenshot against `icvk render` of the same camera; a
 # camera change with the cache keeps every record and adds new ones, and its image matches a fresh
-# headless render of the new camera; the panel draws; no display gives the clear message; a bad
-# camera path names the problem. Usage: view_xvfb.sh ICVK WORKDIR SCENE_DIR
+# headless render of the new camera; a window resize keeps the records; the docked panel's image
+# is `icvk render`'s beside its column; the panel draws; no display gives the clear message; bad
+# camera paths and options name the problem; where libXtst is installed, keys, a drag, F2 (dock)
+# and a drag-resize (one new renderer). Usage: view_xvfb.sh ICVK WORKDIR SCENE_DIR
 set -euo pipefail
 icvk=$1
 work=$2
@@ -13,6 +15,8 @@ mkdir -p "$work"
 cd "$work"
 export ICVK_PROGRESS=off ICVK_CACHE_DIR="$work/cache"
 fail() { echo "FAIL: $*" >&2; exit 1; }
+# The runs that re-create swapchains and renderers run under the validation layer: any message fails.
+no_vulkan_messages() { ! grep -q "\[vulkan " "$1" || fail "validation messages in $1: $(grep -m 5 "\[vulkan " "$1")"; }
 
 # No display: exit code 1 and the suggestion to use icvk render (needs no Xvfb).
 set +e
@@ -31,6 +35,18 @@ rc=$?
 set -e
 [ "$rc" -eq 1 ] && grep -q "bad-path.json: keyframe 0: the camera's target must differ" bad.txt ||
   fail "bad camera path: exit $rc: $(cat bad.txt)"
+echo '[{"position": [0, 1, 3], "target": [0, 1, 0]}, {"position": [0, 1, 3], "target": [0, 1, 0], "size": [8, 8]}]' \
+  > bad-size.json
+set +e
+env -u DISPLAY "$icvk" view cornell-box --frames 1 --camera-path bad-size.json > bad-size.txt 2>&1
+rc=$?
+env -u DISPLAY "$icvk" view cornell-box --panel dock --no-panel > bad-panel.txt 2>&1
+rc_panel=$?
+set -e
+[ "$rc" -eq 1 ] && grep -q "bad-size.json: keyframe 1: 'size' must be \[width, height\], whole numbers from 16 to 8192" \
+  bad-size.txt || fail "bad keyframe size: exit $rc: $(cat bad-size.txt)"
+[ "$rc_panel" -eq 1 ] && grep -q "no-panel contradicts --panel dock" bad-panel.txt ||
+  fail "--panel dock --no-panel: exit $rc_panel: $(cat bad-panel.txt)"
 
 if ! command -v xvfb-run > /dev/null; then
   echo "SKIP: xvfb-run is not installed (apt-get install xvfb xauth); the window tests did not run"
@@ -140,7 +156,95 @@ print("records", k0["records"], "->", k1["records"], "new", k1["new_records"])
 PY
 python3 png_diff.py view-ic.png render-ic.png 1.5 || fail "ic screenshot after the move differs from a fresh render"
 
-# 4. The panel draws over the image (the screenshot differs from the image alone).
+# 4. A resize keeps the records: the second keyframe has the first's camera and asks for a larger
+#    window (128x112, through glfwSetWindowSize: the path of a user's resize). The new renderer
+#    starts from every record of the first view and adds records only where the larger image leaves
+#    pixels uncovered (measured 65 new of 1183); its image matches a fresh headless render of that
+#    size within the cache's own variation (measured mean 0.45 of 255, tolerance 1.5).
+cat > path-resize.json <<'JSON'
+[{"position": [0.3, 1.1, 3.9], "target": [0, 1, 0]},
+ {"position": [0.3, 1.1, 3.9], "target": [0, 1, 0], "size": [128, 112]}]
+JSON
+xvfb "$icvk" --validation view cornell-box --method ic --resolution 96x96 --frames 2 --camera-path path-resize.json \
+  --no-panel --screenshot view-resize.png --stats-json view-resize.json > view-resize.txt 2> view-resize.err ||
+  fail "resize run: $(cat view-resize.txt view-resize.err)"
+no_vulkan_messages view-resize.err
+"$icvk" render camera0.json --method ic --resolution 128x112 -o render-resize.png -q
+python3 - <<'PY' || fail "resize: $(cat view-resize.txt)"
+import json
+exec(open("png_diff.py").read().split("wa, ha, a")[0])
+d = json.load(open("view-resize.json"))
+k0, k1 = d["keyframes"]
+assert (k0["width"], k0["height"]) == (96, 96) and (k1["width"], k1["height"]) == (128, 112), (k0, k1)
+assert k0["records"] > 0 and k1["initial_records"] == k0["records"], ("the resize lost records", k0, k1)
+assert k1["new_records"] < 0.25 * k0["records"], ("the resize should reuse most records", k0, k1)
+assert len(d["renderers"]) == 1 and d["renderers"][0]["kept_records"] == k0["records"], d["renderers"]
+assert (d["swapchain"]["width"], d["swapchain"]["height"]) == (128, 112), d["swapchain"]
+assert read_png("view-resize.png")[:2] == (128, 112)
+print("resize: records", k0["records"], "kept, new", k1["new_records"], "; re-created in", round(d["renderers"][0]["ms"]), "ms")
+PY
+python3 png_diff.py view-resize.png render-resize.png 1.5 || fail "the resized view differs from a fresh render of its size"
+
+# 5. The docked panel: the window is 400x200, the column the right half (at most half the window),
+#    the image 200x200 at the left: byte for byte the headless PNG of that size (pt); the column
+#    holds the panel.
+xvfb "$icvk" --validation view cornell-box --resolution 400x200 --spp 2 --frames 2 --camera-path path0.json --panel dock \
+  --screenshot view-dock.png --stats-json view-dock.json > view-dock.txt 2> view-dock.err ||
+  fail "dock run: $(cat view-dock.txt view-dock.err)"
+no_vulkan_messages view-dock.err
+"$icvk" render camera0.json --resolution 200x200 --spp 2 -o render-dock.png -q
+python3 - <<'PY' || fail "dock: $(cat view-dock.txt)"
+import json
+exec(open("png_diff.py").read().split("wa, ha, a")[0])
+d = json.load(open("view-dock.json"))
+k = d["keyframes"][0]
+assert d["panel"] == "dock" and (k["width"], k["height"]) == (200, 200), (d["panel"], k)
+w, h, shot = read_png("view-dock.png")
+wr, hr, ref = read_png("render-dock.png")
+assert (w, h) == (400, 200) and (wr, hr) == (200, 200), ((w, h), (wr, hr))
+image = b"".join(shot[3 * w * y:3 * w * y + 3 * wr] for y in range(h))
+column = b"".join(shot[3 * w * y + 3 * wr:3 * w * (y + 1)] for y in range(h))
+diff = sum(abs(a - b) for a, b in zip(image, ref)) / len(ref)
+assert diff <= 0.01, ("the docked image differs from icvk render", diff)
+moved = sum(abs(a - b) for a, b in zip(column, image)) / len(image)
+assert moved > 5, ("the column shows no panel", moved)
+print(f"dock: image part vs icvk render mean {diff:.3f}; column vs image {moved:.1f} of 255")
+PY
+
+# 5b. HiDPI: with Xft.dpi 192 (what GLFW reads as the content scale on X11; set on the root window as
+#    xrdb would, on a server that keeps it: -noreset) the docked column is 2 x 320 px and the panel's
+#    font and spacing twice as large; the image is the rest of the framebuffer, 1400 - 640 px wide.
+cat > set_dpi.py <<'PY'
+import ctypes, sys
+x11 = ctypes.CDLL("libX11.so.6")
+x11.XOpenDisplay.restype = ctypes.c_void_p
+x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+x11.XDefaultRootWindow.restype = ctypes.c_ulong
+x11.XDefaultRootWindow.argtypes = [ctypes.c_void_p]
+x11.XInternAtom.restype = ctypes.c_ulong
+x11.XInternAtom.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int]
+x11.XChangeProperty.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.c_ulong, ctypes.c_ulong, ctypes.c_int,
+                                ctypes.c_int, ctypes.c_char_p, ctypes.c_int]
+x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+d = x11.XOpenDisplay(None)
+assert d, "cannot open the display"
+text = f"Xft.dpi:\t{sys.argv[1]}\n".encode()
+XA_STRING, PROP_MODE_REPLACE = 31, 0
+x11.XChangeProperty(d, x11.XDefaultRootWindow(d), x11.XInternAtom(d, b"RESOURCE_MANAGER", 0), XA_STRING, 8,
+                    PROP_MODE_REPLACE, text, len(text))
+x11.XCloseDisplay(d)
+PY
+xvfb-run -a -s "-screen 0 1600x768x24 -noreset" bash -c "python3 set_dpi.py 192 && \"$icvk\" --validation view cornell-box \
+  --resolution 1400x300 --spp 1 --frames 2 --camera-path path0.json --panel dock --stats-json view-hidpi.json" \
+  > view-hidpi.txt 2>&1 || fail "HiDPI run: $(cat view-hidpi.txt)"
+no_vulkan_messages view-hidpi.txt
+python3 - <<'PY' || fail "HiDPI: $(cat view-hidpi.txt)"
+import json
+k = json.load(open("view-hidpi.json"))["keyframes"][0]
+assert (k["width"], k["height"]) == (760, 300), ("a 640 px column at content scale 2", k["width"], k["height"])
+PY
+
+# 6. The panel draws over the image (the screenshot differs from the image alone).
 xvfb "$icvk" view cornell-box --resolution 64x64 --spp 2 --frames 2 --camera-path path0.json \
   --screenshot view-panel.png > view-panel.txt
 xvfb "$icvk" view cornell-box --resolution 64x64 --spp 2 --frames 2 --camera-path path0.json --no-panel \
@@ -148,10 +252,11 @@ xvfb "$icvk" view cornell-box --resolution 64x64 --spp 2 --frames 2 --camera-pat
 if python3 png_diff.py view-panel.png view-nopanel.png 0.0 > panel-diff.txt 2>&1; then
   fail "the panel drew nothing: $(cat panel-diff.txt)"
 fi
-# 5. Interactive input, where libXtst (X's input-faking extension; libxtst6) is there to send it:
+# 7. Interactive input, where libXtst (X's input-faking extension; libxtst6) is there to send it:
 #    P saves the window, a left drag orbits (the render restarts), = raises the exposure, Esc quits.
 if python3 -c 'import ctypes; ctypes.CDLL("libXtst.so.6"); ctypes.CDLL("libX11.so.6")' 2> /dev/null; then
-  cat > drive.py <<'PY'
+  cat > xinput.py <<'PY'
+# X test events (keys, the pointer) and the helpers both drivers use.
 import ctypes, os, sys, time
 x11, xt = ctypes.CDLL("libX11.so.6"), ctypes.CDLL("libXtst.so.6")
 x11.XOpenDisplay.restype = ctypes.c_void_p
@@ -172,6 +277,9 @@ def wait_for(name):
         if os.path.exists(name): return
         key(0x70); time.sleep(0.5)  # P, until the window answers
     sys.exit("no " + name)
+PY
+  cat > drive.py <<'PY'
+from xinput import *
 wait_for("view-cornell-box-0.png")
 xt.XTestFakeMotionEvent(d, -1, 64, 64, 0); x11.XFlush(d); time.sleep(0.2)
 xt.XTestFakeButtonEvent(d, 1, 1, 0); x11.XFlush(d)
@@ -196,6 +304,64 @@ moved = sum(abs(x - y) for x, y in zip(a, b)) / len(a)
 assert moved > 2, ("the orbit did not change the image", moved)
 assert sum(c) > 1.1 * sum(b), ("+1 EV did not brighten the image", sum(b), sum(c))
 print(f"input: {len(jobs)} jobs, orbit changed the image by {moved:.1f} of 255 (mean)")
+PY
+  # A click on the panel's title-bar arrow collapses it; F2 docks it (a new renderer for the
+  # narrower image), collapsed still; then a drag-like resize by another X client: 25 sizes 20 ms
+  # apart make one more renderer (the debounce), of the final size, and the panel stays collapsed.
+  cat > resize.py <<'PY'
+from xinput import *
+x11.XDefaultRootWindow.restype = ctypes.c_ulong
+x11.XDefaultRootWindow.argtypes = [ctypes.c_void_p]
+x11.XQueryTree.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.POINTER(ctypes.c_ulong), ctypes.POINTER(ctypes.c_ulong),
+                           ctypes.POINTER(ctypes.POINTER(ctypes.c_ulong)), ctypes.POINTER(ctypes.c_uint)]
+x11.XFetchName.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.POINTER(ctypes.c_char_p)]
+x11.XResizeWindow.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.c_uint, ctypes.c_uint]
+def find_window():
+    root, parent, children, n = ctypes.c_ulong(), ctypes.c_ulong(), ctypes.POINTER(ctypes.c_ulong)(), ctypes.c_uint()
+    x11.XQueryTree(d, x11.XDefaultRootWindow(d), ctypes.byref(root), ctypes.byref(parent), ctypes.byref(children),
+                   ctypes.byref(n))
+    for i in range(n.value):
+        name = ctypes.c_char_p()
+        if x11.XFetchName(d, children[i], ctypes.byref(name)) and name.value and name.value.startswith(b"icvk view"):
+            return children[i]
+    sys.exit("no icvk view window")
+wait_for("view-cornell-box-0.png")
+xt.XTestFakeMotionEvent(d, -1, 17, 17, 0); x11.XFlush(d); time.sleep(0.3)  # the collapse arrow
+xt.XTestFakeButtonEvent(d, 1, 1, 0); x11.XFlush(d); time.sleep(0.1)
+xt.XTestFakeButtonEvent(d, 1, 0, 0); x11.XFlush(d); time.sleep(0.5)
+xt.XTestFakeMotionEvent(d, -1, 100, 100, 0); x11.XFlush(d); time.sleep(0.3)
+key(0xffbf); time.sleep(2)  # F2: dock
+key(0x70); time.sleep(1)  # P
+win = find_window()
+for i in range(1, 26):
+    x11.XResizeWindow(d, win, 400 + 5 * i, 160 + 3 * i); x11.XFlush(d); time.sleep(0.02)
+time.sleep(2)
+key(0x70); time.sleep(1)  # P
+key(0xff1b)  # Esc
+PY
+  rm -f view-cornell-box-*.png
+  xvfb bash -c "\"$icvk\" -q --validation view cornell-box --resolution 400x160 --spp 1000 --stats-json view-dock-input.json &
+                pid=\$!; python3 resize.py; wait \$pid" > view-dock-input.txt 2>&1 || fail "dock and resize run: $(cat view-dock-input.txt)"
+  no_vulkan_messages view-dock-input.txt
+  python3 - <<'PY' || fail "F2 and the drag-resize"
+import json, os
+exec(open("png_diff.py").read().split("wa, ha, a")[0])
+d = json.load(open("view-dock-input.json"))
+sizes = [(r["width"], r["height"]) for r in d["renderers"]]
+# F2 at 400x160: the column is half the window. After the drag, 525x235: a 262 px column. A drag
+# without the debounce would make 25 renderers; a stalled machine may let one or two intermediate
+# sizes settle, so up to 4 in all pass.
+assert sizes[0] == (200, 160) and sizes[-1] == (263, 235) and len(sizes) <= 4, ("F2, then one renderer after the drag", sizes)
+assert (d["swapchain"]["width"], d["swapchain"]["height"]) == (525, 235), d["swapchain"]
+shots = sorted(int(f[len("view-cornell-box-"):-4]) for f in os.listdir(".") if f.startswith("view-cornell-box-") and f.endswith(".png"))
+assert len(shots) >= 3, shots
+docked, resized = (read_png(f"view-cornell-box-{i}.png") for i in shots[-2:])
+assert docked[:2] == (400, 160) and resized[:2] == (525, 235), (docked[:2], resized[:2])
+# Collapsed: below its title bar the column is only the cleared background.
+for (w, h, px), x0 in ((docked, 200), (resized, 263)):
+    below = [v for y in range(40, h) for v in px[3 * (w * y + x0):3 * w * (y + 1)]]
+    assert max(below) == 0, ("the collapsed panel did not stay collapsed", w, h)
+print("F2 and drag-resize: renderers", sizes, "in", [round(r["ms"]) for r in d["renderers"]], "ms")
 PY
 else
   echo "note: libXtst is not installed (libxtst6): the interactive-input part did not run"
