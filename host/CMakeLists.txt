@@ -43,7 +43,7 @@ target_link_libraries(icvk_host INTERFACE icvk_vk icvk_render icvk_ic icvk_metho
 find_package(glfw3 3.3 REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 icvk_host_layer(icvk_view view/camera_controls.cpp view/view_image.cpp view/view_layout.cpp view/progressive_renderer.cpp
-                view/sample_slicer.cpp view/resizable_renderer.cpp view/view_window.cpp view/presenter.cpp view/view_panel.cpp view/view_app.cpp)
+                view/sample_slicer.cpp view/pixel_inspector.cpp view/resizable_renderer.cpp view/view_window.cpp view/presenter.cpp view/view_panel.cpp view/view_app.cpp)
 target_include_directories(icvk_view SYSTEM PRIVATE /usr/include/imgui/backends)
 target_link_libraries(icvk_view PUBLIC icvk_methods PRIVATE glfw PkgConfig::IMGUI PkgConfig::STB nlohmann_json::nlohmann_json)
 

@@ -96,7 +96,7 @@ struct StudyCliOptions {
 // `icvk view`: the interactive preview (host/view/); unset values keep the scene's own settings.
 struct ViewCliOptions {
   std::string scene, method, resolution, camera_path, screenshot, stats_json, reference, ic_metric, panel,
-      level_screenshots;
+      level_screenshots, inspect;
   std::optional<uint32_t> spp, seed, max_depth, frames, camera, advance_at_level;
   std::optional<float> ic_accuracy, ic_error, frame_budget;
   float exposure = 0.0f;

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <iostream>
 #include <stdexcept>
 
@@ -50,6 +51,18 @@ view::ViewSettings view_settings(const GlobalOptions& global, const ViewCliOptio
   s.screenshot = cli.screenshot;
   s.level_screenshots = cli.level_screenshots;
   s.advance_at_level = cli.advance_at_level.value_or(0);
+  if (!cli.inspect.empty()) {
+    const size_t comma = cli.inspect.find(',');
+    uint32_t x = 0, y = 0;
+    const char* text = cli.inspect.data();
+    const auto [xe, xerr] = std::from_chars(text, text + (comma == std::string::npos ? 0 : comma), x);
+    const auto [ye, yerr] = std::from_chars(text + comma + 1, text + cli.inspect.size(), y);
+    if (comma == std::string::npos || xerr != std::errc() || xe != text + comma || yerr != std::errc() ||
+        ye != text + cli.inspect.size() || x >= o.width || y >= o.height)
+      throw std::runtime_error("--inspect " + cli.inspect + ": expected X,Y, a pixel of the " + std::to_string(o.width) +
+                               "x" + std::to_string(o.height) + " image");
+    s.inspect = std::pair(x, y);
+  }
   if ((!s.level_screenshots.empty() || s.advance_at_level > 0) && s.frames == 0)
     throw std::runtime_error("--level-screenshots and --advance-at-level need --frames (a scripted run)");
   s.stats_json = cli.stats_json;
@@ -120,6 +133,8 @@ CLI::App* add_view_command(CLI::App& app, ViewCliOptions& v) {
   cmd->add_option("--stats-json", v.stats_json, "Write per-frame times, record counts and pass times as JSON")->group(script);
   cmd->add_option("--level-screenshots", v.level_screenshots,
                   "PNG prefix: PREFIX-keyK-levelL.png of the first frame showing each level before the build is done")
+      ->group(script);
+  cmd->add_option("--inspect", v.inspect, "X,Y: the pixel inspector's records at that pixel, in the --stats-json")
       ->group(script);
   cmd->add_option("--advance-at-level", v.advance_at_level,
                   "Move to the next keyframe as soon as this level of the build is shown (a move during the build)")

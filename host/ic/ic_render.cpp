@@ -63,6 +63,7 @@ class IcSteps final : public CacheSteps {
   }
 
   std::vector<gpu::IcRecord> records() const override { return builder_.records(); }
+  gpu::IcPush push() const override { return builder_.push(); }
 
   bool splat(const std::function<bool()>& keep_going) override {
     fault_phase("splat");

@@ -196,6 +196,8 @@ void ProgressiveRenderer::run_cache_job(JobContext& j) {
   const auto samples = [&] { return direct ? direct->samples() : 0u; };
 
   RenderResult build = j.base;  // the build's stats and host passes
+  const auto positions = std::make_shared<const std::vector<glm::vec4>>(j.acc.position_depth);
+  const auto normals = std::make_shared<const std::vector<glm::vec4>>(j.acc.normal_material);
   uint32_t levels_done = 0, levels = 0;
   Clock::time_point last_shown = Clock::now();
   // The image from the last splat and the direct pass so far.
@@ -207,6 +209,10 @@ void ProgressiveRenderer::run_cache_job(JobContext& j) {
     snap->levels_done = levels_done;
     snap->levels = levels;
     snap->complete = complete;
+    snap->position_depth = positions;
+    snap->normal_material = normals;
+    snap->push = steps->push();
+    snap->frame = j.frame;
     RenderAccumulators shown = j.acc;
     if (direct) direct->shown(shown);
     else shown.color.assign(j.acc.position_depth.size(), glm::dvec4(0.0)), shown.direct = shown.color;

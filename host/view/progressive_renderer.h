@@ -60,6 +60,11 @@ struct ViewSnapshot {
   // A cache image: the levels of the build it interpolates (levels_done < levels while it builds).
   uint32_t levels_done = 0, levels = 0;
   std::string stage;  // what it shows: "direct pass, 1 record level of 6", "final"
+  // A cache image: the G-buffer points and the weights' parameters, for the pixel inspector
+  // (pixel_inspector.h); shared by the job's snapshots.
+  std::shared_ptr<const std::vector<glm::vec4>> position_depth, normal_material;
+  gpu::IcPush push{};
+  gpu::FrameUniforms frame{};  // the camera (the level overlay projects the records with it)
 };
 
 class ProgressiveRenderer {

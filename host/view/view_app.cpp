@@ -13,6 +13,7 @@
 
 #include "io/atomic_file.h"
 #include "io/image_io.h"
+#include "view/pixel_inspector.h"
 #include "view/presenter.h"
 #include "view/resizable_renderer.h"
 #include "view/view_image.h"
@@ -35,7 +36,7 @@ constexpr double k_idle_present_ms = 200.0;
 
 bool any_input(const FrameInput& in) {
   return in.mouse_dx != 0.0 || in.mouse_dy != 0.0 || in.left || in.right || in.scroll != 0.0 || !in.keys_pressed.empty() ||
-         in.w || in.a || in.s || in.d || in.q || in.e;
+         in.w || in.a || in.s || in.d || in.q || in.e || in.clicked;
 }
 constexpr float k_exposure_step = 0.5f;
 constexpr float k_max_exposure = 64.0f;  // as icvk render's --exposure
@@ -108,6 +109,23 @@ nlohmann::json passes_json(const std::vector<PassTime>& passes) {
   nlohmann::json a = nlohmann::json::array();
   for (const PassTime& p : passes) a.push_back({{"name", p.name}, {"ms", p.ms}, {"dispatches", p.dispatches}});
   return a;
+}
+
+// The pixel inspector's last result (scripted --inspect: the tests compare it with the splat).
+nlohmann::json inspect_json(const std::optional<PixelRecords>& p) {
+  if (!p) return nullptr;
+  nlohmann::json records = nlohmann::json::array();
+  for (size_t k = 0; k < p->records.size(); ++k)
+    records.push_back({{"index", p->records[k].index}, {"level", p->levels[k]}, {"weight", p->records[k].weight}});
+  nlohmann::json j = {{"x", p->x}, {"y", p->y}, {"surface", p->surface}, {"weight_sum", p->weight_sum},
+                      {"value", {p->value.x, p->value.y, p->value.z}}, {"records", records}};
+  if (p->snapshot && p->surface) {
+    const RenderResult& r = p->snapshot->result;
+    const size_t i = size_t{p->y} * r.width + p->x;
+    j["splat_coverage"] = r.ic_coverage[i];  // the GPU's weight sum at the pixel
+    j["splat_value"] = {r.ic_irradiance[3 * i], r.ic_irradiance[3 * i + 1], r.ic_irradiance[3 * i + 2]};
+  }
+  return j;
 }
 
 }  // namespace
@@ -185,6 +203,8 @@ int run_view(const ViewSettings& settings) {
   bool save_png = false, save_exr = false;
   uint32_t saved = 0;
   Clock::time_point last = Clock::now(), last_present = last;
+  int shown_level = 0;
+  std::optional<PixelRecords> inspected;  // the clicked pixel's records
 
   // A scripted keyframe with a size resizes the window as a user would; it counts no frames until
   // the window has that size and the render is of it (the same path as a drag, debounce included).
@@ -261,14 +281,35 @@ int run_view(const ViewSettings& settings) {
     // copies it to the top-left and clears the rest).
     const ShownImage snap = renderer.snapshot();
     const bool news = snap.snapshot != shown.snapshot || c.mode != shown_mode || c.exposure != shown_exposure ||
-                      any_input(in) || awaited_size;
+                      c.overlay_level != shown_level || any_input(in) || awaited_size;
     if (!news && !save_png && !save_exr && ms_between(last_present, now) < k_idle_present_ms) continue;
     last_present = now;
     const Clock::time_point encode_start = Clock::now();
-    if (snap.snapshot && (snap.snapshot != shown.snapshot || c.mode != shown_mode || c.exposure != shown_exposure)) {
-      display = display_image(snap.snapshot->result, c.mode, c.exposure, settings.reference, presenter.bgra());
-      shown = snap, shown_mode = c.mode, shown_exposure = c.exposure;
+    if (snap.snapshot && (snap.snapshot != shown.snapshot || c.mode != shown_mode || c.exposure != shown_exposure ||
+                          c.overlay_level != shown_level)) {
+      const RenderResult* r = &snap.snapshot->result;
+      RenderResult one_level;  // the overlay of one level alone (the panel's level slider)
+      if (c.mode == ViewMode::Records && c.overlay_level > 0 && !r->ic_records.empty()) {
+        one_level = *r;
+        one_level.ic_overlay = level_overlay(*snap.snapshot, static_cast<uint32_t>(c.overlay_level - 1));
+        r = &one_level;
+      }
+      display = display_image(*r, c.mode, c.exposure, settings.reference, presenter.bgra());
+      shown = snap, shown_mode = c.mode, shown_exposure = c.exposure, shown_level = c.overlay_level;
+      if (inspected) inspected = pixel_records(*shown.snapshot, inspected->x, inspected->y);
     }
+    // A click on the image: the records at that pixel (window coordinates to framebuffer pixels;
+    // the image sits at the framebuffer's top-left, docked or not).
+    if (in.clicked && mouse_free && shown.snapshot) {
+      const Size2 win = window.size();
+      const double sx = win.width > 0 ? double(framebuffer.width) / double(win.width) : 1.0;
+      const double sy = win.height > 0 ? double(framebuffer.height) / double(win.height) : 1.0;
+      const double px = in.click_x * sx, py = in.click_y * sy;
+      if (px >= 0.0 && py >= 0.0 && px < double(shown.snapshot->result.width) && py < double(shown.snapshot->result.height))
+        inspected = pixel_records(*shown.snapshot, static_cast<uint32_t>(px), static_cast<uint32_t>(py));
+    }
+    if (scripted && settings.inspect && shown.snapshot && (!inspected || inspected->snapshot != shown.snapshot.get()))
+      inspected = pixel_records(*shown.snapshot, settings.inspect->first, settings.inspect->second);
     const bool counting = !awaited_size;  // a scripted keyframe's frames count at its size only
     const bool current_done = shown.snapshot && shown.job == job && shown.snapshot->complete;
     if (scripted && counting && shown.snapshot && shown.job == job && keys[key].first_image_ms < 0.0)
@@ -285,6 +326,8 @@ int run_view(const ViewSettings& settings) {
       for (double m : frame_ms) sum += m;
       f.frame_ms_mean = frame_ms.empty() ? 0.0 : sum / static_cast<double>(frame_ms.size());
       f.status = renderer.current().status();
+      f.progress = renderer.current().progress();
+      f.pixel = inspected ? &*inspected : nullptr;
       f.device = renderer.current().device_name();
       f.note = display.note;
       f.snapshot = shown.snapshot.get();
@@ -423,6 +466,7 @@ int run_view(const ViewSettings& settings) {
                           {"frame_ms", {{"mean", mean}, {"median", percentile(frame_ms, 0.5)},
                                         {"p95", percentile(frame_ms, 0.95)}, {"max", percentile(frame_ms, 1.0)}}},
                           {"keyframes", keys_json},
+                          {"inspect", inspect_json(inspected)},
                           {"frames", frames_json}};
     const std::string text = out.dump(2) + "\n";
     AtomicFile file(settings.stats_json);

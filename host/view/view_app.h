@@ -3,6 +3,8 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "render/render_types.h"
@@ -28,6 +30,8 @@ struct ViewSettings {
   // build is done; and a move to the next keyframe as soon as a level this high is shown (0: off).
   std::filesystem::path level_screenshots;
   uint32_t advance_at_level = 0;
+  // Scripted: the pixel inspector at this image pixel (x, y), written to the stats JSON.
+  std::optional<std::pair<uint32_t, uint32_t>> inspect;
   // The renderer's longest submission (ms): < 0 the device's default (progressive_renderer.h), 0 none.
   double frame_budget_ms = -1.0;
   std::vector<float> reference;  // RGB, same size, for the error view (empty: none)

@@ -132,18 +132,41 @@ bool Panel::build(PanelControls& c, const PanelFigures& f) {
       int mode = static_cast<int>(c.mode);
       ImGui::Combo("view", &mode, "final image\0indirect only\0coverage heatmap\0records\0error vs reference\0");
       c.mode = static_cast<ViewMode>(mode);
+      if (c.mode == ViewMode::Records && f.snapshot && f.snapshot->levels > 0) {
+        const int levels = static_cast<int>(f.snapshot->levels);
+        c.overlay_level = std::clamp(c.overlay_level, 0, levels);
+        ImGui::SliderInt("level", &c.overlay_level, 0, levels, c.overlay_level == 0 ? "all levels" : "level %d");
+        ImGui::TextDisabled("colour: level; kind: irradiance (the only record kind so far)");
+      }
       ImGui::SliderFloat("exposure", &c.exposure, -8.0f, 8.0f, "%.1f EV");
       ImGui::Checkbox("dock beside the image (F2)", &c.docked);
       ImGui::Separator();
       ImGui::Text("%s", f.device.c_str());
       ImGui::Text("frame %.1f ms (mean %.1f), image %ux%u", f.frame_ms, f.frame_ms_mean, f.image.width,
                   f.image.height);
+      const ViewProgress& progress = f.progress;
+      if (progress.budget_ms > 0.0)
+        ImGui::Text("frame budget %.0f ms, last submission %.1f ms", progress.budget_ms, progress.slice_ms);
+      else
+        ImGui::Text("no frame budget (whole passes), last submission %.1f ms", progress.slice_ms);
       ImGui::TextWrapped("%s", f.status.c_str());
+      if (progress.levels > 0) {
+        const std::string label = "level " + std::to_string(progress.levels_done) + " of " +
+                                  std::to_string(progress.levels) + ", " + std::to_string(progress.records) + " records";
+        ImGui::ProgressBar(static_cast<float>(progress.levels_done) / static_cast<float>(progress.levels),
+                           ImVec2(-1.0f, 0.0f), label.c_str());
+      }
+      if (progress.spp > 0) {
+        const std::string label = std::to_string(progress.samples) + " of " + std::to_string(progress.spp) + " spp";
+        ImGui::ProgressBar(static_cast<float>(progress.samples) / static_cast<float>(progress.spp), ImVec2(-1.0f, 0.0f),
+                           label.c_str());
+      }
       if (!f.note.empty()) ImGui::TextWrapped("%s", f.note.c_str());
       if (const ViewSnapshot* s = f.snapshot) {
         const RenderResult& r = s->result;
         ImGui::Text("%s, %u spp%s, %.0f ms", s->options.method == RenderMethod::IrradianceCache ? "ic" : "pt",
                     r.samples_done, s->complete ? " (done)" : "", s->job_ms);
+        if (!s->stage.empty()) ImGui::Text("shown: %s", s->stage.c_str());
         if (s->options.method == RenderMethod::IrradianceCache)
           ImGui::Text("records %u (%u kept, %u new), fallback %u px", r.ic.records, r.ic.initial_records,
                       r.ic.records - r.ic.initial_records, r.ic.fallback_pixels);
@@ -158,6 +181,40 @@ bool Panel::build(PanelControls& c, const PanelFigures& f) {
           ImGui::EndTable();
         }
       }
+      if (const PixelRecords* px = f.pixel) {
+        ImGui::Separator();
+        if (!px->surface) {
+          ImGui::Text("pixel %u,%u: no surface point of a cache image", px->x, px->y);
+        } else {
+          ImGui::Text("pixel %u,%u: %zu records, sum w %.3g", px->x, px->y, px->records.size(),
+                      static_cast<double>(px->weight_sum));
+          ImGui::Text("E = (%.3g, %.3g, %.3g)%s", static_cast<double>(px->value.x), static_cast<double>(px->value.y),
+                      static_cast<double>(px->value.z),
+                      px->records.empty() ? " (none: the fallback)" : "");
+          if (ImGui::BeginTable("pixel records", 4)) {
+            ImGui::TableSetupColumn("record");
+            ImGui::TableSetupColumn("level");
+            ImGui::TableSetupColumn("weight");
+            ImGui::TableSetupColumn("share");
+            ImGui::TableHeadersRow();
+            constexpr size_t k_rows = 12;  // the heaviest; the rest are summed above
+            for (size_t k = 0; k < std::min(px->records.size(), k_rows); ++k) {
+              ImGui::TableNextRow();
+              ImGui::TableNextColumn();
+              ImGui::Text("%u", px->records[k].index);
+              ImGui::TableNextColumn();
+              ImGui::Text("%u", px->levels[k]);
+              ImGui::TableNextColumn();
+              const double w = static_cast<double>(px->records[k].weight);
+              ImGui::Text("%.3g", w);
+              ImGui::TableNextColumn();
+              ImGui::Text("%.0f %%", 100.0 * w / static_cast<double>(px->weight_sum));
+            }
+            ImGui::EndTable();
+          }
+        }
+      }
+      ImGui::TextDisabled("click: the records at a pixel");
       ImGui::TextDisabled("drag: orbit  right-drag: look  WASD/QE: fly  scroll: zoom");
       ImGui::TextDisabled("R reset  +/- exposure  1-5 view  P png  H exr  Tab panel  F2 dock");
     }

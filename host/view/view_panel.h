@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "view/pixel_inspector.h"
 #include "view/progressive_renderer.h"
 #include "view/view_image.h"
 #include "view/view_layout.h"
@@ -26,6 +27,7 @@ struct PanelControls {
   bool neighbor_clamp = false;
   int max_depth = 8;  // bounces of the render (the cache's gather paths follow max depth - 1)
   ViewMode mode = ViewMode::Final;
+  int overlay_level = 0;  // the record overlay: 0 every level, k level k - 1 alone
   float exposure = 0.0f;
   bool visible = true;
   bool docked = false;  // in its own column (view_layout.h), not over the image
@@ -39,6 +41,8 @@ struct PanelFigures {
   Size2 image;                             // the render's size
   ViewLayout layout;                       // where the docked column is, in framebuffer pixels
   Size2 framebuffer;
+  ViewProgress progress;                   // the running job: stage, levels, samples, slice times
+  const PixelRecords* pixel = nullptr;     // the records at the clicked pixel (null: none clicked)
 };
 
 class Panel {

@@ -4,6 +4,7 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <string>
 
@@ -115,6 +116,13 @@ FrameInput Window::poll(double timeout_s) {
   }
   last_x_ = x, last_y_ = y, have_cursor_ = true;
   in.left = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+  // A click: the left button released within 3 pixels of where it went down.
+  if (in.left && !left_down_) press_x_ = x, press_y_ = y;
+  if (!in.left && left_down_ && std::abs(x - press_x_) <= 3.0 && std::abs(y - press_y_) <= 3.0) {
+    in.clicked = true;
+    in.click_x = x, in.click_y = y;
+  }
+  left_down_ = in.left;
   in.right = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
   auto held = [&](int k) { return glfwGetKey(window_, k) == GLFW_PRESS; };
   in.shift = held(GLFW_KEY_LEFT_SHIFT) || held(GLFW_KEY_RIGHT_SHIFT);

@@ -25,6 +25,10 @@ struct FrameInput {
   double mouse_dx = 0.0, mouse_dy = 0.0;  // cursor motion in window coordinates (not framebuffer pixels)
   bool left = false, right = false;        // buttons held
   double scroll = 0.0;                     // wheel steps
+  // A left click without a drag (press and release within a few pixels), at the release's cursor
+  // position in window coordinates: the pixel inspector's.
+  bool clicked = false;
+  double click_x = 0.0, click_y = 0.0;
   std::vector<int> keys_pressed;           // GLFW_KEY_* pressed (or repeated) this frame
   bool shift = false;
   bool w = false, a = false, s = false, d = false, q = false, e = false;  // held
@@ -67,6 +71,8 @@ class Window {
   GLFWwindow* window_ = nullptr;
   double last_x_ = 0.0, last_y_ = 0.0;
   bool have_cursor_ = false;
+  bool left_down_ = false;  // the left button at the last poll, and where it went down
+  double press_x_ = 0.0, press_y_ = 0.0;
   float content_scale_ = 1.0f;
   FrameInput pending_;
 };

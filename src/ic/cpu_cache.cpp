@@ -177,4 +177,15 @@ std::vector<glm::vec4> cpu_splat(const gpu::FrameUniforms& frame, const gpu::IcP
   return out;
 }
 
+std::vector<RecordAtPoint> records_at(const std::vector<gpu::IcRecord>& records, const gpu::IcPush& push, const glm::vec3& x,
+                                      const glm::vec3& n) {
+  std::vector<RecordAtPoint> out;
+  for (uint32_t i = 0; i < records.size(); ++i) {
+    const float w = gpu::ic_weight(records[i], x, n, push);
+    if (w > 0.0f) out.push_back({i, w, gpu::ic_extrapolate(records[i], x, n, push.flags)});
+  }
+  std::stable_sort(out.begin(), out.end(), [](const RecordAtPoint& a, const RecordAtPoint& b) { return a.weight > b.weight; });
+  return out;
+}
+
 }  // namespace icvk

@@ -42,4 +42,15 @@ gpu::IcRecord cpu_record_from(const std::function<glm::vec4(const glm::vec3& loc
 std::vector<glm::vec4> cpu_splat(const gpu::FrameUniforms& frame, const gpu::IcPush& push, const GBufferView& g,
                                  const std::vector<gpu::IcRecord>& records, const TileBins& bins, bool with_value);
 
+// One record's part in the interpolation at a point (the preview's pixel inspector): the same
+// weight and extrapolated value as the splat (shared/ic_interpolate.h).
+struct RecordAtPoint {
+  uint32_t index = 0;  // in `records`
+  float weight = 0.0f;
+  glm::vec3 value{0.0f};  // E_i extrapolated to the point (with gradients when the push says so)
+};
+// Every record with a positive weight at (x, n), heaviest first.
+std::vector<RecordAtPoint> records_at(const std::vector<gpu::IcRecord>& records, const gpu::IcPush& push, const glm::vec3& x,
+                                      const glm::vec3& n);
+
 }  // namespace icvk

@@ -16,7 +16,9 @@ uint64_t SliceBudget::next(const std::string& work, uint64_t remaining, uint64_t
   const double target = target_units(work);
   double units = target > 0.0 ? target : static_cast<double>(first_guess);
   units = std::floor(units / static_cast<double>(granule)) * static_cast<double>(granule);
-  const uint64_t whole = units >= static_cast<double>(remaining) ? remaining : static_cast<uint64_t>(units);
+  const bool rest = units >= static_cast<double>(remaining);
+  const uint64_t whole = rest ? remaining : static_cast<uint64_t>(units);
+  last_was_rest_[work] = rest;
   return std::clamp<uint64_t>(whole, std::min(granule, remaining), remaining);
 }
 
@@ -26,9 +28,9 @@ void SliceBudget::timed(const std::string& work, uint64_t units, double ms) {
   const double step = std::clamp(budget_ms_ / std::max(ms, 1e-3), 1.0 / k_max_step, k_max_step);
   auto [it, fresh] = target_.try_emplace(work, static_cast<double>(units) * step);
   if (fresh) return;
-  // A slice smaller than the target was the rest of the work: it says something only when it
-  // overran the budget.
-  if (static_cast<double>(units) >= 0.9 * it->second) it->second = static_cast<double>(units) * step;
+  // A slice cut short by the work left says something only when it overran the budget.
+  const auto rest = last_was_rest_.find(work);
+  if (rest == last_was_rest_.end() || !rest->second) it->second = static_cast<double>(units) * step;
   else if (ms > budget_ms_) it->second *= step;
 }
 

@@ -34,6 +34,8 @@ class SliceBudget {
  private:
   double budget_ms_;
   std::map<std::string, double> target_;
+  // Whether the last slice next() gave of a work was cut short by the work left (the rest).
+  mutable std::map<std::string, bool> last_was_rest_;
   double last_ms_ = 0.0;
 };
 

@@ -134,10 +134,22 @@ assert d["swapchain"]["width"] == 64 and d["swapchain"]["height"] == 64, d["swap
 PY
 
 # 2. The cache, first view: the same records and pixels as the headless render (expected equal).
+#    The pixel inspector's records at a floor pixel (their weights from the CPU twin of the splat's
+#    weight function) sum to the GPU splat's weight and value there.
 xvfb "$icvk" view cornell-box --method ic --resolution 96x96 --frames 2 --camera-path path0.json --no-panel \
-  --screenshot view-ic0.png > view-ic0.txt
+  --inspect 40,80 --stats-json view-ic0.json --screenshot view-ic0.png > view-ic0.txt
 "$icvk" render camera0.json --method ic --resolution 96x96 -o render-ic0.png -q
 python3 png_diff.py view-ic0.png render-ic0.png 0.01 || fail "ic screenshot differs from icvk render"
+python3 - <<'PY' || fail "pixel inspector"
+import json
+p = json.load(open("view-ic0.json"))["inspect"]
+assert p["surface"] and len(p["records"]) > 0, p
+w, gpu = p["weight_sum"], p["splat_coverage"]
+assert abs(w - gpu) <= 1e-4 * gpu, ("inspector weights", w, "splat", gpu)
+for c in range(3):
+    assert abs(p["value"][c] - p["splat_value"][c]) <= 1e-3 * max(p["splat_value"]), (p["value"], p["splat_value"])
+print(f"inspector: {len(p['records'])} records at 40,80, weight {w:.4f} (splat {gpu:.4f})")
+PY
 
 # 3. The cache across a camera change: the second view starts from all the first view's records
 #    and adds some; its image matches a fresh headless render of the second camera within the

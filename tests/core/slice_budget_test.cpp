@@ -48,11 +48,24 @@ TEST(SliceBudget, SettlesWhereASliceTakesTheBudgetDespiteAFixedCost) {
   EXPECT_LE(n, 7u);  // 12 + 1.5 n = 20 at n = 5.3
 }
 
+// Slices are whole granules: a target of 1.6 records gives slices of 1 record, which are full
+// slices (not the rest of the work), so they can grow again.
+TEST(SliceBudget, RoundedDownSlicesStillCountAsFull) {
+  SliceBudget b(20.0);
+  b.timed("records", 1, 12.5);  // target 1.6
+  EXPECT_EQ(b.next("records", 1000, 1, 8), 1u);
+  b.timed("records", 1, 10.0);  // twice the budget's room: target 2
+  EXPECT_EQ(b.next("records", 1000, 1, 8), 2u);
+}
+
 TEST(SliceBudget, TheLastPartialSliceDoesNotShrinkTheNext) {
   SliceBudget b(10.0);
   b.timed("splat", 640, 10.0);
-  b.timed("splat", 64, 1.0);  // the rest of the image
+  EXPECT_EQ(b.next("splat", 64, 64, 64), 64u);  // the rest of the image
+  b.timed("splat", 64, 1.0);
   EXPECT_EQ(b.next("splat", 100000, 64, 64), 640u);
+  b.timed("splat", 640, 10.0);
+  EXPECT_EQ(b.next("splat", 64, 64, 64), 64u);
   b.timed("splat", 64, 100.0);  // ... unless it overran
   EXPECT_EQ(b.next("splat", 100000, 64, 64), 320u);
   EXPECT_EQ(b.next("splat", 10, 64, 64), 10u);  // the last, partial granule
