@@ -33,6 +33,8 @@ constexpr double k_frame_s = 1.0 / 60.0;  // frames are capped at 60 per second:
 // With no input and no new image, the window presents only this often (the panel's progress):
 // on lavapipe a 512 x 512 present costs about 8 ms of CPU, which the renderer shares.
 constexpr double k_idle_present_ms = 200.0;
+// A camera move waits at most this long for the running job's first image (see the frame loop).
+constexpr double k_max_move_defer_ms = 1000.0;
 
 bool any_input(const FrameInput& in) {
   return in.mouse_dx != 0.0 || in.mouse_dy != 0.0 || in.left || in.right || in.scroll != 0.0 || !in.keys_pressed.empty() ||
@@ -188,6 +190,7 @@ int run_view(const ViewSettings& settings) {
     return renderer.submit(job);
   };
   uint64_t job = submit();
+  Clock::time_point job_start = Clock::now();
   uint64_t camera_version = controls.version();
 
   ShownImage shown;
@@ -269,6 +272,7 @@ int run_view(const ViewSettings& settings) {
     layout = layout_of(framebuffer);
     if (renderer.want(layout.image, now)) {
       job = submit();
+      job_start = now;
       camera_version = controls.version();
     }
     if (awaited_size && window.size() == *awaited_size && renderer.settled()) awaited_size.reset();
@@ -415,8 +419,14 @@ int run_view(const ViewSettings& settings) {
         }
       }
     }
-    if (settings_changed || controls.version() != camera_version) {
+    // A camera move waits for the running job's first image (at most k_max_move_defer_ms): on
+    // lavapipe a new view's first image takes ~0.7 s at 512x512, and a drag that restarted the job
+    // every frame would never show one. Settings changes go at once.
+    const bool moved = controls.version() != camera_version;
+    const bool job_shown = shown.snapshot && shown.job == job;
+    if (settings_changed || (moved && (job_shown || ms_between(job_start, Clock::now()) > k_max_move_defer_ms))) {
       job = submit();
+      job_start = Clock::now();
       camera_version = controls.version();
     }
   }
