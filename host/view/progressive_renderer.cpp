@@ -55,13 +55,15 @@ ProgressiveRenderer::ProgressiveRenderer(const vk::ContextOptions& options, cons
   thread_ = std::thread([this] { run(); });
 }
 
-ProgressiveRenderer::~ProgressiveRenderer() {
+ProgressiveRenderer::~ProgressiveRenderer() { stop(); }
+
+void ProgressiveRenderer::stop() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
   }
   wake_.notify_all();
-  thread_.join();
+  if (thread_.joinable()) thread_.join();
 }
 
 uint64_t ProgressiveRenderer::submit(const ViewJob& job) {

@@ -89,6 +89,9 @@ class ProgressiveRenderer {
   const std::string& device_name() const { return device_name_; }
   // The frame budget that suits the render device: 50 ms on a CPU device (lavapipe), 8 ms on a GPU.
   double default_frame_budget_ms() const { return cpu_device_ ? 50.0 : 8.0; }
+  // Stops the render thread: the running job ends at its next slice, keeping its records. The
+  // destructor calls it; snapshot() and kept_records() still answer afterwards.
+  void stop();
   // The records made so far (those of an interrupted job included), for a successor renderer.
   KeptRecords kept_records() const;
 

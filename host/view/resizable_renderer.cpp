@@ -11,9 +11,10 @@ bool ResizableRenderer::want(Size2 size, Clock::time_point now) {
   const std::optional<Size2> next = debounce_.update(size, now);
   if (!next) return false;
   const Clock::time_point start = Clock::now();
-  // The records so far, those of a job still running included; what that job adds after this
-  // moment is lost with it. The old renderer goes first: two render devices at once would double
-  // the memory, and its thread stops at its next slice.
+  // The old renderer stops first (its running job at its next slice, keeping the records it
+  // finished), then hands over every record; and it goes before the new one is made: two render
+  // devices at once would double the memory.
+  renderer_->stop();
   KeptRecords kept = renderer_->kept_records();
   RendererChange change;
   change.size = *next;
