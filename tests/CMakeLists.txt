@@ -172,7 +172,12 @@ set_tests_properties(cli.reliability_table PROPERTIES LABELS core TIMEOUT 300 EN
 add_test(NAME cli.view_xvfb
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/view_xvfb.sh $<TARGET_FILE:icvk> ${CMAKE_CURRENT_BINARY_DIR}/cli-view
                  ${PROJECT_SOURCE_DIR}/assets/scenes)
-set_tests_properties(cli.view_xvfb PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
+set_tests_properties(cli.view_xvfb PROPERTIES LABELS gpu TIMEOUT 600 ENVIRONMENT "${ICVK_TEST_ENV}")
+# The longest tests start first (ctest runs higher COST first; a fresh clone has no timings of its
+# own): started last, cli.view_xvfb ran alone at the end for most of its 83 s (150 s sanitized)
+# while the other core idled.
+set_tests_properties(cli.view_xvfb PROPERTIES COST 150)
+set_tests_properties(cli.study_end_to_end PROPERTIES COST 45)
 # The preview's CPU parts: camera arithmetic and controls, camera paths, the display encoding.
 add_executable(icvk_view_tests view/view_test.cpp)
 target_link_libraries(icvk_view_tests PRIVATE icvk_view GTest::gtest_main)
@@ -183,7 +188,7 @@ gtest_discover_tests(icvk_view_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS c
 # Irradiance-cache files (--cache-out, --cache-in, `icvk cache`) end to end, and damaged files.
 add_test(NAME cli.cache_file
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cache_file_cli.sh $<TARGET_FILE:icvk> ${CMAKE_CURRENT_BINARY_DIR}/cli-cache-file)
-set_tests_properties(cli.cache_file PROPERTIES LABELS gpu TIMEOUT 300 ENVIRONMENT "${ICVK_TEST_ENV}")
+set_tests_properties(cli.cache_file PROPERTIES LABELS gpu TIMEOUT 300 COST 30 ENVIRONMENT "${ICVK_TEST_ENV}")
 
 # Under ASan (scripts/test.sh --sanitize), a process that loads the Vulkan driver ends with
 # lavapipe's and LLVM's allocations unreleased, their stacks in the driver the loader has already

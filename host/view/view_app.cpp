@@ -286,7 +286,10 @@ int run_view(const ViewSettings& settings) {
     const ShownImage snap = renderer.snapshot();
     const bool news = snap.snapshot != shown.snapshot || c.mode != shown_mode || c.exposure != shown_exposure ||
                       c.overlay_level != shown_level || any_input(in) || awaited_size;
-    if (!news && !save_png && !save_exr && ms_between(last_present, now) < k_idle_present_ms) continue;
+    // (A scripted run counts frames: once its keyframe's image is final it presents every frame.)
+    const bool counting_done = scripted && shown.snapshot && shown.job == job && shown.snapshot->complete;
+    if (!news && !counting_done && !save_png && !save_exr && ms_between(last_present, now) < k_idle_present_ms)
+      continue;
     last_present = now;
     const Clock::time_point encode_start = Clock::now();
     if (snap.snapshot && (snap.snapshot != shown.snapshot || c.mode != shown_mode || c.exposure != shown_exposure ||
