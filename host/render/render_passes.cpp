@@ -169,6 +169,11 @@ double run_primary_pass(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
   return std::max(0.0, ms_since(t0) - (timings.total_ms() - gpu_before));
 }
 
+uint32_t samples_per_batch(const RenderOptions& options, size_t pixels) {
+  if (options.samples_per_submission > 0) return std::min(options.samples_per_submission, k_max_samples_per_batch);
+  return static_cast<uint32_t>(std::clamp<uint64_t>(k_pixel_samples_per_batch / pixels, 1, k_max_samples_per_batch));
+}
+
 uint32_t accumulate_samples(vk::Context& ctx, const vk::ComputePipeline& sampler, const char* pass, RenderBuffers& buffers,
                             std::span<const vk::Binding> bindings, const RenderOptions& options, uint64_t invocations,
                             vk::TimingTable& timings, RenderAccumulators& acc, RenderResult& r,
@@ -178,10 +183,7 @@ uint32_t accumulate_samples(vk::Context& ctx, const vk::ComputePipeline& sampler
   acc.direct.assign(pixels, glm::dvec4(0.0));
   // Each batch sums at most k_max_samples_per_batch samples in float on the GPU; the host adds the
   // batch sums in double.
-  const uint32_t per_batch =
-      options.samples_per_submission > 0
-          ? std::min(options.samples_per_submission, k_max_samples_per_batch)
-          : static_cast<uint32_t>(std::clamp<uint64_t>(k_pixel_samples_per_batch / pixels, 1, k_max_samples_per_batch));
+  const uint32_t per_batch = samples_per_batch(options, pixels);
   uint32_t per_submission = per_batch;
   // Variance from batch means needs batches: at least k_min_variance_batches of them.
   if (options.variance) per_submission = std::max(1u, std::min(per_batch, options.spp / k_min_variance_batches));

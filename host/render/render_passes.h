@@ -81,6 +81,10 @@ void add_pass_time(std::vector<PassTime>& passes, const vk::TimingTable& timings
 double run_primary_pass(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables,
                         std::span<const vk::Binding> bindings, uint64_t invocations, vk::TimingTable& timings);
 
+// Samples a submission of the sample passes sums in float before the host adds it in double (the
+// headless render's groups; the preview adds its one-sample slices in the same groups).
+uint32_t samples_per_batch(const RenderOptions& options, size_t pixels);
+
 // Adds options.spp samples of `pass` (kernel `shader`) into acc.color/acc.direct, a submission of
 // several one-sample dispatches at a time. Returns the samples done (fewer when progress said stop).
 // sample_flags go to the kernel as SamplePush.flags (the direct pass's k_sample_glossy_indirect).

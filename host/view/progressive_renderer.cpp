@@ -88,7 +88,7 @@ KeptRecords ProgressiveRenderer::kept_records() const {
 
 std::string ProgressiveRenderer::status() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return status_;
+  return progress_.stage;
 }
 
 void ProgressiveRenderer::check() const {
@@ -108,7 +108,6 @@ void ProgressiveRenderer::publish(std::shared_ptr<const ViewSnapshot> s) {
 
 void ProgressiveRenderer::set_status(std::string s) {
   std::lock_guard<std::mutex> lock(mutex_);
-  status_ = s;
   progress_.stage = std::move(s);
   if (state_) progress_.slice_ms = state_->budget.last_ms();
 }
@@ -141,7 +140,7 @@ void ProgressiveRenderer::run() {
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex_);
       error_ = std::current_exception();
-      status_ = "error";
+      progress_.stage = "error";
       return;
     }
   }

@@ -119,8 +119,7 @@ class ProgressiveRenderer {
   bool stop_ = false;
   std::shared_ptr<const ViewSnapshot> snapshot_;
   KeptRecords kept_;  // the cache's records so far (written by the render thread)
-  std::string status_ = "starting";
-  ViewProgress progress_;
+  ViewProgress progress_ = {"starting"};  // its stage is status()
   std::exception_ptr error_;
   std::thread thread_;
 };

@@ -21,13 +21,6 @@ void add_float(std::vector<glm::vec4>& sums, const std::vector<glm::vec4>& batch
 
 }  // namespace
 
-uint32_t headless_group(const RenderOptions& o, size_t pixels) {
-  constexpr uint64_t k_pixel_samples = uint64_t{1} << 20;  // render_passes.cpp k_pixel_samples_per_batch
-  constexpr uint32_t k_max = 64;                           // ... k_max_samples_per_batch
-  if (o.samples_per_submission > 0) return std::min(o.samples_per_submission, k_max);
-  return static_cast<uint32_t>(std::clamp<uint64_t>(k_pixel_samples / pixels, 1, k_max));
-}
-
 SampleSlicer::SampleSlicer(vk::Context& ctx, RenderBuffers& buffers, const vk::ComputePipeline& kernel, const char* pass,
                            uint32_t sample_flags, const RenderOptions& options, vk::TimingTable& timings,
                            SliceBudget& budget)
@@ -45,7 +38,7 @@ SampleSlicer::SampleSlicer(vk::Context& ctx, RenderBuffers& buffers, const vk::C
       direct_(pixels_, glm::dvec4(0.0)),
       group_color_(pixels_, glm::vec4(0.0f)),
       group_direct_(pixels_, glm::vec4(0.0f)) {
-  group_ = headless_group(options, pixels_);
+  group_ = samples_per_batch(options, pixels_);
 }
 
 bool SampleSlicer::add_sample(const std::function<bool()>& keep_going) {

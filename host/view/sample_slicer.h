@@ -1,7 +1,7 @@
 // sample_slicer.h: the preview's per-pixel samples (the path tracer, the cache's direct pass). One
 // sample at a time, each cut into slices of the image that fit the frame budget (SamplePush::
 // invocation_first), so that a camera move waits for one slice at most. The host adds the samples
-// in float in the headless render's groups (render_passes.cpp accumulate_samples sums that many
+// in float in the headless render's groups (samples_per_batch: accumulate_samples sums that many
 // per submission in float on the GPU, then in double), so the finished image has its bits.
 #pragma once
 #include <cstdint>
@@ -12,9 +12,6 @@
 #include "util/slice_budget.h"
 
 namespace icvk::view {
-
-// The headless render's samples per submission for these options and pixels.
-uint32_t headless_group(const RenderOptions& o, size_t pixels);
 
 class SampleSlicer {
  public:
