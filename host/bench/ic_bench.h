@@ -22,7 +22,14 @@ struct IcBenchSettings {
   uint32_t reference_rays = 1600;   // strata per reference record (the most a record holds)
   uint32_t pt_spp = 16;             // per run; the path tracer's variance comes from two runs
   uint32_t centre_seeds = 32;       // single gather paths per site for the pixel-centre path tracer
+  uint32_t worst = 0;               // how many of the worst sites each row lists
   bool quiet = false;
+};
+
+// A reference site and what the cache gave there (luminance of E).
+struct IcBenchSite {
+  uint32_t x = 0, y = 0;
+  double reference = 0, cache = 0;
 };
 
 struct IcBenchRow {
@@ -40,6 +47,7 @@ struct IcBenchRow {
   uint32_t fallback_pixels = 0;
   double worst_share = 0;  // share of the squared error in the worst 1 % of sites
   double rel_rmse_99 = 0;  // rel_rmse over the other 99 % of sites
+  std::vector<IcBenchSite> worst_sites;  // IcBenchSettings::worst of them, the largest squared error first
 };
 
 struct IcBenchResult {

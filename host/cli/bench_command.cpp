@@ -72,13 +72,8 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
   IcBenchSettings s;
   if (!bench.accuracies.empty()) s.accuracies = bench.accuracies;
   s.width = s.height = bench.size;
-  if (bench.rays) s.cache.rays = *bench.rays;
-  s.cache.gradients = !bench.no_gradients;
-  s.cache.neighbor_clamp = bench.neighbor_clamp;
-  if (bench.min_px) s.cache.min_px = *bench.min_px;
-  if (bench.max_px) s.cache.max_px = *bench.max_px;
-  if (bench.coverage) s.cache.coverage_threshold = *bench.coverage;
-  if (bench.metric == "tl") s.cache.metric = IcMetric::TabellionLamorlette;
+  s.cache = ic_settings_from(bench.ic);
+  s.worst = bench.worst;
   s.quiet = options.quiet;
   validate(s.cache);
   const IcBenchResult r = bench_ic(ctx, pipelines, scene, s);
@@ -104,6 +99,9 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
     std::printf("%8.3f %8u %9.0f %9.1f %9.1f %9.1f %9.1f %10.1f %10.1f %8.2f%% %9.0f %7.1fx\n", double(row.accuracy),
                 row.records, row.rays_per_record, gpu("primary"), gpu("ic coverage"), gpu("ic records"),
                 gpu("ic splat") + gpu("ic resolve"), host, row.cache_ms, 100.0 * row.rel_rmse, row.pt_ms, speedup);
+    for (const IcBenchSite& w : row.worst_sites)
+      std::printf("         worst site (%u, %u): reference %.5f, cache %.5f (%+.1f %%)\n", w.x, w.y, w.reference, w.cache,
+                  w.reference > 0 ? 100.0 * (w.cache / w.reference - 1.0) : 0.0);
     nlohmann::json passes = nlohmann::json::object();
     for (const PassTime& p : row.passes) passes[p.name] = p.ms;
     for (const PassTime& p : row.host_passes) passes["host " + p.name] = p.ms;

@@ -40,10 +40,8 @@ struct BenchIcOptions {
   std::string scene = "cornell-box";
   std::vector<float> accuracies;  // empty: the bench's defaults
   uint32_t size = 512;
-  std::optional<uint32_t> rays;
-  bool no_gradients = false, neighbor_clamp = false;
-  std::optional<float> min_px, max_px, coverage;
-  std::string metric;
+  IcSettingsInput ic;  // the options of ICVK_IC_SETTINGS_FIELDS (src/ic/ic_settings_fields.h)
+  uint32_t worst = 0;
   std::string json;
 };
 

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <string>
 
+#include "cli_parsing.h"
 #include "commands.h"
 #include "util/version.h"
 
@@ -41,13 +42,11 @@ int main(int argc, char** argv) {
   bench_ic_cmd->add_option("--size", bench_ic.size, "Image width and height in pixels")
       ->check(CLI::Range(16u, 2048u))
       ->capture_default_str();
-  bench_ic_cmd->add_option("--ic-rays", bench_ic.rays, "Gather rays per record")->check(CLI::Range(6u, 1600u));
-  bench_ic_cmd->add_flag("--no-gradients", bench_ic.no_gradients, "Interpolate without gradients");
-  bench_ic_cmd->add_flag("--neighbor-clamp,!--no-neighbor-clamp", bench_ic.neighbor_clamp, "Neighbour clamping of radii");
-  bench_ic_cmd->add_option("--ic-min-px", bench_ic.min_px, "Smallest footprint radius in pixels");
-  bench_ic_cmd->add_option("--ic-max-px", bench_ic.max_px, "Largest footprint radius in pixels");
-  bench_ic_cmd->add_option("--ic-coverage", bench_ic.coverage, "Coverage threshold of the record selection");
-  bench_ic_cmd->add_option("--ic-metric", bench_ic.metric, "ward or tl")->check(CLI::IsMember({"ward", "tl"}));
+  // The cache's settings: the one list every command takes them from (src/ic/ic_settings_fields.h);
+  // --accuracy above sweeps what --ic-accuracy would set.
+  cli::add_ic_settings_options(bench_ic_cmd, bench_ic.ic, "Irradiance cache");
+  bench_ic_cmd->add_option("--worst", bench_ic.worst, "List this many of the worst reference sites per accuracy")
+      ->check(CLI::Range(0u, 1000u));
   bench_ic_cmd->add_option("--json", bench_ic.json, "Also write the figures as JSON");
   cli::BenchMaterialsOptions bench_materials;
   CLI::App* bench_materials_cmd = bench_cmd->add_subcommand(

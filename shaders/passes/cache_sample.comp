@@ -53,7 +53,8 @@ vec3 ic_stratum_dir(uint j, uint k) {
 #include "shared/ic_hessian_record.h"
 
 // The lanes' sums reuse the strata's shared memory (src/ic/cpu_cache.cpp checks that they fit).
-const uint k_sum_vec4s = 7u;
+const uint k_sum_vec4s = 9u;
+const uint k_mesh_vec4s = 7u;
 
 void store_sums(uint lane, IcSums s) {
   uint b = lane * k_sum_vec4s;
@@ -64,13 +65,15 @@ void store_sums(uint lane, IcSums s) {
   s_strata[b + 4u] = vec4(s.trans_r, 0.0);
   s_strata[b + 5u] = vec4(s.trans_g, 0.0);
   s_strata[b + 6u] = vec4(s.trans_b, 0.0);
+  s_strata[b + 7u] = s.horizon.lo;
+  s_strata[b + 8u] = s.horizon.hi;
 }
 
 // The mesh sums go after all lanes' IcSums.
 const uint k_mesh_base = k_sum_vec4s * k_ic_record_lanes;
 
 void store_mesh_sums(uint lane, IcMeshSums s) {
-  uint b = k_mesh_base + lane * k_sum_vec4s;
+  uint b = k_mesh_base + lane * k_mesh_vec4s;
   s_strata[b] = s.e;
   s_strata[b + 1u] = vec4(s.grad_r, s.hess_unit.x);
   s_strata[b + 2u] = vec4(s.grad_g, s.hess_unit.y);
@@ -81,7 +84,7 @@ void store_mesh_sums(uint lane, IcMeshSums s) {
 }
 
 IcMeshSums load_mesh_sums(uint lane) {
-  uint b = k_mesh_base + lane * k_sum_vec4s;
+  uint b = k_mesh_base + lane * k_mesh_vec4s;
   IcMeshSums s;
   s.e = s_strata[b];
   s.grad_r = s_strata[b + 1u].xyz;
@@ -109,6 +112,8 @@ IcSums load_sums(uint lane) {
   s.trans_r = s_strata[b + 4u].xyz;
   s.trans_g = s_strata[b + 5u].xyz;
   s.trans_b = s_strata[b + 6u].xyz;
+  s.horizon.lo = s_strata[b + 7u];
+  s.horizon.hi = s_strata[b + 8u];
   return s;
 }
 

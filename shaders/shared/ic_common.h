@@ -30,11 +30,13 @@ const uint k_ic_neighbor_clamp = 128u;  // R_i <= R_j + |x_i - x_j| (host, src/i
 const uint k_ic_cache_direct = 256u;    // records hold total irradiance (no per-pixel direct pass)
 const uint k_ic_second_order = 512u;    // extrapolate with the Hessian too (Jarosz et al. 2012)
 const uint k_ic_triangle_gradient = 1024u;  // translational gradient from the hit-point triangles, not W&H
+const uint k_ic_leak_control = 2048u;   // no weight behind an obstacle the record's low rays hit (ic_horizon.h)
 
 // The switches each cache kernel is specialized with (ICVK_SPEC_IC_FLAGS: host/render/render_passes.cpp
 // switch_constants, shaders/lib/ic_switches.glsl): those it branches on per pixel or per sample.
 // A kernel's other bits stay push constants, so a switch a kernel never reads makes no pipeline of it.
-const uint k_ic_splat_switches = k_ic_gradients | k_ic_behind_test | k_ic_normal_limit | k_ic_second_order;
+const uint k_ic_splat_switches =
+    k_ic_gradients | k_ic_behind_test | k_ic_normal_limit | k_ic_second_order | k_ic_leak_control;
 const uint k_ic_record_switches = k_ic_gradient_limit | k_ic_gradient_cap | k_ic_world_clamp | k_ic_screen_clamp |
                                   k_ic_cache_direct | k_ic_triangle_gradient;
 const uint k_ic_shape_switches = k_ic_gradient_limit | k_ic_gradient_cap | k_ic_world_clamp | k_ic_screen_clamp;

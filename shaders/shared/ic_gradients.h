@@ -24,6 +24,7 @@
 #include "prelude.h"
 #include "frame.h"
 #include "ic_common.h"
+#include "ic_horizon.h"
 #include "ray.h"
 #include "sampling.h"
 #include "trig.h"
@@ -45,6 +46,7 @@ struct IcSums {
   vec3 trans_r;
   vec3 trans_g;
   vec3 trans_b;
+  IcHorizon horizon;  // the low rays' obstacles (ic_horizon.h)
 };
 
 INLINE IcSums ic_empty_sums() {
@@ -60,6 +62,7 @@ INLINE IcSums ic_empty_sums() {
   s.trans_r = vec3(0.0f);
   s.trans_g = vec3(0.0f);
   s.trans_b = vec3(0.0f);
+  s.horizon = ic_horizon_empty();
   return s;
 }
 
@@ -75,6 +78,7 @@ INLINE void ic_merge_sums(INOUT(IcSums) a, IcSums b) {
   a.min_distance = min(a.min_distance, b.min_distance);
   a.rays += b.rays;
   a.samples += b.samples;
+  ic_horizon_merge(a.horizon, b.horizon);
 }
 
 // The smallest cos theta the rotational term divides by in an m-ring stratification: that of
@@ -97,6 +101,7 @@ INLINE void ic_add_sample(INOUT(IcSums) s, vec3 d, vec3 l, float distance, float
   s.rot_b += l.z * rot;
   s.inv_distance += 1.0f / max(distance, 1e-30f);
   if (d.z > k_ic_min_distance_cos) s.min_distance = min(s.min_distance, distance);
+  ic_horizon_add(s.horizon, d, distance);
 }
 
 INLINE void ic_add_trans(INOUT(IcSums) s, vec3 dl, vec3 dir) {
@@ -242,6 +247,11 @@ INLINE IcRecord ic_finish_record(IcSums s, uint m, uint n, vec3 position, vec3 n
     r.trans_grad_b = ic_cap_gradient(r.trans_grad_b, r.irradiance.z, footprint, flags);
   }
   r.level_flags = flags;
+  r.horizon = ic_horizon_pack(s.horizon, r.harmonic_distance);
+  r.rel_error = 0.0f;
+  r.samples = s.samples;
+  r.rays = s.rays;
+  r.supersampled = 0u;
   return r;
 }
 

@@ -9,6 +9,7 @@
 #define ICVK_SHARED_IC_INTERPOLATE_H
 #include "prelude.h"
 #include "ic_common.h"
+#include "ic_horizon.h"
 #include "ray.h"
 #include "types.h"
 
@@ -33,7 +34,7 @@ INLINE float ic_hessian_weight(IcRecord r, vec3 d, float normal_term, IcPush p) 
 //          eps_n = sqrt(1 - n.n_i) / sqrt(1 - cos 10 deg), as Mitsuba codes it (REFERENCE.md a.5),
 //          with kappa = 1 / (2a): both metrics then reach a R_i, and `a` is the one quality knob
 //          (a = 0.5 is Mitsuba's kappa = 1 and its 10 degrees).
-// The behind test and the normal limit come first when switched on.
+// The behind test, the normal limit and leak control (ic_horizon.h) come first when switched on.
 INLINE float ic_weight(IcRecord r, vec3 x, vec3 n, IcPush p) {
   vec3 d = x - r.position;
   float dist = length(d);
@@ -42,6 +43,7 @@ INLINE float ic_weight(IcRecord r, vec3 x, vec3 n, IcPush p) {
   if ((p.flags & k_ic_behind_test) != 0u &&
       0.5f * dot(d, n + r.normal) < -k_ic_behind_tolerance * p.accuracy * r.radius)
     return 0.0f;
+  if ((p.flags & k_ic_leak_control) != 0u && ic_horizon_blocks(r.horizon, r.normal, r.harmonic_distance, d)) return 0.0f;
   float normal_term = sqrt(max(0.0f, 1.0f - ndot));
   if (p.metric == k_ic_metric_hessian) return ic_hessian_weight(r, d, normal_term, p);
   if (p.metric == k_ic_metric_tl) {

@@ -151,6 +151,15 @@ const uint k_sample_glossy_indirect = 1u;
 //   hess_r/g/b        the irradiance Hessian per channel in the tangent plane, (uu, uv, vv) in the
 //                     axes u, v: for second-order extrapolation (zero in split-sphere records)
 //   lambda_u, lambda_v the eigenvalues of the relative Hessian the radii came from
+// Leak control and the record's noise (issue #15):
+//   horizon           eight half floats (packHalf2x16 pairs): per 45-degree sector of the tangent
+//                     plane, from axis t of frame_from_normal(normal) towards b, the horizontal
+//                     distance of the nearest low gather hit over harmonic_distance (65504: none);
+//                     the splat gives the record no weight past it (shared/ic_horizon.h)
+//   rel_error         the record's estimated relative standard error of E (luminance)
+//   samples           gather samples traced (strata, plus the super-samples)
+//   rays              rays those samples traced (paths, light samples)
+//   supersampled      strata that got more than one sample
 #define ICVK_FIELDS_IcRecord(F) \
   F(vec3, position)              \
   F(float, radius)               \
@@ -177,7 +186,12 @@ const uint k_sample_glossy_indirect = 1u;
   F(vec3, hess_g)                \
   F(float, lambda_v)             \
   F(vec3, hess_b)                \
-  F(float, radius_v_unclamped)
+  F(float, radius_v_unclamped)   \
+  F(uvec4, horizon)              \
+  F(float, rel_error)            \
+  F(uint, samples)               \
+  F(uint, rays)                  \
+  F(uint, supersampled)
 ICVK_STRUCT(IcRecord)
 
 // Push constants of the cache kernels (cache_sample, cache_shape, cache_splat, cache_resolve).

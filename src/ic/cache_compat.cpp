@@ -23,7 +23,7 @@ constexpr FlagName k_flag_names[] = {
     {gpu::k_ic_gradient_cap, "gradient-cap"},     {gpu::k_ic_world_clamp, "world-clamp"},
     {gpu::k_ic_screen_clamp, "screen-clamp"},     {gpu::k_ic_neighbor_clamp, "neighbor-clamp"},
     {gpu::k_ic_cache_direct, "cache-direct"},     {gpu::k_ic_second_order, "second-order"},
-    {gpu::k_ic_triangle_gradient, "triangle-gradient"},
+    {gpu::k_ic_triangle_gradient, "triangle-gradient"}, {gpu::k_ic_leak_control, "leak-control"},
 };
 
 void compare(std::vector<std::string>& out, const char* what, const std::string& file, const std::string& render) {

@@ -29,11 +29,11 @@ uint32_t metric_code(IcMetric m) {
 constexpr char k_magic[8] = {'I', 'C', 'V', 'K', 'C', 'A', 'C', 'H'};
 
 // Records go to disk word by word: every field is made of 4-byte components and there is no
-// padding, so 52 little-endian words are the record whatever the host's byte order.
+// padding, so 60 little-endian words are the record whatever the host's byte order.
 #define ICVK_CACHE_FIELD_BYTES(type, name) +sizeof(gpu::IcRecord::name)
 constexpr size_t k_record_field_bytes = 0 ICVK_FIELDS_IcRecord(ICVK_CACHE_FIELD_BYTES);
 #undef ICVK_CACHE_FIELD_BYTES
-static_assert(sizeof(gpu::IcRecord) == k_cache_record_bytes, "docs/cache-file.md: a record is 208 bytes");
+static_assert(sizeof(gpu::IcRecord) == k_cache_record_bytes, "docs/cache-file.md: a record is 240 bytes");
 static_assert(k_record_field_bytes == sizeof(gpu::IcRecord), "IcRecord must have no padding");
 constexpr size_t k_record_words = k_cache_record_bytes / 4;
 
@@ -108,6 +108,14 @@ bool finite(float v) { return std::isfinite(v); }
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 bool finite(uint32_t) { return true; }
 bool finite(IcMetric) { return true; }
+// The horizon's eight half floats (shared/ic_horizon.h): reaches, never NaN or negative.
+bool finite(const glm::uvec4& h) {
+  for (int i = 0; i < 4; ++i) {
+    const glm::vec2 v = glm::unpackHalf2x16(h[i]);
+    if (!(v.x >= 0.0f && v.y >= 0.0f)) return false;
+  }
+  return true;
+}
 
 // The first field of `r` that is not finite, or null.
 const char* non_finite_field(const gpu::IcRecord& r) {

@@ -119,6 +119,7 @@ uint32_t ic_flags(const IcSettings& s) {
   if (s.cache_direct) f |= gpu::k_ic_cache_direct;
   if (s.second_order) f |= gpu::k_ic_second_order;
   if (s.gradient == IcGradient::Triangles) f |= gpu::k_ic_triangle_gradient;
+  if (s.leak_control) f |= gpu::k_ic_leak_control;
   return f;
 }
 

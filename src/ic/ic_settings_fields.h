@@ -122,6 +122,10 @@ inline constexpr unsigned k_ic_out_hessian = 4u;  // only with --ic-metric hessi
   /* records hold total irradiance; no per-pixel direct pass */                                                        \
   F(bool, cache_direct, false, "--ic-cache-direct", "Records hold direct light too (no per-pixel direct pass)", 0, 0,  \
     true)                                                                                                              \
+  /* no weight behind an obstacle the record's low gather rays hit (shaders/shared/ic_horizon.h) */                    \
+  F(bool, leak_control, true, "--leak-control,!--no-leak-control",                                                     \
+    "Leak control: records get no weight behind what their low gather rays hit; default on", 0,                        \
+    ::icvk::k_ic_out_attr | ::icvk::k_ic_out_json, true)                                                               \
   F(bool, behind_test, true, "--no-behind-test", "Fix-up switch: no behind test", 0, 0, true)                          \
   F(bool, normal_limit, true, "--no-normal-limit", "Fix-up switch: no normal-angle limit", 0, 0, true)                 \
   F(bool, gradient_limit, true, "--no-gradient-limit", "Fix-up switch: no R <= E/|grad E| limit", 0, 0, true)          \
