@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "commands.h"
@@ -17,6 +18,7 @@
 #include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "shared/ic_common.h"
+#include "shared/ic_horizon.h"
 #include "study/reference.h"
 
 namespace icvk::cli {
@@ -126,9 +128,14 @@ void print_info(const std::string& path, const CacheFile& f) {
 }
 
 // The CSV: "index", every field of gpu::IcRecord in types.h order (vec3 fields as name_x, name_y,
-// name_z), then "level" (the low 8 bits of level_flags). From the X-macro, so new fields appear.
+// name_z; the uvec4 leak-control reaches as their eight sectors, name_0 .. name_7), then "level"
+// (the low 8 bits of level_flags). From the X-macro, so new fields appear.
 void add_header(std::string& out, const char* name, int components) {
   static const char* k_axes[] = {"_x", "_y", "_z", "_w"};
+  if (components == 8) {
+    for (int i = 0; i < 8; ++i) out += std::string(",") + name + "_" + std::to_string(i);
+    return;
+  }
   for (int i = 0; i < components; ++i) out += std::string(",") + name + (components > 1 ? k_axes[i] : "");
 }
 void add_value(std::string& out, float v) {
@@ -140,9 +147,13 @@ void add_value(std::string& out, uint32_t v) { out += "," + std::to_string(v); }
 void add_value(std::string& out, const glm::vec3& v) {
   for (int i = 0; i < 3; ++i) add_value(out, v[i]);
 }
+// Eight half-float reaches (shared/ic_horizon.h), each over the record's harmonic distance.
+void add_value(std::string& out, const glm::uvec4& packed) {
+  for (uint32_t s = 0; s < 8; ++s) add_value(out, gpu::ic_horizon_reach(packed, s));
+}
 template <class T>
 constexpr int components() {
-  return static_cast<int>(sizeof(T) / 4);
+  return std::is_same_v<T, glm::uvec4> ? 8 : static_cast<int>(sizeof(T) / 4);
 }
 
 std::string csv(const CacheFile& f) {

@@ -53,7 +53,7 @@ vec3 ic_stratum_dir(uint j, uint k) {
 #include "shared/ic_hessian_record.h"
 
 // The lanes' sums reuse the strata's shared memory (src/ic/cpu_cache.cpp checks that they fit).
-const uint k_sum_vec4s = 9u;
+const uint k_sum_vec4s = 11u;
 const uint k_mesh_vec4s = 7u;
 
 void store_sums(uint lane, IcSums s) {
@@ -67,6 +67,8 @@ void store_sums(uint lane, IcSums s) {
   s_strata[b + 6u] = vec4(s.trans_b, 0.0);
   s_strata[b + 7u] = s.horizon.lo;
   s_strata[b + 8u] = s.horizon.hi;
+  s_strata[b + 9u] = s.horizon.up_lo;
+  s_strata[b + 10u] = s.horizon.up_hi;
 }
 
 // The mesh sums go after all lanes' IcSums.
@@ -114,6 +116,8 @@ IcSums load_sums(uint lane) {
   s.trans_b = s_strata[b + 6u].xyz;
   s.horizon.lo = s_strata[b + 7u];
   s.horizon.hi = s_strata[b + 8u];
+  s.horizon.up_lo = s_strata[b + 9u];
+  s.horizon.up_hi = s_strata[b + 10u];
   return s;
 }
 

@@ -69,9 +69,14 @@ const float k_ic_min_distance_cos = 0.173648f;
 // T&L's normal term: sqrt(1 - n.n_i) / sqrt(1 - cos 10 deg).
 const float k_ic_tl_normal_scale = 0.1232568f;
 
-// The behind test accepts (x - x_i).(n + n_i)/2 down to -k_ic_behind_tolerance * a * R_i, so that
-// points on the record's own plane, off by rounding, are never rejected.
+// The behind test accepts (x - x_i).(n + n_i)/2 down to -tolerance (ic_behind_tolerance), so that
+// points on the record's own plane, off by rounding, are never rejected: k_ic_behind_tolerance a R_i,
+// but at most k_ic_behind_pixels of the record's pixel width. Over a curved surface the mean normal
+// keeps the offset near 0 (a sphere's chord is exactly perpendicular to it), so the tolerance need
+// only cover rounding; a R_i alone let a lamp's records, 0.7 world units across, reach the ceiling
+// 1 cm behind them (docs/irradiance-cache.md, leak control).
 const float k_ic_behind_tolerance = 0.05f;
+const float k_ic_behind_pixels = 0.25f;
 
 // Extrapolated irradiance stays within [0.05, 20] times the record's own (Radiance ambient.c).
 const float k_ic_extrapolation_min = 0.05f;

@@ -247,7 +247,8 @@ INLINE IcRecord ic_finish_record(IcSums s, uint m, uint n, vec3 position, vec3 n
     r.trans_grad_b = ic_cap_gradient(r.trans_grad_b, r.irradiance.z, footprint, flags);
   }
   r.level_flags = flags;
-  r.horizon = ic_horizon_pack(s.horizon, r.harmonic_distance);
+  r.horizon = ic_horizon_pack_pair(s.horizon.lo, s.horizon.hi, r.harmonic_distance);
+  r.overhead = ic_horizon_pack_pair(s.horizon.up_lo, s.horizon.up_hi, r.harmonic_distance);
   r.rel_error = 0.0f;
   r.samples = s.samples;
   r.rays = s.rays;

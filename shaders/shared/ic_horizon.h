@@ -11,6 +11,7 @@
 // build makes records of its own there. Typical case: the ceiling under a lamp hung 1 cm below it,
 // whose records outside the gap would otherwise light the gap's strip of ceiling.
 //
+// The same rays give a second test for points in front of the record's plane (ic_horizon_blocks).
 // What it does not catch: obstacles lower than the lowest rays (their angular height under the
 // lowest ring's), and offsets across a sector boundary from an obstacle in the next sector. A
 // sector's single minimum also rejects points beside a thin obstacle in the same sector: those
@@ -46,52 +47,59 @@ INLINE uint ic_horizon_sector(float x, float y) {
   return s;
 }
 
-// Per-sector minima of the obstacles' horizontal distances (sectors 0-3 in lo, 4-7 in hi).
+// Per-sector minima (sectors 0-3 in .._lo, 4-7 in .._hi): of the low rays' obstacles' horizontal
+// distances, and of the other rays' hit distances (the overhead: what lies in front of the record).
 struct IcHorizon {
   vec4 lo;
   vec4 hi;
+  vec4 up_lo;
+  vec4 up_hi;
 };
 
 INLINE IcHorizon ic_horizon_empty() {
   IcHorizon h;
   h.lo = vec4(k_ray_far);
   h.hi = vec4(k_ray_far);
+  h.up_lo = vec4(k_ray_far);
+  h.up_hi = vec4(k_ray_far);
   return h;
 }
 
 // Adds gather ray `d` (local frame, unit) that first hit at `distance` (k_ray_far: escaped; < 0:
 // no sample).
 INLINE void ic_horizon_add(INOUT(IcHorizon) h, vec3 d, float distance) {
-  if (!(d.z < k_ic_horizon_cos) || distance < 0.0f || distance >= k_ray_far) return;
-  float reach = distance * sqrt(max(0.0f, 1.0f - d.z * d.z));
+  if (distance < 0.0f || distance >= k_ray_far) return;
   uint s = ic_horizon_sector(d.x, d.y);
-  if (s < 4u) {
-    h.lo[s] = min(h.lo[s], reach);
+  if (d.z < k_ic_horizon_cos) {
+    float reach = distance * sqrt(max(0.0f, 1.0f - d.z * d.z));
+    if (s < 4u) {
+      h.lo[s] = min(h.lo[s], reach);
+    } else {
+      h.hi[s - 4u] = min(h.hi[s - 4u], reach);
+    }
+  } else if (s < 4u) {
+    h.up_lo[s] = min(h.up_lo[s], distance);
   } else {
-    h.hi[s - 4u] = min(h.hi[s - 4u], reach);
+    h.up_hi[s - 4u] = min(h.up_hi[s - 4u], distance);
   }
 }
 
 INLINE void ic_horizon_merge(INOUT(IcHorizon) a, IcHorizon b) {
   a.lo = min(a.lo, b.lo);
   a.hi = min(a.hi, b.hi);
+  a.up_lo = min(a.up_lo, b.up_lo);
+  a.up_hi = min(a.up_hi, b.up_hi);
 }
 
-// The record's packed form: each sector's reach over `scale` (the harmonic distance).
-INLINE uvec4 ic_horizon_pack(IcHorizon h, float scale) {
+// Sectors' distances (lo: 0-3, hi: 4-7) packed as eight half floats, each over `scale` (the
+// harmonic distance); k_ray_far, or no scale, packs as k_ic_horizon_none.
+INLINE uvec4 ic_horizon_pack_pair(vec4 lo, vec4 hi, float scale) {
   float inv = scale > 0.0f && scale < k_ray_far ? 1.0f / scale : 0.0f;
-  vec4 lo = h.lo;
-  vec4 hi = h.hi;
   vec4 a = min(lo * inv, vec4(k_ic_horizon_none));
   vec4 b = min(hi * inv, vec4(k_ic_horizon_none));
-  // A reach of k_ray_far with a 0 scale stays "none".
-  if (inv == 0.0f) {
-    a = vec4(k_ic_horizon_none);
-    b = vec4(k_ic_horizon_none);
-  }
   for (uint i = 0u; i < 4u; ++i) {
-    if (lo[i] >= k_ray_far) a[i] = k_ic_horizon_none;
-    if (hi[i] >= k_ray_far) b[i] = k_ic_horizon_none;
+    if (lo[i] >= k_ray_far || inv == 0.0f) a[i] = k_ic_horizon_none;
+    if (hi[i] >= k_ray_far || inv == 0.0f) b[i] = k_ic_horizon_none;
   }
   return uvec4(packHalf2x16(vec2(a.x, a.y)), packHalf2x16(vec2(a.z, a.w)), packHalf2x16(vec2(b.x, b.y)),
                packHalf2x16(vec2(b.z, b.w)));
@@ -109,17 +117,24 @@ INLINE float ic_horizon_reach(uvec4 packed, uint s) {
   return (s & 1u) == 0u ? v.x : v.y;
 }
 
-// Whether offset d (world, from the record) lies behind an obstacle of the record's horizon.
-INLINE bool ic_horizon_blocks(uvec4 packed, vec3 normal, float scale, vec3 d) {
+// Whether offset d (world, from the record) lies behind something the record's rays hit: an
+// obstacle of its horizon (d near the tangent plane), or, for d in front of the plane (above the
+// low band, as the rays are split), farther than the nearest overhead hit in its sector: another
+// surface in front of the record, such as a lamp hung below a ceiling, lies at most there.
+INLINE bool ic_horizon_blocks(uvec4 horizon, uvec4 overhead, vec3 normal, float scale, vec3 d) {
   vec3 t;
   vec3 b;
   frame_from_normal(normal, t, b);
   float x = dot(d, t);
   float y = dot(d, b);
-  float reach = ic_horizon_reach(packed, ic_horizon_sector(x, y));
+  float z = dot(d, normal);
+  uint s = ic_horizon_sector(x, y);
+  float len2 = x * x + y * y + z * z;
+  bool up = z > k_ic_horizon_cos * sqrt(len2);
+  float reach = ic_horizon_reach(up ? overhead : horizon, s);
   if (reach >= k_ic_horizon_none) return false;
   float limit = reach * scale;
-  return x * x + y * y > limit * limit;
+  return (up ? len2 : x * x + y * y) > limit * limit;
 }
 
 ICVK_END

@@ -35,15 +35,20 @@ INLINE float ic_hessian_weight(IcRecord r, vec3 d, float normal_term, IcPush p) 
 //          with kappa = 1 / (2a): both metrics then reach a R_i, and `a` is the one quality knob
 //          (a = 0.5 is Mitsuba's kappa = 1 and its 10 degrees).
 // The behind test, the normal limit and leak control (ic_horizon.h) come first when switched on.
+INLINE float ic_behind_tolerance(IcRecord r, float accuracy) {
+  float t = k_ic_behind_tolerance * accuracy * r.radius;
+  return r.pixel_width > 0.0f ? min(t, k_ic_behind_pixels * r.pixel_width) : t;
+}
+
 INLINE float ic_weight(IcRecord r, vec3 x, vec3 n, IcPush p) {
   vec3 d = x - r.position;
   float dist = length(d);
   float ndot = dot(n, r.normal);
   if ((p.flags & k_ic_normal_limit) != 0u && ndot < p.cos_normal_limit) return 0.0f;
   if ((p.flags & k_ic_behind_test) != 0u &&
-      0.5f * dot(d, n + r.normal) < -k_ic_behind_tolerance * p.accuracy * r.radius)
+      0.5f * dot(d, n + r.normal) < -ic_behind_tolerance(r, p.accuracy))
     return 0.0f;
-  if ((p.flags & k_ic_leak_control) != 0u && ic_horizon_blocks(r.horizon, r.normal, r.harmonic_distance, d)) return 0.0f;
+  if ((p.flags & k_ic_leak_control) != 0u && ic_horizon_blocks(r.horizon, r.overhead, r.normal, r.harmonic_distance, d)) return 0.0f;
   float normal_term = sqrt(max(0.0f, 1.0f - ndot));
   if (p.metric == k_ic_metric_hessian) return ic_hessian_weight(r, d, normal_term, p);
   if (p.metric == k_ic_metric_tl) {

@@ -156,6 +156,8 @@ const uint k_sample_glossy_indirect = 1u;
 //                     plane, from axis t of frame_from_normal(normal) towards b, the horizontal
 //                     distance of the nearest low gather hit over harmonic_distance (65504: none);
 //                     the splat gives the record no weight past it (shared/ic_horizon.h)
+//   overhead          the same sectors' nearest hit of the other gather rays (over harmonic_distance):
+//                     no weight in front of the record's plane past it
 //   rel_error         the record's estimated relative standard error of E (luminance)
 //   samples           gather samples traced (strata, plus the super-samples)
 //   rays              rays those samples traced (paths, light samples)
@@ -188,6 +190,7 @@ const uint k_sample_glossy_indirect = 1u;
   F(vec3, hess_b)                \
   F(float, radius_v_unclamped)   \
   F(uvec4, horizon)              \
+  F(uvec4, overhead)             \
   F(float, rel_error)            \
   F(uint, samples)               \
   F(uint, rays)                  \

@@ -29,11 +29,11 @@ uint32_t metric_code(IcMetric m) {
 constexpr char k_magic[8] = {'I', 'C', 'V', 'K', 'C', 'A', 'C', 'H'};
 
 // Records go to disk word by word: every field is made of 4-byte components and there is no
-// padding, so 60 little-endian words are the record whatever the host's byte order.
+// padding, so 64 little-endian words are the record whatever the host's byte order.
 #define ICVK_CACHE_FIELD_BYTES(type, name) +sizeof(gpu::IcRecord::name)
 constexpr size_t k_record_field_bytes = 0 ICVK_FIELDS_IcRecord(ICVK_CACHE_FIELD_BYTES);
 #undef ICVK_CACHE_FIELD_BYTES
-static_assert(sizeof(gpu::IcRecord) == k_cache_record_bytes, "docs/cache-file.md: a record is 240 bytes");
+static_assert(sizeof(gpu::IcRecord) == k_cache_record_bytes, "docs/cache-file.md: a record is 256 bytes");
 static_assert(k_record_field_bytes == sizeof(gpu::IcRecord), "IcRecord must have no padding");
 constexpr size_t k_record_words = k_cache_record_bytes / 4;
 

@@ -21,7 +21,7 @@ namespace icvk {
 constexpr uint32_t k_cache_file_version = 3;
 // Bytes of the header, of one record and of the checksum that ends the file.
 constexpr uint32_t k_cache_header_bytes = 216;
-constexpr uint32_t k_cache_record_bytes = 240;
+constexpr uint32_t k_cache_record_bytes = 256;
 constexpr uint32_t k_cache_checksum_bytes = 8;
 constexpr size_t k_cache_version_string_bytes = 32;
 

@@ -61,9 +61,9 @@ void parallel_for(size_t count, const SceneTables* tables, Body body) {
   for (std::thread& t : pool) t.join();
 }
 
-// cache_sample.comp stores its lanes' sums (9 vec4 each, and 7 for the mesh sums) over the strata
+// cache_sample.comp stores its lanes' sums (11 vec4 each, and 7 for the mesh sums) over the strata
 // in shared memory.
-static_assert((9 + 7) * gpu::k_ic_record_lanes <= gpu::k_ic_max_strata, "the record kernel's lane sums must fit its strata");
+static_assert((11 + 7) * gpu::k_ic_record_lanes <= gpu::k_ic_max_strata, "the record kernel's lane sums must fit its strata");
 
 // The kernel's reduction: lane l sums strata l, l + lanes, ...; the lanes are merged in order.
 // Hessian records come out raw, as the kernel writes them (the caller shapes them).

@@ -31,7 +31,7 @@ records=$(python3 -c "import json; print(json.load(open('a.json'))['ic']['record
 python3 - "$records" <<'PY' || fail "cache file size"
 import os, sys
 n = int(sys.argv[1])
-assert os.path.getsize("box.icc") == 224 + 208 * n, (os.path.getsize("box.icc"), n)
+assert os.path.getsize("box.icc") == 224 + 256 * n, (os.path.getsize("box.icc"), n)
 PY
 
 # The loaded records only, the same seed: the same bits in every layer (the EXR files are equal).
@@ -73,7 +73,7 @@ PY
 
 # info and dump.
 "$icvk" cache info box.icc > info.txt
-for word in "format       version 2" "scene hash" "camera" "ward metric, a = 0.4" "records      $records" "level 0" \
+for word in "format       version 3" "scene hash" "camera" "ward metric, a = 0.4" "records      $records" "level 0" \
             "radius" "radius_v" "aspect (radius_v/radius)" "aspect-clamped" "geometric-Hessian" \
             "irradiance (luminance)" "translational gradient" "zero irradiance"; do
   grep -qF "$word" info.txt || fail "cache info printed no '$word': $(cat info.txt)"
@@ -87,14 +87,18 @@ rows = list(csv.DictReader(open("records.csv")))
 assert len(rows) == int(sys.argv[1]), len(rows)
 for col in ["index", "position_x", "position_z", "radius", "normal_y", "irradiance_x", "rot_grad_b_z", "trans_grad_r_x",
             "pixel_width", "site", "level_flags", "axis_u_x", "axis_u_z", "radius_v", "hess_r_x", "hess_b_z",
-            "lambda_u", "lambda_v", "radius_v_unclamped", "level"]:
+            "lambda_u", "lambda_v", "radius_v_unclamped", "horizon_0", "horizon_7", "overhead_3", "rel_error",
+            "samples", "rays", "supersampled", "level"]:
     assert col in rows[0], (col, list(rows[0]))
-assert len(rows[0]) == 1 + 52 + 1, len(rows[0])
+# 52 words before leak control, two sets of eight sector reaches, four noise words.
+assert len(rows[0]) == 1 + 52 + 16 + 4 + 1, len(rows[0])
 for r in rows:
     assert float(r["radius"]) > 0 and math.isfinite(float(r["irradiance_y"])), r
     assert abs(math.hypot(float(r["normal_x"]), float(r["normal_y"]), float(r["normal_z"])) - 1) < 1e-3, r
     assert int(r["level"]) == int(r["level_flags"]) & 255, r
     assert float(r["radius_v"]) == float(r["radius"]), r  # split-sphere records are circles
+    assert all(float(r["horizon_%d" % s]) >= 0 and float(r["overhead_%d" % s]) >= 0 for s in range(8)), r
+    assert int(r["samples"]) > 0 and int(r["rays"]) >= int(r["samples"]), r
 assert [int(r["index"]) for r in rows] == list(range(len(rows)))
 PY
 
@@ -134,7 +138,7 @@ b = bytearray(open("box.icc", "rb").read())
 b[8] = 9
 open("v9.icc", "wb").write(bytes(b))
 PY
-expect_error "v9.icc: cache file format version 9, but this icvk reads only version 2" cache info v9.icc
+expect_error "v9.icc: cache file format version 9, but this icvk reads only version 3" cache info v9.icc
 # A version 1 file (the format before Hessian records: 200-byte header, 144-byte records): refused
 # by its version, both named.
 python3 - <<'PY'
@@ -146,7 +150,7 @@ for x in b:
     h = ((h ^ x) * 0x100000001b3) & 0xffffffffffffffff
 open("v1.icc", "wb").write(bytes(b) + struct.pack("<Q", h))
 PY
-expect_error "v1.icc: cache file format version 1, but this icvk reads only version 2 \(write the cache again" cache info v1.icc
+expect_error "v1.icc: cache file format version 1, but this icvk reads only version 3 \(write the cache again" cache info v1.icc
 expect_error "v1.icc: cache file format version 1" render "${box[@]}" -o g.exr --cache-in v1.icc
 
 # Hessian records: info shows the Hessian settings and the ellipses, the CSV their fields.
@@ -162,7 +166,7 @@ done
 python3 - <<'PY' || fail "dump --csv of Hessian records"
 import csv, math
 rows = list(csv.DictReader(open("hess.csv")))
-assert rows and len(rows[0]) == 1 + 52 + 1, len(rows[0]) if rows else 0
+assert rows and len(rows[0]) == 1 + 52 + 16 + 4 + 1, len(rows[0]) if rows else 0
 for r in rows:
     ru, rv = float(r["radius"]), float(r["radius_v"])
     assert 0 < ru <= rv <= 3 * ru * (1 + 1e-6), r

@@ -203,7 +203,7 @@ TEST_F(CacheFileTest, RoundTripKeepsTheHessianSettings) {
 TEST_F(CacheFileTest, BytesSitWhereTheFormatDocumentSays) {
   const CacheFile in = sample_file(2);
   const std::vector<uint8_t> b = icvk::encode_cache_file(in);
-  ASSERT_EQ(b.size(), 216u + 2u * 208u + 8u);
+  ASSERT_EQ(b.size(), 216u + 2u * 256u + 8u);
   auto u32 = [&b](size_t at) {
     uint32_t v = 0;
     for (size_t i = 0; i < 4; ++i) v |= uint32_t{b[at + i]} << (8 * i);
@@ -211,9 +211,9 @@ TEST_F(CacheFileTest, BytesSitWhereTheFormatDocumentSays) {
   };
   auto u64 = [&](size_t at) { return uint64_t{u32(at)} | (uint64_t{u32(at + 4)} << 32); };
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data()), 8), "ICVKCACH");
-  EXPECT_EQ(u32(8), 2u);
+  EXPECT_EQ(u32(8), 3u);
   EXPECT_EQ(u32(12), 216u);
-  EXPECT_EQ(u32(16), 208u);
+  EXPECT_EQ(u32(16), 256u);
   EXPECT_EQ(u32(20), 0u);
   EXPECT_EQ(u64(24), 2u);
   EXPECT_EQ(u64(32), in.scene_hash);
@@ -234,7 +234,7 @@ TEST_F(CacheFileTest, BytesSitWhereTheFormatDocumentSays) {
   EXPECT_EQ(u32(180), 0u);
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data() + 184)), "9.8.7-test");
   // Records: the fields in types.h order, one 32-bit word per component.
-  const size_t r0 = 216, r1 = 216 + 208;
+  const size_t r0 = 216, r1 = 216 + 256;
   const IcRecord &a = in.records[0], &c = in.records[1];
   EXPECT_EQ(std::bit_cast<float>(u32(r0)), a.position.x);
   EXPECT_EQ(std::bit_cast<float>(u32(r0 + 12)), a.radius);
@@ -308,11 +308,11 @@ TEST_F(CacheFileTest, WrongMagicAndOtherVersionsAreNamed) {
   write_bytes(path, c, c.size());
   EXPECT_NE(read_error(path).find("not an icvk cache file"), std::string::npos) << read_error(path);
   c = b;
-  c[8] = 3;
+  c[8] = 4;
   write_bytes(path, c, c.size());
   std::string e = read_error(path);
-  EXPECT_NE(e.find("version 3"), std::string::npos) << e;
-  EXPECT_NE(e.find("only version 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("version 4"), std::string::npos) << e;
+  EXPECT_NE(e.find("only version 3"), std::string::npos) << e;
   // A version 1 file as the icvk before Hessian records wrote it: a 200-byte header, 144-byte
   // records, the checksum. Refused by its version, both named, with what to do.
   std::vector<uint8_t> v1(b.begin(), b.begin() + 8);
@@ -331,7 +331,7 @@ TEST_F(CacheFileTest, WrongMagicAndOtherVersionsAreNamed) {
   put(static_cast<uint32_t>(sum >> 32));
   write_bytes(path, v1, v1.size());
   e = read_error(path);
-  EXPECT_NE(e.find(path.string() + ": cache file format version 1, but this icvk reads only version 2"), std::string::npos)
+  EXPECT_NE(e.find(path.string() + ": cache file format version 1, but this icvk reads only version 3"), std::string::npos)
       << e;
   EXPECT_NE(e.find("write the cache again"), std::string::npos) << e;
   // Another kind of file altogether.

@@ -18,6 +18,7 @@
 #include "shared/pixel_tiles.h"
 #include "shared/bvh_layout.h"
 #include "shared/ic_common.h"
+#include "shared/ic_horizon.h"
 #include "support/gpu_env.h"
 #include "support/image_stats.h"
 #include "util/asset_paths.h"
@@ -119,6 +120,15 @@ TEST_F(Cache, SkyPlaneCachedIrradianceIsPiTimesSkyRadiance) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(channel_mean(d.color, c).mean, 0.5, 0.01);
 }
 
+// Leak control's packed reaches (shared/ic_horizon.h), sector by sector, to 1e-3 relative.
+bool same_reaches(const glm::uvec4& a, const glm::uvec4& b) {
+  for (uint32_t s = 0; s < 8; ++s) {
+    const float x = gpu::ic_horizon_reach(a, s), y = gpu::ic_horizon_reach(b, s);
+    if (std::fabs(x - y) > 1e-3f * std::max(x, y)) return false;
+  }
+  return true;
+}
+
 TEST_F(Cache, GpuRecordsMatchTheCpuReference) {
   const Scene scene = builtin("cornell-box");
   RenderOptions o = ic_options(scene, 40);
@@ -138,7 +148,8 @@ TEST_F(Cache, GpuRecordsMatchTheCpuReference) {
     const float gt = std::max(glm::length(c.trans_grad_r), e);
     const bool same = close(g.irradiance, c.irradiance, e) && close(g.rot_grad_g, c.rot_grad_g, std::max(e, glm::length(c.rot_grad_g))) &&
                       close(g.trans_grad_g, c.trans_grad_g, gt) && std::fabs(g.radius - c.radius) <= 1e-3f * c.radius &&
-                      g.level_flags == c.level_flags && g.site == c.site;
+                      g.level_flags == c.level_flags && g.site == c.site && g.samples == c.samples &&
+                      same_reaches(g.horizon, c.horizon) && same_reaches(g.overhead, c.overhead);
     // A path that grazes an edge may go another way on the GPU (fused multiply-adds): allow one in 20.
     if (!same) ++mismatched;
   }
