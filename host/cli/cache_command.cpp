@@ -91,7 +91,8 @@ void print_info(const std::string& path, const CacheFile& f) {
 
   std::map<uint32_t, size_t> levels;
   size_t zero = 0, limited = 0, capped = 0, min_clamped = 0, max_clamped = 0, neighbor = 0, aspect = 0, geometric = 0;
-  std::vector<double> radius, radius_v, ratio, harmonic, lum, rot, trans;
+  std::vector<double> radius, radius_v, ratio, harmonic, lum, rot, trans, rel_error, samples;
+  size_t leak_blocked = 0;  // records with an obstacle in some sector (shared/ic_horizon.h)
   for (const gpu::IcRecord& r : f.records) {
     ++levels[r.level_flags & gpu::k_ic_level_mask];
     limited += (r.level_flags & gpu::k_ic_record_gradient_limited) != 0;
@@ -110,6 +111,14 @@ void print_info(const std::string& path, const CacheFile& f) {
     zero += l == 0.0;
     rot.push_back(gradient_magnitude(r.rot_grad_r, r.rot_grad_g, r.rot_grad_b));
     trans.push_back(gradient_magnitude(r.trans_grad_r, r.trans_grad_g, r.trans_grad_b));
+    rel_error.push_back(100.0 * double(r.rel_error));
+    samples.push_back(double(r.samples));
+    bool any = false;
+    for (uint32_t sector = 0; sector < 8; ++sector) {
+      const float h = gpu::ic_horizon_reach(r.horizon, sector), o = gpu::ic_horizon_reach(r.overhead, sector);
+      any = any || (h > 0.0f && h < gpu::k_ic_horizon_none) || (o > 0.0f && o < gpu::k_ic_horizon_none);
+    }
+    leak_blocked += any;
   }
   for (const auto& [level, count] : levels) std::printf("  level %-4u %10zu\n", level, count);
   if (f.records.empty()) return;
@@ -124,6 +133,9 @@ void print_info(const std::string& path, const CacheFile& f) {
   print_summary("irradiance (luminance)", lum);
   print_summary("|rotational gradient|", rot);
   print_summary("|translational gradient|", trans);
+  print_summary("record error % (estimated)", rel_error);
+  print_summary("gather samples", samples);
+  std::printf("leak control %zu of %zu records see an obstacle in some sector\n", leak_blocked, f.records.size());
   std::printf("zero irradiance %zu of %zu records\n", zero, f.records.size());
 }
 

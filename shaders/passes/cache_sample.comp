@@ -62,8 +62,8 @@ void store_sums(uint lane, IcSums s) {
   s_strata[b + 1u] = vec4(s.rot_r, s.min_distance);
   s_strata[b + 2u] = vec4(s.rot_g, uintBitsToFloat(s.rays));
   s_strata[b + 3u] = vec4(s.rot_b, uintBitsToFloat(s.samples));
-  s_strata[b + 4u] = vec4(s.trans_r, 0.0);
-  s_strata[b + 5u] = vec4(s.trans_g, 0.0);
+  s_strata[b + 4u] = vec4(s.trans_r, s.noise.x);
+  s_strata[b + 5u] = vec4(s.trans_g, s.noise.y);
   s_strata[b + 6u] = vec4(s.trans_b, 0.0);
   s_strata[b + 7u] = s.horizon.lo;
   s_strata[b + 8u] = s.horizon.hi;
@@ -113,6 +113,7 @@ IcSums load_sums(uint lane) {
   s.samples = floatBitsToUint(s_strata[b + 3u].w);
   s.trans_r = s_strata[b + 4u].xyz;
   s.trans_g = s_strata[b + 5u].xyz;
+  s.noise = vec2(s_strata[b + 4u].w, s_strata[b + 5u].w);
   s.trans_b = s_strata[b + 6u].xyz;
   s.horizon.lo = s_strata[b + 7u];
   s.horizon.hi = s_strata[b + 8u];
@@ -172,6 +173,7 @@ void main() {
   for (uint s = lane; s < m * n; s += lanes) {
     uint j = s / n;
     ic_add_walls(sums, j, s - j * n, m, n);
+    ic_add_noise(sums, j, s - j * n, n);
   }
   IcMeshSums mesh = ic_mesh_empty();
   uint mode = k_ic_hessian_none;

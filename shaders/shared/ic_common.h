@@ -100,6 +100,9 @@ const uint k_ic_max_strata = 1600u;
 // Lanes of the record kernel: one workgroup per record, each lane traces every 64th stratum.
 const uint k_ic_record_lanes = 64u;
 
+// Rec. 709 luminance: what the record's noise and the relative Hessian are measured in.
+INLINE float ic_luminance(vec3 l) { return 0.2126f * l.x + 0.7152f * l.y + 0.0722f * l.z; }
+
 // A surface whose albedo is 0 (or less) in every channel reflects nothing: it never gets a record,
 // and the irradiance there is never used (nor counted as a surface pixel).
 INLINE bool reflects_nothing(vec3 albedo) { return albedo.x <= 0.0f && albedo.y <= 0.0f && albedo.z <= 0.0f; }

@@ -47,6 +47,7 @@ struct IcSums {
   vec3 trans_g;
   vec3 trans_b;
   IcHorizon horizon;  // the low rays' obstacles (ic_horizon.h)
+  vec2 noise;         // (sum of the strata's variance estimates, sum of their luminance): ic_add_noise
 };
 
 INLINE IcSums ic_empty_sums() {
@@ -63,6 +64,7 @@ INLINE IcSums ic_empty_sums() {
   s.trans_g = vec3(0.0f);
   s.trans_b = vec3(0.0f);
   s.horizon = ic_horizon_empty();
+  s.noise = vec2(0.0f);
   return s;
 }
 
@@ -79,6 +81,7 @@ INLINE void ic_merge_sums(INOUT(IcSums) a, IcSums b) {
   a.rays += b.rays;
   a.samples += b.samples;
   ic_horizon_merge(a.horizon, b.horizon);
+  a.noise += b.noise;
 }
 
 // The smallest cos theta the rotational term divides by in an m-ring stratification: that of
@@ -130,6 +133,24 @@ INLINE void ic_add_walls(INOUT(IcSums) s, uint j, uint k, uint m, uint n) {
   vec2 v = cos_sin_turns(float(k) / float(n));
   float w = (sin_hi - sin_lo) / max(min(c.w, left.w), 1e-30f);
   ic_add_trans(s, (lc - vec3(left.x, left.y, left.z)) * w, vec3(-v.y, v.x, 0.0f));
+}
+
+// The record's noise: each stratum's variance is estimated from the difference to its partner in
+// the same ring (sectors 2q and 2q + 1; the last of an odd ring pairs with the one before),
+// sigma^2 ~ (Y_a - Y_b)^2 / 2 in luminance, the standard estimator for one sample per stratum
+// (it also counts the true change between the two cells, so it errs high). With E = pi/(MN) sum Y,
+// the relative standard error is sqrt(sum sigma^2) / sum Y (ic_finish_record). A stratum or
+// partner with no sample adds nothing.
+INLINE void ic_add_noise(INOUT(IcSums) s, uint j, uint k, uint n) {
+  vec4 c = ic_stratum(j, k);
+  if (c.w == k_ic_no_sample) return;
+  uint partner = (k & 1u) == 0u ? (k + 1u < n ? k + 1u : (k > 0u ? k - 1u : k)) : k - 1u;
+  vec4 o = ic_stratum(j, partner);
+  float y = ic_luminance(vec3(c.x, c.y, c.z));
+  s.noise.y += y;
+  if (o.w == k_ic_no_sample || partner == k) return;
+  float d = y - ic_luminance(vec3(o.x, o.y, o.z));
+  s.noise.x += 0.5f * d * d;
 }
 
 // The width of one pixel on the surface at a record: the primary ray cone's width `cone` over
@@ -249,7 +270,7 @@ INLINE IcRecord ic_finish_record(IcSums s, uint m, uint n, vec3 position, vec3 n
   r.level_flags = flags;
   r.horizon = ic_horizon_pack_pair(s.horizon.lo, s.horizon.hi, r.harmonic_distance);
   r.overhead = ic_horizon_pack_pair(s.horizon.up_lo, s.horizon.up_hi, r.harmonic_distance);
-  r.rel_error = 0.0f;
+  r.rel_error = s.noise.y > 0.0f ? sqrt(s.noise.x) / s.noise.y : 0.0f;
   r.samples = s.samples;
   r.rays = s.rays;
   r.supersampled = 0u;

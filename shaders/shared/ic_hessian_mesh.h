@@ -292,7 +292,6 @@ INLINE void ic_mesh_add_stratum(INOUT(IcMeshSums) s, uint mode, uint j, uint k, 
 INLINE vec3 ic_mesh_tangent_gradient(vec3 g) { return vec3(g.x, g.y, 0.0f); }
 
 // Rec. 709 luminance, the scalar the relative form normalises.
-INLINE float ic_luminance(vec3 l) { return 0.2126f * l.x + 0.7152f * l.y + 0.0722f * l.z; }
 
 // The relative tangent Hessian (xx, xy, yy) of E / E_mean for mean luminance `mean_y` of the
 // strata with a sample (header comment); the geometric variant is already relative (unit radiance).

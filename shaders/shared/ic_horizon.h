@@ -132,7 +132,8 @@ INLINE bool ic_horizon_blocks(uvec4 horizon, uvec4 overhead, vec3 normal, float 
   float len2 = x * x + y * y + z * z;
   bool up = z > k_ic_horizon_cos * sqrt(len2);
   float reach = ic_horizon_reach(up ? overhead : horizon, s);
-  if (reach >= k_ic_horizon_none) return false;
+  // 0 (a record made without a horizon, zero-filled) blocks nothing either.
+  if (reach >= k_ic_horizon_none || !(reach > 0.0f)) return false;
   float limit = reach * scale;
   return (up ? len2 : x * x + y * y) > limit * limit;
 }

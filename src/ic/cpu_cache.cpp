@@ -81,7 +81,10 @@ gpu::IcRecord finish_like_kernel(const std::vector<glm::vec4>& strata, const std
     if (strata[s].w != gpu::k_ic_no_sample) luminance[s % lanes] += glm::vec2(gpu::ic_luminance(glm::vec3(strata[s])), 1.0f);
   }
   t_strata = {strata.data(), dirs.data(), n};
-  for (uint32_t s = 0; s < m * n; ++s) gpu::ic_add_walls(lane_sums[s % lanes], s / n, s % n, m, n);
+  for (uint32_t s = 0; s < m * n; ++s) {
+    gpu::ic_add_walls(lane_sums[s % lanes], s / n, s % n, m, n);
+    gpu::ic_add_noise(lane_sums[s % lanes], s / n, s % n, n);
+  }
   gpu::IcSums total = lane_sums[0];
   for (uint32_t l = 1; l < lanes; ++l) gpu::ic_merge_sums(total, lane_sums[l]);
   if (total_rays) *total_rays = total.rays;

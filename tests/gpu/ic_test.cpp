@@ -149,11 +149,45 @@ TEST_F(Cache, GpuRecordsMatchTheCpuReference) {
     const bool same = close(g.irradiance, c.irradiance, e) && close(g.rot_grad_g, c.rot_grad_g, std::max(e, glm::length(c.rot_grad_g))) &&
                       close(g.trans_grad_g, c.trans_grad_g, gt) && std::fabs(g.radius - c.radius) <= 1e-3f * c.radius &&
                       g.level_flags == c.level_flags && g.site == c.site && g.samples == c.samples &&
+                      std::fabs(g.rel_error - c.rel_error) <= 1e-3f * c.rel_error + 1e-6f &&
                       same_reaches(g.horizon, c.horizon) && same_reaches(g.overhead, c.overhead);
     // A path that grazes an edge may go another way on the GPU (fused multiply-adds): allow one in 20.
     if (!same) ++mismatched;
   }
   EXPECT_LE(mismatched, cpu.size() / 20) << "of " << cpu.size();
+}
+
+// The error each record states (IcRecord::rel_error, from pairs of strata) against the spread of
+// the same records traced with another seed: E[(E1 - E2)^2] = 2 sigma^2. The pair estimator also
+// counts the true change between neighbouring cells, so it may err high, never far low.
+TEST_F(Cache, RecordsStateTheirNoiseAsTheSpreadBetweenSeedsShowsIt) {
+  const Scene scene = builtin("cornell-box");
+  std::vector<gpu::IcRecord> runs[2];
+  std::vector<uint32_t> sites;
+  for (uint32_t seed = 0; seed < 2; ++seed) {
+    RenderOptions o = ic_options(scene, 48, seed + 1);
+    Build b(ctx(), pipelines(), scene, o);
+    if (sites.empty())
+      for (uint32_t i = 0; i < 48u * 48u; i += 29)
+        if (std::bit_cast<uint32_t>(b.g.normal_material[i].w) != gpu::k_no_hit) sites.push_back(i);
+    runs[seed] = b.builder.compute_records(sites, 2);
+  }
+  ASSERT_GT(sites.size(), 50u);
+  double stated = 0.0, observed = 0.0;
+  for (size_t i = 0; i < sites.size(); ++i) {
+    const double e1 = gpu::ic_luminance(runs[0][i].irradiance), e2 = gpu::ic_luminance(runs[1][i].irradiance);
+    ASSERT_GT(e1 + e2, 0.0) << "site " << sites[i];
+    const double mean = 0.5 * (e1 + e2);
+    observed += 0.5 * (e1 - e2) * (e1 - e2) / (mean * mean);
+    stated += 0.5 * (double(runs[0][i].rel_error) * runs[0][i].rel_error + double(runs[1][i].rel_error) * runs[1][i].rel_error);
+    EXPECT_GT(runs[0][i].rel_error, 0.0f) << "site " << sites[i];
+  }
+  stated = std::sqrt(stated / double(sites.size()));
+  observed = std::sqrt(observed / double(sites.size()));
+  std::printf("record noise at %zu sites (256 strata): stated %.2f %%, between seeds %.2f %%\n", sites.size(), 100.0 * stated,
+              100.0 * observed);
+  EXPECT_GT(stated, 0.7 * observed);
+  EXPECT_LT(stated, 2.0 * observed);
 }
 
 TEST_F(Cache, GpuSplatMatchesCpuInterpolationOfTheSameRecords) {
