@@ -112,8 +112,10 @@ INLINE uvec4 ic_horizon_open() {
 }
 
 // Sector s's reach over the scale (k_ic_horizon_none: no obstacle).
+// (Selects, not packed[s >> 1]: a dynamically indexed vector may become a scratch array.)
 INLINE float ic_horizon_reach(uvec4 packed, uint s) {
-  vec2 v = unpackHalf2x16(packed[s >> 1u]);
+  uint w = s < 4u ? (s < 2u ? packed.x : packed.y) : (s < 6u ? packed.z : packed.w);
+  vec2 v = unpackHalf2x16(w);
   return (s & 1u) == 0u ? v.x : v.y;
 }
 
