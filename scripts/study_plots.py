@@ -2,7 +2,8 @@
 """Draws the plots of an `icvk study` directory from its results.json (PNG and SVG beside).
 
 Per scene:
-  <scene>-error-vs-time            relative RMSE of the image vs wall time, log-log, a curve per method
+  <scene>-error-vs-time            relative RMSE of the image vs wall time, log-log: every run a marker, a
+                                   line through each method's Pareto frontier (best error at each time)
   <scene>-indirect-error-vs-time   the same for the indirect light (what the cache computes)
   <scene>-error-vs-records         cache methods: indirect relative RMSE vs record count
   <scene>-time-per-pass            GPU time per pass of every run, stacked bars
@@ -50,25 +51,38 @@ def log_log_axes(ax, xlabel, ylabel, title):
     ax.legend(fontsize=7, loc="best")
 
 
+def pareto(points):
+    """The (time, error) points no faster point beats: the best error at each time."""
+    front = []
+    for t, e in sorted(points):
+        if not front or e < front[-1][1]:
+            front.append((t, e))
+    return front
+
+
 def error_vs_time(scene, out_dir, key, title, name):
     fig, ax = plt.subplots(figsize=(7.5, 5))
     for i, m in enumerate(methods_in(scene["runs"])):
         runs = [r for r in scene["runs"] if r["method"] == m and r[key] > 0]
         if not runs:
             continue
-        # Ladder runs form the curve; budget runs are drawn as hollow markers of the same method.
-        ladder = sorted((r for r in runs if r["knob"] != "budget"), key=lambda r: r["wall_ms"])
+        # Every run is a marker (budget runs hollow); the line is the method's Pareto frontier:
+        # the best error its knobs bought at each time (ladder and budget runs together).
+        ladder = [r for r in runs if r["knob"] != "budget"]
         budget = [r for r in runs if r["knob"] == "budget"]
-        style = dict(marker=MARKERS[i % len(MARKERS)], linewidth=2.2 if m == "pt" else 1.2)
-        line = ax.plot([r["wall_ms"] / 1e3 for r in ladder], [100 * r[key] for r in ladder], label=runs[0]["label"],
-                       color="black" if m == "pt" else None, **style)[0]
+        marker = MARKERS[i % len(MARKERS)]
+        front = pareto([(r["wall_ms"] / 1e3, 100 * r[key]) for r in runs])
+        line = ax.plot([t for t, _ in front], [e for _, e in front], label=runs[0]["label"],
+                       color="black" if m == "pt" else None, linewidth=2.2 if m == "pt" else 1.2)[0]
+        ax.plot([r["wall_ms"] / 1e3 for r in ladder], [100 * r[key] for r in ladder], linestyle="none",
+                marker=marker, color=line.get_color())
         if budget:
             ax.plot([r["wall_ms"] / 1e3 for r in budget], [100 * r[key] for r in budget], linestyle="none",
-                    marker=style["marker"], markerfacecolor="none", color=line.get_color())
+                    marker=marker, markerfacecolor="none", color=line.get_color())
     log_log_axes(ax, "wall time per render (s, warm pipelines)", "relative RMSE (%)",
                  f"{scene['name']} {scene['width']}x{scene['height']}: {title}")
-    ax.text(0.99, 0.99, "hollow markers: record-budget runs", transform=ax.transAxes, fontsize=7, alpha=0.7,
-            ha="right", va="top")
+    ax.text(0.01, 0.01, "lines: each method's Pareto frontier; hollow markers: record-budget runs",
+            transform=ax.transAxes, fontsize=7, alpha=0.7, ha="left", va="bottom")
     save(fig, out_dir, f"{slug(scene['name'])}-{name}")
 
 

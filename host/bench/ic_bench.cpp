@@ -231,6 +231,12 @@ IcBenchResult bench_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const S
     row.passes = r.passes;
     row.host_passes = r.host_passes;
     row.fallback_pixels = r.ic.fallback_pixels;
+    if (!r.ic_records.empty()) {
+      std::vector<float> stated;
+      for (const gpu::IcRecord& rec : r.ic_records) stated.push_back(rec.rel_error);
+      std::nth_element(stated.begin(), stated.begin() + stated.size() / 2, stated.end());
+      row.record_error_median = stated[stated.size() / 2];
+    }
     for (const PassTime& p : r.passes)
       if (p.name != "direct") row.cache_ms += p.ms;
     for (const PassTime& p : r.host_passes) row.cache_ms += p.ms;

@@ -47,6 +47,7 @@ struct IcBenchRow {
   uint32_t fallback_pixels = 0;
   double worst_share = 0;  // share of the squared error in the worst 1 % of sites
   double rel_rmse_99 = 0;  // rel_rmse over the other 99 % of sites
+  double record_error_median = 0;  // the relative error the records state (IcRecord::rel_error)
   std::vector<IcBenchSite> worst_sites;  // IcBenchSettings::worst of them, the largest squared error first
 };
 

@@ -118,10 +118,13 @@ int run_bench_ic(const GlobalOptions& options, const BenchIcOptions& bench) {
                     {"speedup", speedup},
                     {"fallback_pixels", row.fallback_pixels},
                     {"worst_1pct_error_share", row.worst_share},
-                    {"rel_rmse_best_99pct", row.rel_rmse_99}});
+                    {"rel_rmse_best_99pct", row.rel_rmse_99},
+                    {"record_error_median", row.record_error_median}});
     std::printf("         fallback pixels %u; the worst 1 %% of sites hold %.0f %% of the squared error; the other\n"
                 "         99 %% have %.2f %% relative RMSE\n",
                 row.fallback_pixels, 100.0 * row.worst_share, 100.0 * row.rel_rmse_99);
+    std::printf("         the records state a median relative error of %.2f %% (their own noise)\n",
+                100.0 * row.record_error_median);
     const double idle = row.cache_wall_ms > 0 ? std::max(0.0, row.cache_wall_ms - row.cache_gpu_ms) : 0.0;
     std::printf("         cache wall %.1f ms, of which GPU passes %.1f ms: the GPU waited %.1f ms (%.0f %%) between them\n",
                 row.cache_wall_ms, row.cache_gpu_ms, idle, row.cache_wall_ms > 0 ? 100.0 * idle / row.cache_wall_ms : 0.0);

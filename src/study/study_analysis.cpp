@@ -123,6 +123,32 @@ std::string equal_time_sentence(const StudyRun& r, ErrorPart part, const PathTra
 
 }  // namespace
 
+std::vector<TimeErrorPoint> pareto_frontier(std::vector<TimeErrorPoint> points) {
+  std::erase_if(points, [](const TimeErrorPoint& p) { return !(p.time_ms > 0) || !(p.error > 0); });
+  std::sort(points.begin(), points.end(), [](const TimeErrorPoint& a, const TimeErrorPoint& b) {
+    return a.time_ms != b.time_ms ? a.time_ms < b.time_ms : a.error < b.error;
+  });
+  std::vector<TimeErrorPoint> out;
+  for (const TimeErrorPoint& p : points)
+    if (out.empty() || p.error < out.back().error) out.push_back(p);
+  return out;
+}
+
+std::optional<AccuracyForTime> accuracy_for_time(const StudyScene& scene, ErrorPart part, double factor) {
+  std::vector<TimeErrorPoint> points;
+  for (const StudyRun& r : scene.runs)
+    if (r.family != "pt") points.push_back({r.wall_ms, study_error(r, part)});
+  const std::vector<TimeErrorPoint> front = pareto_frontier(points);
+  if (front.size() < 2) return std::nullopt;
+  AccuracyForTime a;
+  a.fastest = front.front();
+  a.best = a.fastest;
+  a.factor = factor;
+  for (const TimeErrorPoint& p : front)
+    if (p.time_ms <= factor * a.fastest.time_ms) a.best = p;
+  return a;
+}
+
 void analyse_study_scene(StudyScene& scene) {
   scene.findings.clear();
   scene.headline.clear();
@@ -160,6 +186,14 @@ void analyse_study_scene(StudyScene& scene) {
     scene.findings.push_back("Best run of " + method + ": " +
                              equal_error_sentence(*b.second, ErrorPart::Indirect, indirect, s));
   }
+  if (const auto a = accuracy_for_time(scene, ErrorPart::Indirect, 8.0))
+    scene.findings.push_back(
+        format("Time buys accuracy: the fastest cache run (%.2f s) has %.2f %% relative RMSE of the indirect light; ",
+               a->fastest.time_ms / 1e3, 100 * a->fastest.error) +
+        format("the best cache run within %.0fx its time (%.2f s) has %.2f %%, %.2fx less (the goal of issue #15: "
+               "at least 2x).",
+               a->factor, a->best.time_ms / 1e3, 100 * a->best.error,
+               a->best.error > 0 ? a->fastest.error / a->best.error : 0.0));
 }
 
 }  // namespace icvk

@@ -29,6 +29,20 @@ class PathTracerCurve {
 
 enum class ErrorPart { Full, Indirect };
 
+// The Pareto frontier of (time, error) points: by time, each point with a lower error than every
+// faster one (ties in time keep the lower error). What a method's knobs can buy: the best error at
+// each time.
+std::vector<TimeErrorPoint> pareto_frontier(std::vector<TimeErrorPoint> points);
+
+// "Does more time buy accuracy": among the cache runs (every cache method), the fastest run's
+// error and the best error of the runs within `factor` times its time (issue #15: at 8x, at most
+// half). nullopt without two cache runs with an error.
+struct AccuracyForTime {
+  TimeErrorPoint fastest, best;
+  double factor = 0;
+};
+std::optional<AccuracyForTime> accuracy_for_time(const StudyScene& scene, ErrorPart part, double factor);
+
 // The error a comparison uses: the noise-corrected relative RMSE when the reference has variance.
 double study_error(const StudyRun& run, ErrorPart part);
 

@@ -158,6 +158,45 @@ TEST(StudyAnalysis, StatesTheEqualErrorSpeedUpOfTheHeadlineRun) {
   EXPECT_EQ(scene.headline.find("faster"), std::string::npos) << scene.headline;
 }
 
+TEST(StudyAnalysis, TheParetoFrontierKeepsTheBestErrorAtEachTime) {
+  using icvk::TimeErrorPoint;
+  const std::vector<TimeErrorPoint> front = icvk::pareto_frontier(
+      {{400, 0.05}, {100, 0.10}, {200, 0.12}, {800, 0.04}, {100, 0.09}, {1600, 0.06}, {0, 0.01}, {300, 0}});
+  // 100 ms keeps its better run; 200 (worse than 100) and 1600 (worse than 800) fall out; so do
+  // points without a time or an error.
+  ASSERT_EQ(front.size(), 3u);
+  EXPECT_EQ(front[0].time_ms, 100);
+  EXPECT_EQ(front[0].error, 0.09);
+  EXPECT_EQ(front[1].time_ms, 400);
+  EXPECT_EQ(front[2].time_ms, 800);
+}
+
+TEST(StudyAnalysis, SaysWhatEightTimesTheFastestCacheRunsTimeBuys) {
+  StudyScene scene;
+  auto run = [](std::string family, double ms, double error) {
+    StudyRun r;
+    r.method = family == "pt" ? "pt" : "ic-ward-grad";
+    r.label = r.method;
+    r.family = family;
+    r.knob = family == "pt" ? "spp" : "accuracy";
+    r.wall_ms = ms;
+    r.full.nrmse = r.indirect.nrmse = error;
+    return r;
+  };
+  scene.runs = {run("pt", 100, 0.5), run("cache", 1000, 0.10), run("cache", 4000, 0.06), run("cache", 7900, 0.04),
+                run("cache", 9000, 0.01), run("pt", 50000, 0.001)};
+  const auto a = icvk::accuracy_for_time(scene, icvk::ErrorPart::Indirect, 8.0);
+  ASSERT_TRUE(a.has_value());
+  EXPECT_EQ(a->fastest.error, 0.10);
+  EXPECT_EQ(a->best.error, 0.04) << "the 9 s run is past 8x the fastest's 1 s; the path tracer's runs do not count";
+  analyse_study_scene(scene);
+  bool said = false;
+  for (const std::string& f : scene.findings) said = said || f.find("2.50x less") != std::string::npos;
+  EXPECT_TRUE(said);
+  scene.runs.resize(2);  // one cache run: nothing to compare
+  EXPECT_FALSE(icvk::accuracy_for_time(scene, icvk::ErrorPart::Indirect, 8.0).has_value());
+}
+
 TEST(RecordBudget, InterpolatesThePowerLawOfRecordsInAccuracy) {
   // records = 400 a^-1.5 exactly: a budget of 3200 needs a = 0.25.
   auto records = [](double a) { return uint64_t(std::llround(400.0 * std::pow(a, -1.5))); };
