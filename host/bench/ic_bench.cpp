@@ -243,28 +243,24 @@ IcBenchResult bench_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const S
     row.wall_ms = r.wall_ms;
     row.cache_wall_ms = r.ic_wall_ms;
     row.cache_gpu_ms = r.ic_gpu_ms;
+    // The cache's E (luminance) at each reference site, once.
+    std::vector<double> got(ref.sites.size());
     double err2 = 0;
     for (size_t i = 0; i < ref.sites.size(); ++i) {
       const uint32_t p = ref.sites[i];
-      const double e = lum(glm::dvec3(r.ic_irradiance[3 * p], r.ic_irradiance[3 * p + 1], r.ic_irradiance[3 * p + 2]));
-      err2 += (e - ref.mean[i]) * (e - ref.mean[i]);
+      got[i] = lum(glm::dvec3(r.ic_irradiance[3 * p], r.ic_irradiance[3 * p + 1], r.ic_irradiance[3 * p + 2]));
+      err2 += (got[i] - ref.mean[i]) * (got[i] - ref.mean[i]);
     }
     {
       // How concentrated the error is: the share of the squared error in the worst 1 % of sites.
       std::vector<std::pair<double, size_t>> errs;
-      for (size_t i = 0; i < ref.sites.size(); ++i) {
-        const uint32_t p = ref.sites[i];
-        const double e = lum(glm::dvec3(r.ic_irradiance[3 * p], r.ic_irradiance[3 * p + 1], r.ic_irradiance[3 * p + 2]));
-        errs.push_back({(e - ref.mean[i]) * (e - ref.mean[i]), i});
-      }
+      for (size_t i = 0; i < ref.sites.size(); ++i) errs.push_back({(got[i] - ref.mean[i]) * (got[i] - ref.mean[i]), i});
       std::sort(errs.rbegin(), errs.rend());
       double top = 0;
       for (size_t i = 0; i < errs.size() / 100; ++i) top += errs[i].first;
       for (size_t i = 0; i < std::min<size_t>(s.worst, errs.size()); ++i) {
         const size_t k = errs[i].second;
-        const uint32_t p = ref.sites[k];
-        const double e = lum(glm::dvec3(r.ic_irradiance[3 * p], r.ic_irradiance[3 * p + 1], r.ic_irradiance[3 * p + 2]));
-        row.worst_sites.push_back({p % s.width, p / s.width, ref.mean[k], e});
+        row.worst_sites.push_back({ref.sites[k] % s.width, ref.sites[k] / s.width, ref.mean[k], got[k]});
       }
       row.worst_share = err2 > 0 ? top / err2 : 0.0;
       // The error of the other 99 %: what the cache does away from its worst places (crevices).

@@ -114,10 +114,9 @@ void print_info(const std::string& path, const CacheFile& f) {
     rel_error.push_back(100.0 * double(r.rel_error));
     samples.push_back(double(r.samples));
     bool any = false;
-    for (uint32_t sector = 0; sector < 8; ++sector) {
-      const float h = gpu::ic_horizon_reach(r.horizon, sector), o = gpu::ic_horizon_reach(r.overhead, sector);
-      any = any || (h > 0.0f && h < gpu::k_ic_horizon_none) || (o > 0.0f && o < gpu::k_ic_horizon_none);
-    }
+    for (uint32_t sector = 0; sector < 8; ++sector)
+      any = any || gpu::ic_horizon_is_obstacle(gpu::ic_horizon_reach(r.horizon, sector)) ||
+            gpu::ic_horizon_is_obstacle(gpu::ic_horizon_reach(r.overhead, sector));
     leak_blocked += any;
   }
   for (const auto& [level, count] : levels) std::printf("  level %-4u %10zu\n", level, count);

@@ -46,7 +46,7 @@ struct IcSums {
   vec3 trans_r;
   vec3 trans_g;
   vec3 trans_b;
-  IcHorizon horizon;  // the low rays' obstacles (ic_horizon.h)
+  IcHorizon horizon;  // the nearest hits per sector, low rays and overhead (ic_horizon.h)
   vec2 noise;         // (sum of the strata's variance estimates, sum of their luminance): ic_add_noise
 };
 

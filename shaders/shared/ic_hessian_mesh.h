@@ -291,8 +291,6 @@ INLINE void ic_mesh_add_stratum(INOUT(IcMeshSums) s, uint mode, uint j, uint k, 
 // by a change no surface point ever sees.
 INLINE vec3 ic_mesh_tangent_gradient(vec3 g) { return vec3(g.x, g.y, 0.0f); }
 
-// Rec. 709 luminance, the scalar the relative form normalises.
-
 // The relative tangent Hessian (xx, xy, yy) of E / E_mean for mean luminance `mean_y` of the
 // strata with a sample (header comment); the geometric variant is already relative (unit radiance).
 INLINE vec3 ic_mesh_relative_hessian(IcMeshSums s, uint mode, float mean_y) {

@@ -4,7 +4,8 @@
 // Each low gather ray (within about 17 degrees of the tangent plane, cos theta < k_ic_horizon_cos)
 // that hits a surface at distance t in local direction d marks an obstacle at horizontal distance
 // h = t |d_xy| in its 45-degree sector of the tangent plane. The record keeps, per sector, the
-// smallest such h (over its harmonic distance, as a half float: scale-free, 16 bytes a record).
+// smallest such h (over its harmonic distance, as a half float: scale-free, 16 bytes a record,
+// and as many for the overhead below).
 // A point x whose tangential offset from the record lies in sector s and is longer than the
 // sector's h lies behind the obstacle, where the record's hemisphere is not the point's: the
 // record gets no weight there (ic_horizon_blocks), nor does it count towards x's coverage, so the
@@ -119,6 +120,10 @@ INLINE float ic_horizon_reach(uvec4 packed, uint s) {
   return (s & 1u) == 0u ? v.x : v.y;
 }
 
+// Whether a packed reach marks an obstacle: none is k_ic_horizon_none, and 0 (a record made
+// without a horizon, zero-filled) blocks nothing either.
+INLINE bool ic_horizon_is_obstacle(float reach) { return reach > 0.0f && reach < k_ic_horizon_none; }
+
 // Whether offset d (world, from the record) lies behind something the record's rays hit: an
 // obstacle of its horizon (d near the tangent plane), or, for d in front of the plane (above the
 // low band, as the rays are split), farther than the nearest overhead hit in its sector: another
@@ -134,8 +139,7 @@ INLINE bool ic_horizon_blocks(uvec4 horizon, uvec4 overhead, vec3 normal, float 
   float len2 = x * x + y * y + z * z;
   bool up = z > k_ic_horizon_cos * sqrt(len2);
   float reach = ic_horizon_reach(up ? overhead : horizon, s);
-  // 0 (a record made without a horizon, zero-filled) blocks nothing either.
-  if (reach >= k_ic_horizon_none || !(reach > 0.0f)) return false;
+  if (!ic_horizon_is_obstacle(reach)) return false;
   float limit = reach * scale;
   return (up ? len2 : x * x + y * y) > limit * limit;
 }

@@ -27,6 +27,12 @@ INLINE float ic_hessian_weight(IcRecord r, vec3 d, float normal_term, IcPush p) 
   return max(0.0f, 1.0f - e) * max(0.0f, 1.0f - normal_term / normal_reach);
 }
 
+// The behind test's tolerance (ic_common.h k_ic_behind_tolerance): rounding-sized.
+INLINE float ic_behind_tolerance(IcRecord r, float accuracy) {
+  float t = k_ic_behind_tolerance * accuracy * r.radius;
+  return r.pixel_width > 0.0f ? min(t, k_ic_behind_pixels * r.pixel_width) : t;
+}
+
 // The weight of record r at point x with unit normal n (0: the record does not apply).
 //   Ward:  eps = |x - x_i| / R_i + sqrt(1 - n.n_i),  w = a / eps - 1  (the K&G form 1/eps - 1/a,
 //          times a: it reaches 0 at the validity boundary eps = a and 1 at eps = a/2).
@@ -35,11 +41,6 @@ INLINE float ic_hessian_weight(IcRecord r, vec3 d, float normal_term, IcPush p) 
 //          with kappa = 1 / (2a): both metrics then reach a R_i, and `a` is the one quality knob
 //          (a = 0.5 is Mitsuba's kappa = 1 and its 10 degrees).
 // The behind test, the normal limit and leak control (ic_horizon.h) come first when switched on.
-INLINE float ic_behind_tolerance(IcRecord r, float accuracy) {
-  float t = k_ic_behind_tolerance * accuracy * r.radius;
-  return r.pixel_width > 0.0f ? min(t, k_ic_behind_pixels * r.pixel_width) : t;
-}
-
 INLINE float ic_weight(IcRecord r, vec3 x, vec3 n, IcPush p) {
   vec3 d = x - r.position;
   float dist = length(d);
