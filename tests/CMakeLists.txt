@@ -47,6 +47,8 @@ add_executable(icvk_core_tests
   core/study_test.cpp
   core/cache_file_test.cpp
   core/ic_settings_test.cpp
+  core/hsh_test.cpp
+  core/bsdf_projection_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main nlohmann_json::nlohmann_json)

@@ -154,6 +154,16 @@ INLINE float phong_specular_chance(Bsdf b) {
   return ks + kd > 0.0f ? ks / (ks + kd) : 0.0f;
 }
 
+// The chance bsdf_sample draws wi from the specular lobe (1: only that lobe, 0: only the cosine
+// lobe): with it a caller can split bsdf_pdf into its two densities, the specular one being
+// (bsdf_pdf - (1 - p) cos / pi) / p (src/rc/bsdf_projection.cpp samples the lobes apart).
+INLINE float bsdf_specular_chance(Bsdf b, vec3 wo) {
+  if (b.type == k_material_diffuse) return 0.0f;
+  if (b.type == k_material_conductor) return 1.0f;
+  if (b.type == k_material_phong) return phong_specular_chance(b);
+  return plastic_specular_chance(b, wo);
+}
+
 INLINE vec3 phong_mirror(vec3 wo) { return vec3(-wo.x, -wo.y, wo.z); }
 
 // f(wo, wi), 0 unless both lie above the shading surface. Lambert ignores wo.

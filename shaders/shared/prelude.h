@@ -6,6 +6,8 @@
 //   INLINE     function qualifier (C++ `inline`, nothing in GLSL)
 //   OUT(T)     output parameter (C++ `T&`, GLSL `out T`)
 //   INOUT(T)   in/out parameter (C++ `T&`, GLSL `inout T`)
+//   IN_ARRAY(T, name, N) / OUT_ARRAY / INOUT_ARRAY  an array parameter `T name[N]` (C++ passes
+//     a reference to the array, GLSL copies it in or out)
 //   PRECISE    GLSL `precise` (no fused multiply-add); nothing in C++, built with -ffp-contract=off
 //   ICVK_BEGIN / ICVK_END  open and close namespace icvk::gpu in C++, nothing in GLSL
 //     (it also pulls in GLM's names, so `using namespace icvk::gpu` brings glm along).
@@ -22,6 +24,9 @@
 #define OUT(T) T&
 #define INOUT(T) T&
 #define PRECISE
+#define IN_ARRAY(T, name, N) const T (&name)[N]
+#define OUT_ARRAY(T, name, N) T (&name)[N]
+#define INOUT_ARRAY(T, name, N) T (&name)[N]
 #define ICVK_BEGIN namespace icvk::gpu { using namespace glm;
 #define ICVK_END }
 #else
@@ -29,6 +34,9 @@
 #define OUT(T) out T
 #define INOUT(T) inout T
 #define PRECISE precise
+#define IN_ARRAY(T, name, N) T name[N]
+#define OUT_ARRAY(T, name, N) out T name[N]
+#define INOUT_ARRAY(T, name, N) inout T name[N]
 #define ICVK_BEGIN
 #define ICVK_END
 #endif

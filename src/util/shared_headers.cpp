@@ -2,8 +2,10 @@
 // warnings (-Wdouble-promotion, -Wfloat-conversion), so a double creeping into shared GPU code
 // fails the build even before any CPU reference calls it.
 #include "shared/frame.h"
+#include "shared/hsh.h"
 #include "shared/layout.h"
 #include "shared/prelude.h"
+#include "shared/rc_layout.h"
 #include "shared/rng.h"
 #include "shared/sampling.h"
 #include "shared/trig.h"
