@@ -77,6 +77,7 @@ add_executable(icvk_gpu_tests
   gpu/layout_probe_test.cpp
   gpu/rng_dispatch_test.cpp
   gpu/sampling_dispatch_test.cpp
+  gpu/hsh_dispatch_test.cpp
   gpu/frame_dispatch_test.cpp
   gpu/resources_test.cpp
   gpu/submit_test.cpp

@@ -15,7 +15,10 @@
 // and t_l^|m| sin(|m| phi_o) for m < 0, which rc_reflected folds into its sum.
 //
 // The includer defines vec4 rc_bsdf_texel(uint index): entry (slice s, cos sample i, even index e)
-// of a table at `base` is texel base + (s cos_samples + i) rc_even_count(order) + e, rgb in xyz.
+// of a table at `base` is texel base + (s cos_samples + i) rc_even_count(order) + e, rgb in xyz;
+// and vec3 rc_record_mu(uint record, uint index), coefficient `index` of a record's mu (read
+// from where the records lie: an array parameter instead made lavapipe's compile of a probe
+// kernel 6x slower, 5 s against 0.9 s).
 #ifndef ICVK_SHARED_RC_BSDF_H
 #define ICVK_SHARED_RC_BSDF_H
 #include "prelude.h"
@@ -55,7 +58,7 @@ INLINE vec3 rc_cos_position(RcBsdfTable t, float cos_o) {
 }
 
 // L_o(wo) from a record's coefficients mu (order t.order, in the frame wo is given in).
-INLINE vec3 rc_reflected(RcBsdfTable t, float roughness, vec3 wo, IN_ARRAY(vec3, mu, k_hsh_max_count)) {
+INLINE vec3 rc_reflected(RcBsdfTable t, float roughness, vec3 wo, uint record) {
   if (wo.z <= 0.0f) return vec3(0.0f);
   vec3 sp = rc_slice_position(t, roughness);
   vec3 cp = rc_cos_position(t, wo.z);
@@ -67,7 +70,8 @@ INLINE vec3 rc_reflected(RcBsdfTable t, float roughness, vec3 wo, IN_ARRAY(vec3,
     if (m > 0) em = vec2(em.x * e.x - em.y * e.y, em.y * e.x + em.x * e.y);
     for (int l = m; l < n; ++l) {
       vec3 f = rc_bsdf_coefficient(t, sp, cp, rc_even_index(l, m));
-      vec3 turned = m == 0 ? mu[hsh_index(l, 0)] : mu[hsh_index(l, m)] * em.x + mu[hsh_index(l, -m)] * em.y;
+      vec3 turned = m == 0 ? rc_record_mu(record, hsh_index(l, 0))
+                           : rc_record_mu(record, hsh_index(l, m)) * em.x + rc_record_mu(record, hsh_index(l, -m)) * em.y;
       sum += f * turned;
     }
   }
