@@ -107,5 +107,11 @@ INLINE float ic_luminance(vec3 l) { return 0.2126f * l.x + 0.7152f * l.y + 0.072
 // and the irradiance there is never used (nor counted as a surface pixel).
 INLINE bool reflects_nothing(vec3 albedo) { return albedo.x <= 0.0f && albedo.y <= 0.0f && albedo.z <= 0.0f; }
 
+// The smallest cos theta the rotational term divides by in an m-ring stratification: that of
+// the middle of the top ring. tan theta is unbounded in the top ring, where cos^2 theta is uniform
+// on (0, 1/m), so its variance is infinite; clamping there changes only the lower half of one ring
+// (tests/core/ic_gradient_test.cpp still sees the estimate converge to the analytic gradient).
+INLINE float ic_rotation_min_cos(uint m) { return sqrt(0.5f / float(m)); }
+
 ICVK_END
 #endif

@@ -84,12 +84,6 @@ INLINE void ic_merge_sums(INOUT(IcSums) a, IcSums b) {
   a.noise += b.noise;
 }
 
-// The smallest cos theta the rotational term divides by in an m-ring stratification: that of
-// the middle of the top ring. tan theta is unbounded in the top ring, where cos^2 theta is uniform
-// on (0, 1/m), so its variance is infinite; clamping there changes only the lower half of one ring
-// (tests/core/ic_gradient_test.cpp still sees the estimate converge to the analytic gradient).
-INLINE float ic_rotation_min_cos(uint m) { return sqrt(0.5f / float(m)); }
-
 // Adds radiance `l` arriving from local direction `d` (z > 0) whose ray hit at `distance`
 // (k_ray_far: escaped; k_ic_no_sample: none): the irradiance, the rotational gradient and the
 // distance terms.

@@ -1,0 +1,261 @@
+// Radiance-record coefficients and their gradients (shaders/shared/rc_record.h) from a stratified
+// gather of an analytic scene: a bright square above the record, optionally half hidden by a
+// black square nearer (analytic_quads.h, as tests/core/ic_gradient_test.cpp builds them). The
+// truth is an area integral over the squares (smooth, so Gauss-Legendre is exact to ~1e-10) and
+// its finite differences:
+//  - mu converges to the truth for every coefficient of order 4;
+//  - the translational gradients converge to the finite differences of the truth, with and
+//    without the occluder, and an occlusion-unaware estimate (the occluder's hits reporting the
+//    emitter's distance behind) is measurably worse;
+//  - the rotational gradients (the cosine's change with the normal) converge likewise;
+//  - coefficient (0, 0) is the irradiance record's E and gradient over sqrt(2 pi).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "shared/frame.h"
+#include "shared/hsh.h"
+#include "shared/sampling.h"
+#include "support/analytic_quads.h"
+#include "support/hemisphere_quadrature.h"
+
+namespace {
+thread_local std::vector<glm::vec4> t_strata;
+thread_local std::vector<glm::vec3> t_dirs;
+thread_local uint32_t t_sectors = 1;
+}  // namespace
+
+namespace icvk::gpu {
+inline vec4 ic_stratum(uint j, uint k) { return t_strata[j * t_sectors + k]; }
+inline vec3 ic_stratum_dir(uint j, uint k) { return t_dirs[j * t_sectors + k]; }
+}  // namespace icvk::gpu
+
+#include "shared/rc_record.h"
+
+namespace {
+using namespace icvk::gpu;
+using glm::dvec3;
+using icvk::test::Quad;
+using icvk::test::horizontal_square;
+using icvk::test::intersect;
+
+constexpr uint32_t k_order = 4;
+constexpr uint32_t k_seeds = 8;
+constexpr double k_fd_step = 1e-4;
+constexpr float k_escaped = 1e30f;
+
+const Quad k_emitter = horizontal_square(dvec3(0.4, 0.2, 1.0), 1.0);
+const Quad k_occluder = horizontal_square(dvec3(0.2, 0.1, 0.5), 0.2);  // silhouette inside the emitter
+const glm::vec3 k_radiance(1.0f, 0.5f, 0.25f);
+
+struct Site {
+  dvec3 x, t, b, n;
+};
+
+Site make_site(dvec3 normal) {
+  glm::vec3 nf = glm::vec3(glm::normalize(normal)), tf, bf;
+  frame_from_normal(nf, tf, bf);
+  Site s;
+  s.x = dvec3(0.0);
+  s.n = glm::normalize(dvec3(nf));
+  s.t = glm::normalize(dvec3(tf) - glm::dot(dvec3(tf), s.n) * s.n);
+  s.b = glm::cross(s.n, s.t);
+  return s;
+}
+
+// Truth: the coefficients in the frame (t, b, n) of (unit radiance) x (w . nc) over a quad seen
+// from x, by the area integral of H(w) (w . nc) |w . n_q| / r^2 (4 x 4 pieces of 12 x 12
+// Gauss-Legendre nodes). nc = n is mu itself; nc tilted gives the rotational truth.
+std::vector<double> quad_mu(const Quad& q, const dvec3& x, const Site& f, const dvec3& nc) {
+  std::vector<double> gx, gw;
+  icvk::test::gauss_legendre(12, gx, gw);
+  std::vector<double> mu(hsh_count(k_order), 0.0);
+  const dvec3 e1 = q.v[1] - q.v[0], e2 = q.v[3] - q.v[0];
+  const dvec3 nq = glm::cross(e1, e2);
+  const double area = glm::length(nq);
+  const dvec3 nqu = nq / area;
+  float h[k_hsh_max_count];
+  constexpr int k_pieces = 4;
+  for (int pi = 0; pi < k_pieces; ++pi)
+    for (int pj = 0; pj < k_pieces; ++pj)
+      for (size_t a = 0; a < gx.size(); ++a)
+        for (size_t c = 0; c < gx.size(); ++c) {
+          double s = (pi + 0.5 * (gx[a] + 1.0)) / k_pieces, u = (pj + 0.5 * (gx[c] + 1.0)) / k_pieces;
+          double wgt = 0.25 * gw[a] * gw[c] / (k_pieces * k_pieces) * area;
+          dvec3 d = q.v[0] + s * e1 + u * e2 - x;
+          double r2 = glm::dot(d, d);
+          dvec3 w = d / std::sqrt(r2);
+          double g = glm::dot(w, nc) * std::abs(glm::dot(w, nqu)) / r2 * wgt;
+          hsh_eval(k_order, glm::vec3(float(glm::dot(w, f.t)), float(glm::dot(w, f.b)), float(glm::dot(w, f.n))), h);
+          for (uint32_t i = 0; i < mu.size(); ++i) mu[i] += g * double(h[i]);
+        }
+  return mu;
+}
+
+// The occluder's silhouette lies inside the emitter's: what it hides is its own integral.
+std::vector<double> truth_mu(bool occluded, const dvec3& x, const Site& f, const dvec3& nc) {
+  std::vector<double> mu = quad_mu(k_emitter, x, f, nc);
+  if (occluded) {
+    std::vector<double> o = quad_mu(k_occluder, x, f, nc);
+    for (size_t i = 0; i < mu.size(); ++i) mu[i] -= o[i];
+  }
+  return mu;
+}
+
+struct Truth {
+  std::vector<double> mu, tx, ty, rx, ry;
+};
+
+std::vector<double> central_difference(const std::vector<double>& plus, const std::vector<double>& minus, double h) {
+  std::vector<double> d(plus.size());
+  for (size_t i = 0; i < plus.size(); ++i) d[i] = (plus[i] - minus[i]) / (2.0 * h);
+  return d;
+}
+
+Truth truth_of(bool occluded, const Site& s) {
+  const double h = k_fd_step;
+  Truth tr;
+  tr.mu = truth_mu(occluded, s.x, s, s.n);
+  tr.tx = central_difference(truth_mu(occluded, s.x + h * s.t, s, s.n), truth_mu(occluded, s.x - h * s.t, s, s.n), h);
+  tr.ty = central_difference(truth_mu(occluded, s.x + h * s.b, s, s.n), truth_mu(occluded, s.x - h * s.b, s, s.n), h);
+  auto tilt = [&](const dvec3& axis, double a) { return std::cos(a) * s.n + std::sin(a) * axis; };
+  tr.rx = central_difference(truth_mu(occluded, s.x, s, tilt(s.t, h)), truth_mu(occluded, s.x, s, tilt(s.t, -h)), h);
+  tr.ry = central_difference(truth_mu(occluded, s.x, s, tilt(s.b, h)), truth_mu(occluded, s.x, s, tilt(s.b, -h)), h);
+  return tr;
+}
+
+// The gather: cell (j, k)'s sample direction and what its ray sees (the occluder first, black;
+// with `naive` its hits report the distance to the emitter's plane behind, as an
+// occlusion-unaware estimate would).
+void gather(bool occluded, bool naive, const Site& s, uint32_t m, uint32_t n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  t_strata.assign(size_t(m) * n, glm::vec4(0.0f));
+  t_dirs.assign(size_t(m) * n, glm::vec3(0.0f));
+  t_sectors = n;
+  for (uint32_t j = 0; j < m; ++j)
+    for (uint32_t k = 0; k < n; ++k) {
+      glm::vec3 d = sample_cosine_stratum(j, k, m, n, vec2(unit(rng), unit(rng)));
+      dvec3 w = glm::normalize(s.t * double(d.x) + s.b * double(d.y) + s.n * double(d.z));
+      glm::vec4 v(0.0f, 0.0f, 0.0f, k_escaped);
+      double e = intersect(k_emitter, s.x, w);
+      double o = occluded ? intersect(k_occluder, s.x, w) : -1.0;
+      if (o > 0.0) {
+        double behind = glm::dot(k_emitter.v[0] - s.x, dvec3(0, 0, 1)) / glm::dot(w, dvec3(0, 0, 1));
+        v = glm::vec4(0.0f, 0.0f, 0.0f, float(naive ? behind : o));
+      } else if (e > 0.0) {
+        v = glm::vec4(k_radiance, float(e));
+      }
+      t_strata[j * n + k] = v;
+      t_dirs[j * n + k] = d;
+    }
+}
+
+struct Estimate {
+  std::vector<double> mu, tx, ty, rx, ry;  // the green channel over L's green (0.5)
+};
+
+Estimate mean_estimate(bool occluded, bool naive, const Site& s, uint32_t m, uint32_t n) {
+  uint32_t count = hsh_count(k_order);
+  Estimate e{std::vector<double>(count), std::vector<double>(count), std::vector<double>(count),
+             std::vector<double>(count), std::vector<double>(count)};
+  for (uint32_t seed = 1; seed <= k_seeds; ++seed) {
+    gather(occluded, naive, s, m, n, seed);
+    for (int l = 0; l < int(k_order); ++l)
+      for (int mm = -l; mm <= l; ++mm) {
+        RcCoefficient c = rc_coefficient(l, mm, m, n, ic_rotation_min_cos(m));
+        uint32_t i = hsh_index(l, mm);
+        double g = 1.0 / (double(k_seeds) * double(k_radiance.y));
+        e.mu[i] += double(c.mu.y) * g;
+        e.tx[i] += double(c.trans_x.y) * g;
+        e.ty[i] += double(c.trans_y.y) * g;
+        e.rx[i] += double(c.rot_x.y) * g;
+        e.ry[i] += double(c.rot_y.y) * g;
+      }
+  }
+  return e;
+}
+
+// |est - truth| / |truth| over all coefficients (and both axes for gradients).
+double rel(const std::vector<double>& ea, const std::vector<double>& eb, const std::vector<double>& ta,
+           const std::vector<double>& tb) {
+  double num = 0.0, den = 0.0;
+  for (size_t i = 0; i < ta.size(); ++i) {
+    num += (ea[i] - ta[i]) * (ea[i] - ta[i]) + (eb[i] - tb[i]) * (eb[i] - tb[i]);
+    den += ta[i] * ta[i] + tb[i] * tb[i];
+  }
+  return std::sqrt(num / den);
+}
+
+struct Case {
+  const char* name;
+  dvec3 normal;
+  bool occluded;
+};
+const std::array<Case, 4> k_cases = {{{"up", {0, 0, 1}, false},
+                                     {"tilted", {0.3, -0.2, 1.0}, false},
+                                     {"up occluded", {0, 0, 1}, true},
+                                     {"tilted occluded", {0.3, -0.2, 1.0}, true}}};
+struct Strata {
+  uint32_t m, n;
+};
+const std::array<Strata, 4> k_strata = {{{8, 25}, {16, 50}, {32, 100}, {64, 200}}};
+
+TEST(RcRecord, CoefficientsAndGradientsConvergeToTheTruth) {
+  for (const Case& cs : k_cases) {
+    const Site s = make_site(cs.normal);
+    const Truth t = truth_of(cs.occluded, s);
+    std::array<double, 3> first{}, last{};
+    for (size_t i = 0; i < k_strata.size(); ++i) {
+      const Estimate e = mean_estimate(cs.occluded, false, s, k_strata[i].m, k_strata[i].n);
+      std::array<double, 3> err = {rel(e.mu, e.mu, t.mu, t.mu), rel(e.tx, e.ty, t.tx, t.ty), rel(e.rx, e.ry, t.rx, t.ry)};
+      std::printf("  %-16s %2u x %3u: mu %.4f  trans %.4f  rot %.4f (relative, order %u)\n", cs.name, k_strata[i].m,
+                  k_strata[i].n, err[0], err[1], err[2], k_order);
+      if (i == 0) first = err;
+      last = err;
+    }
+    // Measured at 64 x 200 (8 seeds) when set: mu <= 0.23 %, trans <= 1.8 %, rot <= 0.33 %.
+    EXPECT_LT(last[0], 0.005) << cs.name;
+    EXPECT_LT(last[1], 0.06) << cs.name;
+    EXPECT_LT(last[2], 0.03) << cs.name;
+    EXPECT_LT(last[1], 0.5 * first[1]) << cs.name;
+  }
+}
+
+TEST(RcRecord, TranslationalGradientsAreOcclusionAware) {
+  for (const Case& cs : k_cases) {
+    if (!cs.occluded) continue;
+    const Site s = make_site(cs.normal);
+    const Truth t = truth_of(true, s);
+    const Estimate aware = mean_estimate(true, false, s, 32, 100);
+    const Estimate naive = mean_estimate(true, true, s, 32, 100);
+    double ea = rel(aware.tx, aware.ty, t.tx, t.ty), en = rel(naive.tx, naive.ty, t.tx, t.ty);
+    std::printf("  %-16s trans error %.4f with the occluder's distances, %.4f with the emitter's\n", cs.name, ea, en);
+    EXPECT_GT(en, 3.0 * ea) << cs.name;
+  }
+}
+
+TEST(RcRecord, FirstCoefficientIsTheIrradianceOverSqrt2Pi) {
+  // Against Lambert's closed form for E and its finite difference: the record's E / sqrt(2 pi).
+  const Site s = make_site({0.3, -0.2, 1.0});
+  const double e = icvk::test::projected_solid_angle(k_emitter, s.x, s.n);
+  const double h = k_fd_step;
+  const double ex = (icvk::test::projected_solid_angle(k_emitter, s.x + h * s.t, s.n) -
+                     icvk::test::projected_solid_angle(k_emitter, s.x - h * s.t, s.n)) / (2.0 * h);
+  const Truth t = truth_of(false, s);
+  const double root = std::sqrt(2.0 * std::numbers::pi);
+  EXPECT_NEAR(t.mu[0] * root, e, 1e-6 * e);  // H_0^0 is a float
+  EXPECT_NEAR(t.tx[0] * root, ex, 1e-5 * std::abs(ex) + 1e-9);
+  const Estimate est = mean_estimate(false, false, s, 64, 200);
+  EXPECT_NEAR(hsh_irradiance(float(est.mu[0])), e, 0.005 * e);
+}
+
+}  // namespace
