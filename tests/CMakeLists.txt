@@ -50,6 +50,7 @@ add_executable(icvk_core_tests
   core/hsh_test.cpp
   core/bsdf_projection_test.cpp
   core/rc_record_test.cpp
+  core/rc_rotate_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main nlohmann_json::nlohmann_json)

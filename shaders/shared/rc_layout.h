@@ -1,5 +1,5 @@
-// rc_layout.h: where a glossy material's BSDF table lies in its buffer (rc_bsdf.h reads it,
-// src/rc/bsdf_projection.cpp writes it), apart from the reading code so the host can include it
+// rc_layout.h: where a glossy material's BSDF table and the tilt matrices lie in their buffers
+// (rc_bsdf.h and rc_rotate.h read them, src/rc/ writes them), apart from the reading code so the host can include it
 // without defining the texel accessor.
 #ifndef ICVK_SHARED_RC_LAYOUT_H
 #define ICVK_SHARED_RC_LAYOUT_H
@@ -16,9 +16,20 @@ struct RcBsdfTable {
   float roughness_hi;
 };
 
-// Coefficients with m >= 0 of order n: n (n + 1) / 2, index l (l + 1) / 2 + m.
+// A table of tilt matrices (rc_rotate.h): `samples` tilts evenly spaced over [0, max_tilt].
+struct RcTiltTable {
+  uint base;
+  uint order;
+  uint samples;
+  float max_tilt;
+};
+
+// Coefficients with m >= 0 of order n: n (n + 1) / 2, index l (l + 1) / 2 + m; those with m < 0:
+// n (n - 1) / 2, index l (l - 1) / 2 + |m| - 1.
 INLINE uint rc_even_count(uint order) { return order * (order + 1u) / 2u; }
 INLINE uint rc_even_index(int l, int m) { return uint(l * (l + 1) / 2 + m); }
+INLINE uint rc_odd_count(uint order) { return order * (order - 1u) / 2u; }
+INLINE uint rc_odd_index(int l, int m) { return uint(l * (l - 1) / 2 - m - 1); }
 
 ICVK_END
 #endif

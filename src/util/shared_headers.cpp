@@ -5,6 +5,7 @@
 #include "shared/hsh.h"
 #include "shared/layout.h"
 #include "shared/prelude.h"
+#include "shared/rc_frames.h"
 #include "shared/rc_layout.h"
 #include "shared/rng.h"
 #include "shared/sampling.h"

@@ -1,0 +1,110 @@
+// rc_rotate.h: the light a radiance record reflects at a query point whose frame differs from the
+// record's (docs/radiance-cache.md, "Frames"). The same code on the GPU and the CPU.
+//
+// The record holds g (L cos, hsh.h) in its frame F_r; the query needs g in its own frame F_q:
+// g_q(w) = g(Q w) with Q = F_r^T F_q, which takes query-local to record-local directions. Q is
+// split into Euler angles, Q = R_z(alpha) R_y(beta) R_z(gamma), so that
+//   coefficients of g_q = Z(-gamma) T(beta) Z(-alpha) mu,
+// Z the exact turns about the normal (hsh_rotate_z) and T(beta) the re-projection of a function
+// tilted by beta about y onto the other hemisphere's harmonics,
+//   T(beta)_ij = integral over the hemisphere of H_i(w) H_j(R_y(beta) w) [R_y(beta) w above],
+// tabulated on the host (src/rc/hsh_rotation.cpp) at evenly spaced tilts and read linearly in
+// between: it is the brute-force re-projection of each basis function, once, instead of per query.
+// A tilt about y keeps functions even or odd in phi, so T is two blocks: the m >= 0 functions
+// (rc_even_index) and the m < 0 ones (rc_odd_index). The last turn, Z(-gamma), folds into the
+// BSDF: its coefficients at the query's phi_o are those of the table turned by phi_o + gamma.
+//
+// Before turning, the record's coefficients of L cos theta_r become those of L cos theta_q, the
+// query's cosine: with n the query's normal in the record's frame, L (w . n) = n_x L w_x +
+// n_y L w_y + n_z L w_z, and the record's rotational gradients are the coefficients of L w_x and
+// L w_y (rc_record.h), so this step is exact on the record's hemisphere; T's integral keeps only
+// the part above the query's horizon, where w . n > 0.
+//
+// The includer defines float rc_tilt_entry(uint index), vec3 rc_record_rot_x(uint record, uint
+// index) and rc_record_rot_y (the rotational gradients), besides rc_bsdf.h's accessors: slice s
+// (tilt s / (samples - 1) max_tilt) of a table at `base` holds the even block (E x E, row-major,
+// E = rc_even_count(order)) then the odd block (O x O, O = rc_odd_count(order)).
+#ifndef ICVK_SHARED_RC_ROTATE_H
+#define ICVK_SHARED_RC_ROTATE_H
+#include "prelude.h"
+#include "hsh.h"
+#include "rc_bsdf.h"
+#include "rc_frames.h"
+#include "rc_layout.h"
+
+ICVK_BEGIN
+
+INLINE uint rc_tilt_slice_size(uint order) {
+  uint e = rc_even_count(order), o = rc_odd_count(order);
+  return e * e + o * o;
+}
+
+// Coefficient `index` of L cos theta_q in the record's frame (n: the query's normal there).
+INLINE vec3 rc_cosine_mu(uint record, uint index, vec3 n) {
+  return rc_record_mu(record, index) * n.z + rc_record_rot_x(record, index) * n.x + rc_record_rot_y(record, index) * n.y;
+}
+
+// Coefficient (l, m) of Z(-alpha) applied to rc_cosine_mu.
+INLINE vec3 rc_turned_mu(uint record, int l, int m, vec2 cs_m, vec3 n) {
+  if (m == 0) return rc_cosine_mu(record, hsh_index(l, 0), n);
+  int am = abs(m);
+  vec3 c = rc_cosine_mu(record, hsh_index(l, am), n);
+  vec3 s = rc_cosine_mu(record, hsh_index(l, -am), n);
+  // The turn by -alpha: (c, s) -> (c cos + s sin, -c sin + s cos) of m alpha.
+  return m > 0 ? c * cs_m.x + s * cs_m.y : s * cs_m.x - c * cs_m.y;
+}
+
+// (cos m a, sin m a) from (cos a, sin a).
+INLINE vec2 rc_multiple_angle(vec2 cs, int m) {
+  vec2 r = vec2(1.0f, 0.0f);
+  for (int i = 0; i < m; ++i) r = vec2(r.x * cs.x - r.y * cs.y, r.y * cs.x + r.x * cs.y);
+  return r;
+}
+
+// L_o at a query point (wo in the query's frame) from a record whose frame is e away.
+INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, vec3 wo, uint record, RcEuler e) {
+  if (wo.z <= 0.0f) return vec3(0.0f);
+  int n = int(t.order);
+  vec3 sp = rc_slice_position(t, roughness);
+  vec3 cp = rc_cos_position(t, wo.z);
+  // The BSDF turned by phi_o + gamma.
+  vec2 eo = hsh_azimuth(wo);
+  vec2 turn = vec2(eo.x * e.gamma.x - eo.y * e.gamma.y, eo.y * e.gamma.x + eo.x * e.gamma.y);
+  // Tilt slices either side of beta.
+  float x = r.samples > 1u ? clamp(e.beta / r.max_tilt, 0.0f, 1.0f) * float(r.samples - 1u) : 0.0f;
+  uint s0 = uint(min(floor(x), float(r.samples - 1u)));
+  uint s1 = min(s0 + 1u, r.samples - 1u);
+  float f = x - float(s0);
+  uint size = rc_tilt_slice_size(t.order);
+  uint ne = rc_even_count(t.order), no = rc_odd_count(t.order);
+  vec3 sum = vec3(0.0f);
+  for (int mi = 0; mi < n; ++mi) {
+    vec2 ci = rc_multiple_angle(turn, mi);
+    for (int li = mi; li < n; ++li) {
+      vec3 fb = rc_bsdf_coefficient(t, sp, cp, rc_even_index(li, mi));
+      // f's cos-type coefficient (li, mi) is fb cos(mi turn), its sin-type (li, -mi) fb sin.
+      vec3 acc_even = vec3(0.0f);
+      vec3 acc_odd = vec3(0.0f);
+      uint row_e = rc_even_index(li, mi);
+      for (int mj = 0; mj < n; ++mj) {
+        vec2 cj = rc_multiple_angle(e.alpha, mj);
+        for (int lj = mj; lj < n; ++lj) {
+          uint col_e = rc_even_index(lj, mj);
+          uint ie = row_e * ne + col_e;
+          float te = mix(rc_tilt_entry(r.base + s0 * size + ie), rc_tilt_entry(r.base + s1 * size + ie), f);
+          acc_even += te * rc_turned_mu(record, lj, mj, cj, e.normal);
+          if (mi > 0 && mj > 0) {
+            uint io = rc_odd_index(li, -mi) * no + rc_odd_index(lj, -mj) + ne * ne;
+            float to = mix(rc_tilt_entry(r.base + s0 * size + io), rc_tilt_entry(r.base + s1 * size + io), f);
+            acc_odd += to * rc_turned_mu(record, lj, -mj, cj, e.normal);
+          }
+        }
+      }
+      sum += fb * (acc_even * ci.x + acc_odd * ci.y);
+    }
+  }
+  return sum;
+}
+
+ICVK_END
+#endif

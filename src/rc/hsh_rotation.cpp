@@ -1,0 +1,128 @@
+#include "rc/hsh_rotation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace icvk {
+namespace {
+thread_local const std::vector<glm::vec4>* t_texels = nullptr;
+thread_local const std::vector<float>* t_tilts = nullptr;
+thread_local const glm::vec3* t_mu = nullptr;
+thread_local const glm::vec3* t_rot_x = nullptr;
+thread_local const glm::vec3* t_rot_y = nullptr;
+}  // namespace
+}  // namespace icvk
+
+namespace icvk::gpu {
+inline vec4 rc_bsdf_texel(uint index) { return (*icvk::t_texels)[index]; }
+inline vec3 rc_record_mu(uint, uint index) { return icvk::t_mu[index]; }
+inline vec3 rc_record_rot_x(uint, uint index) { return icvk::t_rot_x[index]; }
+inline vec3 rc_record_rot_y(uint, uint index) { return icvk::t_rot_y[index]; }
+inline float rc_tilt_entry(uint index) { return (*icvk::t_tilts)[index]; }
+}  // namespace icvk::gpu
+
+#include "shared/rc_rotate.h"
+
+namespace icvk {
+namespace {
+
+// Gauss-Legendre on [-1, 1] by Newton's iteration.
+void gauss_legendre(uint32_t n, std::vector<double>& x, std::vector<double>& w) {
+  x.assign(n, 0.0);
+  w.assign(n, 0.0);
+  for (uint32_t i = 0; i < n; ++i) {
+    double z = std::cos(std::numbers::pi * (double(i) + 0.75) / (double(n) + 0.5));
+    double dp = 1.0;
+    for (int iter = 0; iter < 100; ++iter) {
+      double p0 = 1.0, p1 = z;
+      for (uint32_t k = 2; k <= n; ++k) {
+        double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = n * (z * p1 - p0) / (z * z - 1.0);
+      double dz = p1 / dp;
+      z -= dz;
+      if (std::abs(dz) < 1e-15) break;
+    }
+    x[i] = z;
+    w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
+  }
+}
+
+}  // namespace
+
+TiltTable tabulate_tilts(uint32_t order, uint32_t samples, float max_tilt, uint32_t cos_nodes) {
+  TiltTable t;
+  t.header.base = 0;
+  t.header.order = std::clamp(order, 1u, gpu::k_hsh_max_order);
+  t.header.samples = std::max(samples, 2u);
+  t.header.max_tilt = max_tilt;
+  const uint32_t n = t.header.order;
+  const uint32_t ne = gpu::rc_even_count(n), no = gpu::rc_odd_count(n);
+  const uint32_t size = gpu::rc_tilt_slice_size(n);
+  t.entries.assign(size_t(size) * t.header.samples, 0.0f);
+  std::vector<double> gx, gw;
+  gauss_legendre(cos_nodes, gx, gw);
+  const uint32_t phi_nodes = 2 * cos_nodes;
+  const double dphi = 2.0 * std::numbers::pi / phi_nodes;
+  float hq[gpu::k_hsh_max_count], hr[gpu::k_hsh_max_count];
+  std::vector<double> even(size_t(ne) * ne), odd(size_t(no) * no);
+  for (uint32_t s = 0; s < t.header.samples; ++s) {
+    const double beta = double(max_tilt) * s / double(t.header.samples - 1);
+    const double cb = std::cos(beta), sb = std::sin(beta);
+    std::fill(even.begin(), even.end(), 0.0);
+    std::fill(odd.begin(), odd.end(), 0.0);
+    for (uint32_t i = 0; i < cos_nodes; ++i) {
+      const double c = 0.5 * (gx[i] + 1.0), wc = 0.5 * gw[i];
+      const double r = std::sqrt(std::max(0.0, 1.0 - c * c));
+      for (uint32_t k = 0; k < phi_nodes; ++k) {
+        const double phi = (k + 0.5) * dphi;
+        const glm::dvec3 w(r * std::cos(phi), r * std::sin(phi), c);
+        // R_y(beta) w: the direction in the record's frame.
+        const glm::dvec3 v(cb * w.x + sb * w.z, w.y, -sb * w.x + cb * w.z);
+        if (v.z <= 0.0) continue;
+        const double weight = wc * dphi;
+        gpu::hsh_eval(n, glm::vec3(w), hq);
+        gpu::hsh_eval(n, glm::vec3(v), hr);
+        for (int li = 0; li < int(n); ++li)
+          for (int mi = 0; mi <= li; ++mi) {
+            const double a = weight * double(hq[gpu::hsh_index(li, mi)]);
+            const double ao = mi > 0 ? weight * double(hq[gpu::hsh_index(li, -mi)]) : 0.0;
+            for (int lj = 0; lj < int(n); ++lj)
+              for (int mj = 0; mj <= lj; ++mj) {
+                even[gpu::rc_even_index(li, mi) * ne + gpu::rc_even_index(lj, mj)] += a * double(hr[gpu::hsh_index(lj, mj)]);
+                if (mi > 0 && mj > 0)
+                  odd[gpu::rc_odd_index(li, -mi) * no + gpu::rc_odd_index(lj, -mj)] += ao * double(hr[gpu::hsh_index(lj, -mj)]);
+              }
+          }
+      }
+    }
+    float* out = t.entries.data() + size_t(s) * size;
+    for (size_t i = 0; i < even.size(); ++i) out[i] = float(even[i]);
+    for (size_t i = 0; i < odd.size(); ++i) out[even.size() + i] = float(odd[i]);
+  }
+  return t;
+}
+
+glm::vec3 rotated_reflected(const BsdfTable& table, const TiltTable& tilts, float roughness, glm::vec3 wo,
+                            const RecordCoefficients& record, const glm::mat3& record_frame,
+                            const glm::mat3& query_frame) {
+  t_texels = &table.texels;
+  t_tilts = &tilts.entries;
+  t_mu = record.mu;
+  t_rot_x = record.rot_x;
+  t_rot_y = record.rot_y;
+  gpu::RcEuler e = gpu::rc_euler(record_frame[0], record_frame[1], record_frame[2], query_frame[0], query_frame[1],
+                                 query_frame[2]);
+  glm::vec3 l = gpu::rc_reflected_rotated(table.header, tilts.header, roughness, wo, 0u, e);
+  t_texels = nullptr;
+  t_tilts = nullptr;
+  t_mu = nullptr;
+  t_rot_x = nullptr;
+  t_rot_y = nullptr;
+  return l;
+}
+
+}  // namespace icvk
