@@ -27,6 +27,7 @@ set(ICVK_TEST_SHADERS
   tests/rng_probe.comp
   tests/sampling_probe.comp
   tests/hsh_probe.comp
+  tests/rc_rotate_probe.comp
   tests/frame_probe.comp
   tests/layout_probe.comp
   tests/resource_probe.comp
