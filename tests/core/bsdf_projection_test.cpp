@@ -122,25 +122,31 @@ TEST(BsdfProjection, ConstantRadianceFurnaceGivesTheAlbedoForEveryLobe) {
   glm::vec3 mu[k_hsh_max_count] = {};
   mu[hsh_index(0, 0)] = glm::vec3(2.0f * 0.5f * std::sqrt(k_two_pi));
   mu[hsh_index(1, 0)] = glm::vec3(2.0f * 0.5f / hsh_normalization(1, 0));
+  double worst_on = 0.0, worst_between = 0.0;
   for (const Case& c : lobes()) {
     shape.roughness_lo = shape.roughness_hi = c.m.roughness;
     BsdfTable t = tabulate_bsdf(c.m, k_features, shape);
     Bsdf b = material_bsdf(k_features, c.m);
     // At the table's own cosines (i + 0.5) / 32 the projection is all there is to it; between them
-    // linear interpolation adds up to 0.4 % where the albedo bends fastest (GGX r = 0.3, cos 0.12).
-    // The reference itself is noisy to about 0.2 % (Phong at grazing: half its lobe is below).
+    // linear interpolation adds to it. Measured: 0.27 % and 0.29 % at worst, the reference itself
+    // noisy to about 0.2 % (Phong at grazing: half its lobe is below the horizon).
     for (float cos_o : {0.109375f, 0.515625f, 0.828125f, 0.12f, 0.5f, 0.83f}) {
       bool on_sample = std::abs(cos_o * 32.0f - 0.5f - std::round(cos_o * 32.0f - 0.5f)) < 1e-4f;
       glm::dvec3 expected = 2.0 * albedo(b, view(cos_o));  // isotropic: the same at every phi
       for (float phi : {0.0f, 2.1f}) {
         glm::vec3 wo = view(cos_o, phi);
         glm::vec3 got = table_reflected(t, c.m.roughness, wo, mu);
-        for (int k = 0; k < 3; ++k)
+        for (int k = 0; k < 3; ++k) {
           EXPECT_NEAR(got[k], expected[k], (on_sample ? 3e-3 : 1e-2) * std::max(1.0, expected[k]))
               << c.name << " cos_o " << cos_o;
+          double rel = std::abs(got[k] - expected[k]) / std::max(1e-3, expected[k]);
+          (on_sample ? worst_on : worst_between) = std::max(on_sample ? worst_on : worst_between, rel);
+        }
       }
     }
   }
+  std::printf("furnace: worst relative error %.3f%% at the table's cosines, %.3f%% between them\n", 100.0 * worst_on,
+              100.0 * worst_between);
 }
 
 TEST(BsdfProjection, ReflectedLightMatchesDirectIntegrationAndImprovesWithOrder) {
