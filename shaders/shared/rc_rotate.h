@@ -20,8 +20,9 @@
 // L w_y (rc_record.h), so this step is exact on the record's hemisphere; T's integral keeps only
 // the part above the query's horizon, where w . n > 0.
 //
-// The includer defines float rc_tilt_entry(uint index), vec3 rc_record_rot_x(uint record, uint
-// index) and rc_record_rot_y (the rotational gradients), besides rc_bsdf.h's accessors: slice s
+// The includer defines float rc_tilt_entry(uint index), and vec3 rc_record_trans_x(uint record,
+// uint index), rc_record_trans_y, rc_record_rot_x and rc_record_rot_y (the record's gradients),
+// besides rc_bsdf.h's accessors: slice s
 // (tilt s / (samples - 1) max_tilt) of a table at `base` holds the even block (E x E, row-major,
 // E = rc_even_count(order)) then the odd block (O x O, O = rc_odd_count(order)).
 #ifndef ICVK_SHARED_RC_ROTATE_H
@@ -39,17 +40,21 @@ INLINE uint rc_tilt_slice_size(uint order) {
   return e * e + o * o;
 }
 
-// Coefficient `index` of L cos theta_q in the record's frame (n: the query's normal there).
-INLINE vec3 rc_cosine_mu(uint record, uint index, vec3 n) {
-  return rc_record_mu(record, index) * n.z + rc_record_rot_x(record, index) * n.x + rc_record_rot_y(record, index) * n.y;
+// Coefficient `index` of L cos theta_q in the record's frame at the query (n: the query's normal
+// there; offset: the query's position less the record's, along the record's tangent and
+// bitangent): mu extrapolated by its translational gradients, then the cosine changed.
+INLINE vec3 rc_cosine_mu(uint record, uint index, vec3 n, vec2 offset) {
+  vec3 mu = rc_record_mu(record, index) + rc_record_trans_x(record, index) * offset.x +
+            rc_record_trans_y(record, index) * offset.y;
+  return mu * n.z + rc_record_rot_x(record, index) * n.x + rc_record_rot_y(record, index) * n.y;
 }
 
 // Coefficient (l, m) of Z(-alpha) applied to rc_cosine_mu.
-INLINE vec3 rc_turned_mu(uint record, int l, int m, vec2 cs_m, vec3 n) {
-  if (m == 0) return rc_cosine_mu(record, hsh_index(l, 0), n);
+INLINE vec3 rc_turned_mu(uint record, int l, int m, vec2 cs_m, vec3 n, vec2 offset) {
+  if (m == 0) return rc_cosine_mu(record, hsh_index(l, 0), n, offset);
   int am = abs(m);
-  vec3 c = rc_cosine_mu(record, hsh_index(l, am), n);
-  vec3 s = rc_cosine_mu(record, hsh_index(l, -am), n);
+  vec3 c = rc_cosine_mu(record, hsh_index(l, am), n, offset);
+  vec3 s = rc_cosine_mu(record, hsh_index(l, -am), n, offset);
   // The turn by -alpha: (c, s) -> (c cos + s sin, -c sin + s cos) of m alpha.
   return m > 0 ? c * cs_m.x + s * cs_m.y : s * cs_m.x - c * cs_m.y;
 }
@@ -61,8 +66,10 @@ INLINE vec2 rc_multiple_angle(vec2 cs, int m) {
   return r;
 }
 
-// L_o at a query point (wo in the query's frame) from a record whose frame is e away.
-INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, vec3 wo, uint record, RcEuler e) {
+// L_o at a query point (wo in the query's frame) from a record whose frame is e away and whose
+// position is `offset` away in its tangent plane (rc_cosine_mu).
+INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, vec3 wo, uint record, RcEuler e,
+                                 vec2 offset) {
   if (wo.z <= 0.0f) return vec3(0.0f);
   int n = int(t.order);
   vec3 sp = rc_slice_position(t, roughness);
@@ -92,11 +99,11 @@ INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, 
           uint col_e = rc_even_index(lj, mj);
           uint ie = row_e * ne + col_e;
           float te = mix(rc_tilt_entry(r.base + s0 * size + ie), rc_tilt_entry(r.base + s1 * size + ie), f);
-          acc_even += te * rc_turned_mu(record, lj, mj, cj, e.normal);
+          acc_even += te * rc_turned_mu(record, lj, mj, cj, e.normal, offset);
           if (mi > 0 && mj > 0) {
             uint io = rc_odd_index(li, -mi) * no + rc_odd_index(lj, -mj) + ne * ne;
             float to = mix(rc_tilt_entry(r.base + s0 * size + io), rc_tilt_entry(r.base + s1 * size + io), f);
-            acc_odd += to * rc_turned_mu(record, lj, -mj, cj, e.normal);
+            acc_odd += to * rc_turned_mu(record, lj, -mj, cj, e.normal, offset);
           }
         }
       }

@@ -9,6 +9,8 @@ namespace {
 thread_local const std::vector<glm::vec4>* t_texels = nullptr;
 thread_local const std::vector<float>* t_tilts = nullptr;
 thread_local const glm::vec3* t_mu = nullptr;
+thread_local const glm::vec3* t_trans_x = nullptr;
+thread_local const glm::vec3* t_trans_y = nullptr;
 thread_local const glm::vec3* t_rot_x = nullptr;
 thread_local const glm::vec3* t_rot_y = nullptr;
 }  // namespace
@@ -17,6 +19,8 @@ thread_local const glm::vec3* t_rot_y = nullptr;
 namespace icvk::gpu {
 inline vec4 rc_bsdf_texel(uint index) { return (*icvk::t_texels)[index]; }
 inline vec3 rc_record_mu(uint, uint index) { return icvk::t_mu[index]; }
+inline vec3 rc_record_trans_x(uint, uint index) { return icvk::t_trans_x[index]; }
+inline vec3 rc_record_trans_y(uint, uint index) { return icvk::t_trans_y[index]; }
 inline vec3 rc_record_rot_x(uint, uint index) { return icvk::t_rot_x[index]; }
 inline vec3 rc_record_rot_y(uint, uint index) { return icvk::t_rot_y[index]; }
 inline float rc_tilt_entry(uint index) { return (*icvk::t_tilts)[index]; }
@@ -108,18 +112,22 @@ TiltTable tabulate_tilts(uint32_t order, uint32_t samples, float max_tilt, uint3
 
 glm::vec3 rotated_reflected(const BsdfTable& table, const TiltTable& tilts, float roughness, glm::vec3 wo,
                             const RecordCoefficients& record, const glm::mat3& record_frame,
-                            const glm::mat3& query_frame) {
+                            const glm::mat3& query_frame, glm::vec2 offset) {
   t_texels = &table.texels;
   t_tilts = &tilts.entries;
   t_mu = record.mu;
+  t_trans_x = record.trans_x;
+  t_trans_y = record.trans_y;
   t_rot_x = record.rot_x;
   t_rot_y = record.rot_y;
   gpu::RcEuler e = gpu::rc_euler(record_frame[0], record_frame[1], record_frame[2], query_frame[0], query_frame[1],
                                  query_frame[2]);
-  glm::vec3 l = gpu::rc_reflected_rotated(table.header, tilts.header, roughness, wo, 0u, e);
+  glm::vec3 l = gpu::rc_reflected_rotated(table.header, tilts.header, roughness, wo, 0u, e, offset);
   t_texels = nullptr;
   t_tilts = nullptr;
   t_mu = nullptr;
+  t_trans_x = nullptr;
+  t_trans_y = nullptr;
   t_rot_x = nullptr;
   t_rot_y = nullptr;
   return l;

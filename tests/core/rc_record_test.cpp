@@ -8,7 +8,10 @@
 //    without the occluder, and an occlusion-unaware estimate (the occluder's hits reporting the
 //    emitter's distance behind) is measurably worse;
 //  - the rotational gradients (the cosine's change with the normal) converge likewise;
-//  - coefficient (0, 0) is the irradiance record's E and gradient over sqrt(2 pi).
+//  - coefficient (0, 0) is the irradiance record's E and gradient over sqrt(2 pi);
+//  - end to end: records gathered around a tilted query point, read there through a glossy BSDF
+//    table in the query's frame (rc_rotate.h) and blended by Ward's weight, give the query's
+//    true reflected light, and the gradients are what make them agree.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -21,6 +24,8 @@
 
 #include <glm/glm.hpp>
 
+#include "rc/bsdf_projection.h"
+#include "rc/hsh_rotation.h"
 #include "shared/frame.h"
 #include "shared/hsh.h"
 #include "shared/sampling.h"
@@ -256,6 +261,106 @@ TEST(RcRecord, FirstCoefficientIsTheIrradianceOverSqrt2Pi) {
   EXPECT_NEAR(t.tx[0] * root, ex, 1e-5 * std::abs(ex) + 1e-9);
   const Estimate est = mean_estimate(false, false, s, 64, 200);
   EXPECT_NEAR(hsh_irradiance(float(est.mu[0])), e, 0.005 * e);
+}
+
+// The true light a glossy BSDF reflects towards wo (query frame f) at x: the area integral over the
+// emitter, less the occluder's (its silhouette lies inside the emitter's), of L f cos_x cos_y / r^2.
+double truth_reflected(bool occluded, const dvec3& x, const Site& f, const Bsdf& b, glm::vec3 wo) {
+  std::vector<double> gx, gw;
+  icvk::test::gauss_legendre(12, gx, gw);
+  auto over = [&](const Quad& q) {
+    const dvec3 e1 = q.v[1] - q.v[0], e2 = q.v[3] - q.v[0];
+    const dvec3 nq = glm::cross(e1, e2);
+    const double area = glm::length(nq);
+    double sum = 0.0;
+    constexpr int k_pieces = 8;
+    for (int pi = 0; pi < k_pieces; ++pi)
+      for (int pj = 0; pj < k_pieces; ++pj)
+        for (size_t a = 0; a < gx.size(); ++a)
+          for (size_t c = 0; c < gx.size(); ++c) {
+            double s = (pi + 0.5 * (gx[a] + 1.0)) / k_pieces, u = (pj + 0.5 * (gx[c] + 1.0)) / k_pieces;
+            dvec3 d = q.v[0] + s * e1 + u * e2 - x;
+            double r2 = glm::dot(d, d);
+            dvec3 w = d / std::sqrt(r2);
+            glm::vec3 local(float(glm::dot(w, f.t)), float(glm::dot(w, f.b)), float(glm::dot(w, f.n)));
+            if (local.z <= 0.0f) continue;
+            double g = double(luminance(bsdf_eval(b, wo, local) * k_radiance)) * double(local.z) *
+                       std::abs(glm::dot(w, nq / area)) / r2;
+            sum += g * 0.25 * gw[a] * gw[c] / (k_pieces * k_pieces) * area;
+          }
+    return sum;
+  };
+  double l = over(k_emitter);
+  if (occluded) l -= over(k_occluder);
+  return l;
+}
+
+TEST(RcRecord, InterpolatedRecordsGiveTheReflectedLight) {
+  constexpr uint32_t k_m = 32, k_n = 100, k_order6 = 6;
+  GpuMaterial mat{};
+  mat.flags = k_material_conductor;
+  mat.specular = vec3(0.95f, 0.64f, 0.54f);
+  mat.roughness = 0.5f;
+  icvk::BsdfTableShape shape;
+  shape.order = k_order6;
+  shape.roughness_lo = shape.roughness_hi = mat.roughness;
+  const icvk::BsdfTable table = icvk::tabulate_bsdf(mat, k_feature_glossy, shape);
+  const icvk::TiltTable tilts = icvk::tabulate_tilts(k_order6, 16, 0.785398163f, 32);
+  const Bsdf b = material_bsdf(k_feature_glossy, mat);
+
+  // The query: below the emitter's edge, its normal 8 degrees off the records'; four records
+  // around it 0.1 away, normals up.
+  const dvec3 xq(0.02, 0.04, 0.0);
+  const Site q = make_site({std::sin(0.14), 0.0, std::cos(0.14)});
+  const glm::vec3 wo = glm::normalize(glm::vec3(-0.4f, 0.3f, 0.8f));
+  const std::array<dvec3, 4> sites = {{{0.1, 0.0, 0.0}, {-0.1, 0.0, 0.0}, {0.0, 0.12, 0.0}, {0.0, -0.08, 0.0}}};
+  for (bool occluded : {false, true}) {
+    const double truth = truth_reflected(occluded, xq, Site{xq, q.t, q.b, q.n}, b, wo);
+    double sum_w = 0.0, with_all = 0.0, without_trans = 0.0, without_any = 0.0;
+    for (const dvec3& p : sites) {
+      Site r = make_site({0.0, 0.0, 1.0});
+      r.x = p;
+      // Coefficients from the mean of 4 gathers (the test is of the interpolation, not the noise).
+      icvk::RecordCoefficients rec;
+      constexpr uint32_t k_gathers = 4;
+      for (uint32_t seed = 1; seed <= k_gathers; ++seed) {
+        gather(occluded, false, r, k_m, k_n, seed);
+        for (int l = 0; l < int(k_order6); ++l)
+          for (int mm = -l; mm <= l; ++mm) {
+            RcCoefficient c = rc_coefficient(l, mm, k_m, k_n, ic_rotation_min_cos(k_m));
+            uint32_t i = hsh_index(l, mm);
+            float g = 1.0f / float(k_gathers);
+            rec.mu[i] += c.mu * g;
+            rec.trans_x[i] += c.trans_x * g;
+            rec.trans_y[i] += c.trans_y * g;
+            rec.rot_x[i] += c.rot_x * g;
+            rec.rot_y[i] += c.rot_y * g;
+          }
+      }
+      const glm::mat3 fr(glm::vec3(r.t), glm::vec3(r.b), glm::vec3(r.n));
+      const glm::mat3 fq(glm::vec3(q.t), glm::vec3(q.b), glm::vec3(q.n));
+      const glm::vec2 offset(float(glm::dot(xq - p, r.t)), float(glm::dot(xq - p, r.b)));
+      icvk::RecordCoefficients bare = rec;  // no gradients at all
+      for (uint32_t i = 0; i < k_hsh_max_count; ++i)
+        bare.trans_x[i] = bare.trans_y[i] = bare.rot_x[i] = bare.rot_y[i] = glm::vec3(0.0f);
+      icvk::RecordCoefficients no_trans = rec;  // the cosine's change, no extrapolation
+      for (uint32_t i = 0; i < k_hsh_max_count; ++i) no_trans.trans_x[i] = no_trans.trans_y[i] = glm::vec3(0.0f);
+      // Ward's weight with the record's harmonic-mean distance ~ the emitter's height.
+      const double w = 1.0 / (glm::length(xq - p) / 1.0 + std::sqrt(std::max(0.0, 1.0 - glm::dot(q.n, r.n))));
+      sum_w += w;
+      with_all += w * luminance(icvk::rotated_reflected(table, tilts, mat.roughness, wo, rec, fr, fq, offset));
+      without_trans += w * luminance(icvk::rotated_reflected(table, tilts, mat.roughness, wo, no_trans, fr, fq, offset));
+      without_any += w * luminance(icvk::rotated_reflected(table, tilts, mat.roughness, wo, bare, fr, fq, offset));
+    }
+    with_all /= sum_w;
+    without_trans /= sum_w;
+    without_any /= sum_w;
+    std::printf("  %s: truth %.5f; interpolated with both gradients %+.2f%%, rotational only %+.2f%%, none %+.2f%%\n",
+                occluded ? "half occluded" : "open", truth, 100.0 * (with_all - truth) / truth,
+                100.0 * (without_trans - truth) / truth, 100.0 * (without_any - truth) / truth);
+    EXPECT_LT(std::abs(with_all - truth), 0.03 * truth) << occluded;
+    EXPECT_LT(std::abs(with_all - truth), 0.5 * std::abs(without_any - truth)) << occluded;
+  }
 }
 
 }  // namespace

@@ -99,7 +99,10 @@ TEST_F(HshDispatch, RotatedReadMatchesTheCpu) {
     rec.mu[j] = vec3(unit(rng), unit(rng), unit(rng)) / float(1 + j);
     rec.rot_x[j] = 0.3f * vec3(unit(rng) - 0.5f) / float(1 + j);
     rec.rot_y[j] = 0.3f * vec3(unit(rng) - 0.5f) / float(1 + j);
+    rec.trans_x[j] = vec3(unit(rng) - 0.5f) / float(1 + j);
+    rec.trans_y[j] = vec3(unit(rng) - 0.5f) / float(1 + j);
   }
+  const vec2 offset(0.05f, -0.03f);
   glm::mat3 fr(1.0f);
   vec3 nq = glm::normalize(vec3(0.2f, -0.15f, 1.0f)), tq, bq;
   frame_from_normal(nq, tq, bq);
@@ -114,9 +117,12 @@ TEST_F(HshDispatch, RotatedReadMatchesTheCpu) {
   for (int c = 0; c < 3; ++c) input.emplace_back(fq[c], 0.0f);
   size_t header = input.size();
   input.emplace_back(0.0f);
+  input.emplace_back(offset, 0.0f, 0.0f);
   for (const vec3& c : rec.mu) input.emplace_back(c, 0.0f);
   for (const vec3& c : rec.rot_x) input.emplace_back(c, 0.0f);
   for (const vec3& c : rec.rot_y) input.emplace_back(c, 0.0f);
+  for (const vec3& c : rec.trans_x) input.emplace_back(c, 0.0f);
+  for (const vec3& c : rec.trans_y) input.emplace_back(c, 0.0f);
   uint32_t texel_base = uint32_t(input.size());
   input.insert(input.end(), table.texels.begin(), table.texels.end());
   uint32_t tilt_base = uint32_t(input.size()) * 4u;
@@ -135,7 +141,7 @@ TEST_F(HshDispatch, RotatedReadMatchesTheCpu) {
   std::vector<vec4> gpu = unit_dispatch<vec4, vec4>("tests/rc_rotate_probe", input, k_count, k_count, p);
   float worst = 0.0f;
   for (uint32_t i = 0; i < k_count; ++i) {
-    vec3 cpu = rotated_reflected(table, tilts, m.roughness, vec3(input[i]), rec, fr, fq);
+    vec3 cpu = rotated_reflected(table, tilts, m.roughness, vec3(input[i]), rec, fr, fq, offset);
     for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(gpu[i][c] - cpu[c]) / std::max(1e-3f, std::abs(cpu[c])));
   }
   std::cerr << "largest relative |GPU - CPU| of L_o read in another frame: " << worst << "\n";
