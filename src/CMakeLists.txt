@@ -22,7 +22,7 @@ add_library(icvk_core STATIC
   render/frame_setup.cpp render/scene_tables.cpp render/texture_tables.cpp render/render_types.cpp render/render_output.cpp render/cpu_renderer.cpp
   ic/ic_settings.cpp ic/cache_build_steps.cpp ic/cpu_cache.cpp ic/record_overlay.cpp
   ic/cache_file.cpp ic/cache_compat.cpp
-  rc/bsdf_projection.cpp rc/hsh_rotation.cpp
+  rc/bsdf_projection.cpp rc/hsh_rotation.cpp rc/record_reads.cpp
   metrics/image_metrics.cpp
   study/reference.cpp study/study_methods.cpp study/study_analysis.cpp study/study_report.cpp
   util/asset_paths.cpp)

@@ -31,5 +31,11 @@ INLINE uint rc_even_index(int l, int m) { return uint(l * (l + 1) / 2 + m); }
 INLINE uint rc_odd_count(uint order) { return order * (order - 1u) / 2u; }
 INLINE uint rc_odd_index(int l, int m) { return uint(l * (l - 1) / 2 - m - 1); }
 
+// Floats per tilt in a tilt table: the even block then the odd block.
+INLINE uint rc_tilt_slice_size(uint order) {
+  uint e = rc_even_count(order), o = rc_odd_count(order);
+  return e * e + o * o;
+}
+
 ICVK_END
 #endif

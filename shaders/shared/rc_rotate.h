@@ -35,11 +35,6 @@
 
 ICVK_BEGIN
 
-INLINE uint rc_tilt_slice_size(uint order) {
-  uint e = rc_even_count(order), o = rc_odd_count(order);
-  return e * e + o * o;
-}
-
 // Coefficient `index` of L cos theta_q in the record's frame at the query (n: the query's normal
 // there; offset: the query's position less the record's, along the record's tangent and
 // bitangent): mu extrapolated by its translational gradients, then the cosine changed.

@@ -7,20 +7,6 @@
 
 namespace icvk {
 namespace {
-thread_local const std::vector<glm::vec4>* t_table_texels = nullptr;
-thread_local const glm::vec3* t_record_mu = nullptr;
-}  // namespace
-}  // namespace icvk
-
-namespace icvk::gpu {
-inline vec4 rc_bsdf_texel(uint index) { return (*icvk::t_table_texels)[index]; }
-inline vec3 rc_record_mu(uint, uint index) { return icvk::t_record_mu[index]; }
-}  // namespace icvk::gpu
-
-#include "shared/rc_bsdf.h"
-
-namespace icvk {
-namespace {
 
 double radical_inverse2(uint32_t i) {
   i = (i << 16u) | (i >> 16u);
@@ -126,16 +112,6 @@ BsdfTable tabulate_bsdf(const gpu::GpuMaterial& m, uint32_t features, const Bsdf
     }
   }
   return t;
-}
-
-glm::vec3 table_reflected(const BsdfTable& table, float roughness, glm::vec3 wo,
-                          const glm::vec3 (&mu)[gpu::k_hsh_max_count]) {
-  t_table_texels = &table.texels;
-  t_record_mu = mu;
-  glm::vec3 l = gpu::rc_reflected(table.header, roughness, wo, 0u);
-  t_table_texels = nullptr;
-  t_record_mu = nullptr;
-  return l;
 }
 
 std::vector<float> rc_reflection_errors(const gpu::Bsdf& b) {

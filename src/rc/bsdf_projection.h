@@ -42,10 +42,6 @@ gpu::Bsdf bsdf_with_roughness(const gpu::GpuMaterial& m, uint32_t features, floa
 
 BsdfTable tabulate_bsdf(const gpu::GpuMaterial& m, uint32_t features, const BsdfTableShape& shape);
 
-// L_o(wo) through the table from incident-radiance coefficients (rc_reflected on the CPU).
-glm::vec3 table_reflected(const BsdfTable& table, float roughness, glm::vec3 wo,
-                          const glm::vec3 (&mu)[gpu::k_hsh_max_count]);
-
 // How wrong a record of `order` makes the light the lobe reflects: incident radiance 1 inside a
 // cap of half-angle 20 degrees and 0 outside (a bright patch of indirect light, the sharpest
 // thing a gather sees often), at 13 cap positions and 8 view angles; the RMS of

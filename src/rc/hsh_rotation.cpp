@@ -4,58 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-namespace icvk {
-namespace {
-thread_local const std::vector<glm::vec4>* t_texels = nullptr;
-thread_local const std::vector<float>* t_tilts = nullptr;
-thread_local const glm::vec3* t_mu = nullptr;
-thread_local const glm::vec3* t_trans_x = nullptr;
-thread_local const glm::vec3* t_trans_y = nullptr;
-thread_local const glm::vec3* t_rot_x = nullptr;
-thread_local const glm::vec3* t_rot_y = nullptr;
-}  // namespace
-}  // namespace icvk
-
-namespace icvk::gpu {
-inline vec4 rc_bsdf_texel(uint index) { return (*icvk::t_texels)[index]; }
-inline vec3 rc_record_mu(uint, uint index) { return icvk::t_mu[index]; }
-inline vec3 rc_record_trans_x(uint, uint index) { return icvk::t_trans_x[index]; }
-inline vec3 rc_record_trans_y(uint, uint index) { return icvk::t_trans_y[index]; }
-inline vec3 rc_record_rot_x(uint, uint index) { return icvk::t_rot_x[index]; }
-inline vec3 rc_record_rot_y(uint, uint index) { return icvk::t_rot_y[index]; }
-inline float rc_tilt_entry(uint index) { return (*icvk::t_tilts)[index]; }
-}  // namespace icvk::gpu
-
-#include "shared/rc_rotate.h"
+#include "util/gauss_legendre.h"
 
 namespace icvk {
-namespace {
-
-// Gauss-Legendre on [-1, 1] by Newton's iteration.
-void gauss_legendre(uint32_t n, std::vector<double>& x, std::vector<double>& w) {
-  x.assign(n, 0.0);
-  w.assign(n, 0.0);
-  for (uint32_t i = 0; i < n; ++i) {
-    double z = std::cos(std::numbers::pi * (double(i) + 0.75) / (double(n) + 0.5));
-    double dp = 1.0;
-    for (int iter = 0; iter < 100; ++iter) {
-      double p0 = 1.0, p1 = z;
-      for (uint32_t k = 2; k <= n; ++k) {
-        double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1.0);
-      double dz = p1 / dp;
-      z -= dz;
-      if (std::abs(dz) < 1e-15) break;
-    }
-    x[i] = z;
-    w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-  }
-}
-
-}  // namespace
 
 TiltTable tabulate_tilts(uint32_t order, uint32_t samples, float max_tilt, uint32_t cos_nodes) {
   TiltTable t;
@@ -68,7 +19,7 @@ TiltTable tabulate_tilts(uint32_t order, uint32_t samples, float max_tilt, uint3
   const uint32_t size = gpu::rc_tilt_slice_size(n);
   t.entries.assign(size_t(size) * t.header.samples, 0.0f);
   std::vector<double> gx, gw;
-  gauss_legendre(cos_nodes, gx, gw);
+  gauss_legendre(int(cos_nodes), gx, gw);
   const uint32_t phi_nodes = 2 * cos_nodes;
   const double dphi = 2.0 * std::numbers::pi / phi_nodes;
   float hq[gpu::k_hsh_max_count], hr[gpu::k_hsh_max_count];
@@ -108,29 +59,6 @@ TiltTable tabulate_tilts(uint32_t order, uint32_t samples, float max_tilt, uint3
     for (size_t i = 0; i < odd.size(); ++i) out[even.size() + i] = float(odd[i]);
   }
   return t;
-}
-
-glm::vec3 rotated_reflected(const BsdfTable& table, const TiltTable& tilts, float roughness, glm::vec3 wo,
-                            const RecordCoefficients& record, const glm::mat3& record_frame,
-                            const glm::mat3& query_frame, glm::vec2 offset) {
-  t_texels = &table.texels;
-  t_tilts = &tilts.entries;
-  t_mu = record.mu;
-  t_trans_x = record.trans_x;
-  t_trans_y = record.trans_y;
-  t_rot_x = record.rot_x;
-  t_rot_y = record.rot_y;
-  gpu::RcEuler e = gpu::rc_euler(record_frame[0], record_frame[1], record_frame[2], query_frame[0], query_frame[1],
-                                 query_frame[2]);
-  glm::vec3 l = gpu::rc_reflected_rotated(table.header, tilts.header, roughness, wo, 0u, e, offset);
-  t_texels = nullptr;
-  t_tilts = nullptr;
-  t_mu = nullptr;
-  t_trans_x = nullptr;
-  t_trans_y = nullptr;
-  t_rot_x = nullptr;
-  t_rot_y = nullptr;
-  return l;
 }
 
 }  // namespace icvk

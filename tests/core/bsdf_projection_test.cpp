@@ -19,7 +19,9 @@
 #include <vector>
 
 #include "rc/bsdf_projection.h"
+#include "rc/record_reads.h"
 #include "support/hemisphere_quadrature.h"
+#include "support/materials.h"
 
 namespace {
 using namespace icvk;
@@ -29,17 +31,10 @@ using icvk::test::QuadratureNode;
 
 constexpr uint32_t k_features = k_feature_glossy;
 
+// Phong's exponent is material()'s last argument; these tests leave the specular weight at 1.
 GpuMaterial material(uint32_t type, vec3 albedo, vec3 specular, float roughness, float metallic = 0.0f,
                      float exponent = 0.0f) {
-  GpuMaterial m{};
-  m.flags = type;
-  m.albedo = albedo;
-  m.specular = specular;
-  m.roughness = roughness;
-  m.metallic = metallic;
-  m.specular_weight = 1.0f;
-  m.exponent = exponent;
-  return m;
+  return icvk::test::material(type, albedo, specular, roughness, metallic, 1.0f, exponent);
 }
 
 struct Case {

@@ -20,6 +20,7 @@
 #include "shared/bsdf.h"
 #include "shared/rng.h"
 #include "support/chi2.h"
+#include "support/materials.h"
 
 namespace {
 using namespace icvk::gpu;
@@ -32,18 +33,7 @@ constexpr uint32_t k_fit_samples = 400000;
 constexpr double k_fit_min_p = 1e-4;
 constexpr uint32_t k_seed = 7;
 
-GpuMaterial material(uint32_t type, vec3 albedo, vec3 specular, float roughness, float metallic = 0.0f,
-                     float weight = 1.0f, float exponent = 0.0f) {
-  GpuMaterial m{};
-  m.flags = type;
-  m.albedo = albedo;
-  m.specular = specular;
-  m.roughness = roughness;
-  m.metallic = metallic;
-  m.specular_weight = weight;
-  m.exponent = exponent;
-  return m;
-}
+using icvk::test::material;
 
 vec3 incident(float theta_deg) {
   const float t = theta_deg * std::numbers::pi_v<float> / 180.0f;

@@ -26,6 +26,7 @@
 
 #include "rc/bsdf_projection.h"
 #include "rc/hsh_rotation.h"
+#include "rc/record_reads.h"
 #include "shared/frame.h"
 #include "shared/hsh.h"
 #include "shared/sampling.h"
@@ -76,32 +77,41 @@ Site make_site(dvec3 normal) {
   return s;
 }
 
-// Truth: the coefficients in the frame (t, b, n) of (unit radiance) x (w . nc) over a quad seen
-// from x, by the area integral of H(w) (w . nc) |w . n_q| / r^2 (4 x 4 pieces of 12 x 12
-// Gauss-Legendre nodes). nc = n is mu itself; nc tilted gives the rotational truth.
-std::vector<double> quad_mu(const Quad& q, const dvec3& x, const Site& f, const dvec3& nc) {
+// Calls visit(w, g) for the nodes of the solid-angle integral over quad q seen from x: w the unit
+// direction, g = |w . n_q| / r^2 dA (pieces x pieces pieces of 12 x 12 Gauss-Legendre nodes; the
+// integrand is smooth over a quad well above x, so this is exact to ~1e-10).
+template <typename Visit>
+void for_each_quad_node(const Quad& q, const dvec3& x, int pieces, Visit visit) {
   std::vector<double> gx, gw;
-  icvk::test::gauss_legendre(12, gx, gw);
-  std::vector<double> mu(hsh_count(k_order), 0.0);
+  icvk::gauss_legendre(12, gx, gw);
   const dvec3 e1 = q.v[1] - q.v[0], e2 = q.v[3] - q.v[0];
   const dvec3 nq = glm::cross(e1, e2);
   const double area = glm::length(nq);
-  const dvec3 nqu = nq / area;
-  float h[k_hsh_max_count];
-  constexpr int k_pieces = 4;
-  for (int pi = 0; pi < k_pieces; ++pi)
-    for (int pj = 0; pj < k_pieces; ++pj)
+  for (int pi = 0; pi < pieces; ++pi)
+    for (int pj = 0; pj < pieces; ++pj)
       for (size_t a = 0; a < gx.size(); ++a)
         for (size_t c = 0; c < gx.size(); ++c) {
-          double s = (pi + 0.5 * (gx[a] + 1.0)) / k_pieces, u = (pj + 0.5 * (gx[c] + 1.0)) / k_pieces;
-          double wgt = 0.25 * gw[a] * gw[c] / (k_pieces * k_pieces) * area;
+          double s = (pi + 0.5 * (gx[a] + 1.0)) / pieces, u = (pj + 0.5 * (gx[c] + 1.0)) / pieces;
           dvec3 d = q.v[0] + s * e1 + u * e2 - x;
           double r2 = glm::dot(d, d);
           dvec3 w = d / std::sqrt(r2);
-          double g = glm::dot(w, nc) * std::abs(glm::dot(w, nqu)) / r2 * wgt;
-          hsh_eval(k_order, glm::vec3(float(glm::dot(w, f.t)), float(glm::dot(w, f.b)), float(glm::dot(w, f.n))), h);
-          for (uint32_t i = 0; i < mu.size(); ++i) mu[i] += g * double(h[i]);
+          visit(w, std::abs(glm::dot(w, nq / area)) / r2 * 0.25 * gw[a] * gw[c] / (pieces * pieces) * area);
         }
+}
+
+glm::vec3 local_of(const Site& f, const dvec3& w) {
+  return {float(glm::dot(w, f.t)), float(glm::dot(w, f.b)), float(glm::dot(w, f.n))};
+}
+
+// Truth: the coefficients in the frame (t, b, n) of (unit radiance) x (w . nc) over a quad seen
+// from x. nc = n is mu itself; nc tilted gives the rotational truth.
+std::vector<double> quad_mu(const Quad& q, const dvec3& x, const Site& f, const dvec3& nc) {
+  std::vector<double> mu(hsh_count(k_order), 0.0);
+  float h[k_hsh_max_count];
+  for_each_quad_node(q, x, 4, [&](const dvec3& w, double g) {
+    hsh_eval(k_order, local_of(f, w), h);
+    for (uint32_t i = 0; i < mu.size(); ++i) mu[i] += glm::dot(w, nc) * g * double(h[i]);
+  });
   return mu;
 }
 
@@ -266,28 +276,12 @@ TEST(RcRecord, FirstCoefficientIsTheIrradianceOverSqrt2Pi) {
 // The true light a glossy BSDF reflects towards wo (query frame f) at x: the area integral over the
 // emitter, less the occluder's (its silhouette lies inside the emitter's), of L f cos_x cos_y / r^2.
 double truth_reflected(bool occluded, const dvec3& x, const Site& f, const Bsdf& b, glm::vec3 wo) {
-  std::vector<double> gx, gw;
-  icvk::test::gauss_legendre(12, gx, gw);
   auto over = [&](const Quad& q) {
-    const dvec3 e1 = q.v[1] - q.v[0], e2 = q.v[3] - q.v[0];
-    const dvec3 nq = glm::cross(e1, e2);
-    const double area = glm::length(nq);
     double sum = 0.0;
-    constexpr int k_pieces = 8;
-    for (int pi = 0; pi < k_pieces; ++pi)
-      for (int pj = 0; pj < k_pieces; ++pj)
-        for (size_t a = 0; a < gx.size(); ++a)
-          for (size_t c = 0; c < gx.size(); ++c) {
-            double s = (pi + 0.5 * (gx[a] + 1.0)) / k_pieces, u = (pj + 0.5 * (gx[c] + 1.0)) / k_pieces;
-            dvec3 d = q.v[0] + s * e1 + u * e2 - x;
-            double r2 = glm::dot(d, d);
-            dvec3 w = d / std::sqrt(r2);
-            glm::vec3 local(float(glm::dot(w, f.t)), float(glm::dot(w, f.b)), float(glm::dot(w, f.n)));
-            if (local.z <= 0.0f) continue;
-            double g = double(luminance(bsdf_eval(b, wo, local) * k_radiance)) * double(local.z) *
-                       std::abs(glm::dot(w, nq / area)) / r2;
-            sum += g * 0.25 * gw[a] * gw[c] / (k_pieces * k_pieces) * area;
-          }
+    for_each_quad_node(q, x, 8, [&](const dvec3& w, double g) {
+      glm::vec3 local = local_of(f, w);
+      if (local.z > 0.0f) sum += double(luminance(bsdf_eval(b, wo, local) * k_radiance)) * double(local.z) * g;
+    });
     return sum;
   };
   double l = over(k_emitter);

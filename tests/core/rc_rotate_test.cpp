@@ -19,6 +19,7 @@
 
 #include "rc/bsdf_projection.h"
 #include "rc/hsh_rotation.h"
+#include "rc/record_reads.h"
 #include "shared/frame.h"
 #include "shared/rc_frames.h"
 #include "support/hemisphere_quadrature.h"

@@ -9,6 +9,7 @@
 
 #include "rc/bsdf_projection.h"
 #include "rc/hsh_rotation.h"
+#include "rc/record_reads.h"
 #include "shared/frame.h"
 #include "support/gpu_env.h"
 #include "support/unit_dispatch.h"

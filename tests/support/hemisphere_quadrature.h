@@ -8,6 +8,8 @@
 
 #include <glm/glm.hpp>
 
+#include "util/gauss_legendre.h"
+
 namespace icvk::test {
 
 struct QuadratureNode {
@@ -15,35 +17,11 @@ struct QuadratureNode {
   double weight;  // solid angle
 };
 
-// Gauss-Legendre nodes and weights on [-1, 1], by Newton's iteration on P_n.
-inline void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
-  x.assign(n, 0.0);
-  w.assign(n, 0.0);
-  for (int i = 0; i < n; ++i) {
-    double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5));
-    double dp = 1.0;
-    for (int iter = 0; iter < 100; ++iter) {
-      double p0 = 1.0, p1 = z;
-      for (int k = 2; k <= n; ++k) {
-        double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1.0);
-      double dz = p1 / dp;
-      z -= dz;
-      if (std::abs(dz) < 1e-15) break;
-    }
-    x[i] = z;
-    w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-  }
-}
-
 // cos_nodes Gauss-Legendre nodes in cos theta, optionally split in `pieces` equal intervals of
 // cos theta (for peaked integrands), times phi_nodes.
 inline std::vector<QuadratureNode> hemisphere_quadrature(int cos_nodes, int phi_nodes, int pieces = 1) {
   std::vector<double> x, w;
-  gauss_legendre(cos_nodes, x, w);
+  icvk::gauss_legendre(cos_nodes, x, w);
   std::vector<QuadratureNode> nodes;
   nodes.reserve(size_t(cos_nodes) * pieces * phi_nodes);
   double dphi = 2.0 * std::numbers::pi / phi_nodes;
