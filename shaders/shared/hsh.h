@@ -71,8 +71,9 @@ INLINE float hsh_basis(int l, int m, vec3 w) {
   return k_sqrt2 * v * (m > 0 ? em.x : em.y);
 }
 
-// Every H_l^m(w) of order `order` into h (entries past order^2 are left alone): the recurrences
-// run once per m instead of once per function.
+// Every H_l^m(w) of order `order` into h[0 .. order^2): the recurrences run once per m instead of
+// once per function. Entries past order^2 are not written (in GLSL, an out array's unwritten
+// entries are undefined after the call).
 INLINE void hsh_eval(uint order, vec3 w, OUT_ARRAY(float, h, k_hsh_max_count)) {
   int n = int(order);
   float x = 2.0f * clamp(w.z, 0.0f, 1.0f) - 1.0f;

@@ -18,7 +18,7 @@
 // of a table at `base` is texel base + (s cos_samples + i) rc_even_count(order) + e, rgb in xyz;
 // and vec3 rc_record_mu(uint record, uint index), coefficient `index` of a record's mu (read
 // from where the records lie: an array parameter instead made lavapipe's compile of a probe
-// kernel 6x slower, 5 s against 0.9 s).
+// kernel 6x slower, 5.9 s against 0.97 s).
 #ifndef ICVK_SHARED_RC_BSDF_H
 #define ICVK_SHARED_RC_BSDF_H
 #include "prelude.h"

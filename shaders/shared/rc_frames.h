@@ -19,18 +19,19 @@ struct RcEuler {
 INLINE RcEuler rc_euler(vec3 tr, vec3 br, vec3 nr, vec3 tq, vec3 bq, vec3 nq) {
   RcEuler e;
   float cb = clamp(dot(nr, nq), -1.0f, 1.0f);
-  vec2 a = vec2(dot(tr, nq), dot(br, nq));       // sin beta (cos alpha, sin alpha)
-  vec2 g = vec2(-dot(nr, tq), dot(nr, bq));      // sin beta (cos gamma, sin gamma)
+  vec2 a = vec2(dot(tr, nq), dot(br, nq));  // sin beta (cos alpha, sin alpha)
   float sb = length(a);
   e.beta = atan(sb, cb);
   e.normal = vec3(a.x, a.y, cb);
-  if (sb > 1e-6f) {
-    e.alpha = a / sb;
-    e.gamma = g / max(length(g), 1e-30f);
-  } else {  // no tilt: one turn about the normal, all of it in gamma
-    e.alpha = vec2(1.0f, 0.0f);
-    e.gamma = normalize(vec2(dot(tr, tq), dot(br, tq)));
-  }
+  e.alpha = sb > 0.0f ? a / sb : vec2(1.0f, 0.0f);
+  // gamma as (alpha + gamma) - alpha, the sum from the upper-left block of Q, which is
+  // (1 + cos beta) (cos, sin)(alpha + gamma): well conditioned at small tilts, where alpha and
+  // gamma alone are rounding noise (their errors then cancel, since T(beta) ~ I). Callers keep
+  // beta below max_tilt < pi / 2, far from beta = pi where the block vanishes.
+  vec2 sum = vec2(dot(tr, tq) + dot(br, bq), dot(br, tq) - dot(tr, bq));
+  float ls = length(sum);
+  vec2 s = ls > 0.0f ? sum / ls : vec2(1.0f, 0.0f);
+  e.gamma = vec2(s.x * e.alpha.x + s.y * e.alpha.y, s.y * e.alpha.x - s.x * e.alpha.y);
   return e;
 }
 

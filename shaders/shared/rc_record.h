@@ -14,7 +14,8 @@
 //              rot = integral of L w_x H (resp. w_y) ~ pi/(MN) sum L w_x H / cos, with cos clamped
 //              as the irradiance record's rotational gradient is (ic_rotation_min_cos).
 // For H_0^0 = 1 / sqrt(2 pi) these are the irradiance record's E and translational gradient over
-// sqrt(2 pi), and its rotational gradient rearranged (tests check both).
+// sqrt(2 pi), and its rotational gradient rearranged (tests/core/rc_record_test.cpp feeds the same
+// strata to both).
 //
 // The includer defines ic_stratum(j, k) (radiance, distance) and ic_stratum_dir(j, k) (the local
 // direction of cell (j, k)'s sample), as for ic_gradients.h.

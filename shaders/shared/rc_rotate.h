@@ -72,13 +72,23 @@ INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, 
   // The BSDF turned by phi_o + gamma.
   vec2 eo = hsh_azimuth(wo);
   vec2 turn = vec2(eo.x * e.gamma.x - eo.y * e.gamma.y, eo.y * e.gamma.x + eo.x * e.gamma.y);
-  // Tilt slices either side of beta.
-  float x = r.samples > 1u ? clamp(e.beta / r.max_tilt, 0.0f, 1.0f) * float(r.samples - 1u) : 0.0f;
+  // Tilt slices either side of beta (beyond max_tilt, the last: callers keep beta below it).
+  float x = r.samples > 1u && r.max_tilt > 0.0f ? clamp(e.beta / r.max_tilt, 0.0f, 1.0f) * float(r.samples - 1u) : 0.0f;
   uint s0 = uint(min(floor(x), float(r.samples - 1u)));
   uint s1 = min(s0 + 1u, r.samples - 1u);
   float f = x - float(s0);
   uint size = rc_tilt_slice_size(t.order);
   uint ne = rc_even_count(t.order), no = rc_odd_count(t.order);
+  // Z(-alpha) of the query-cosine coefficients, once per coefficient (by hsh_index), not once per
+  // matrix entry.
+  vec3 u[k_hsh_max_count];
+  for (int m = 0; m < n; ++m) {
+    vec2 cm = rc_multiple_angle(e.alpha, m);
+    for (int l = m; l < n; ++l) {
+      u[hsh_index(l, m)] = rc_turned_mu(record, l, m, cm, e.normal, offset);
+      if (m > 0) u[hsh_index(l, -m)] = rc_turned_mu(record, l, -m, cm, e.normal, offset);
+    }
+  }
   vec3 sum = vec3(0.0f);
   for (int mi = 0; mi < n; ++mi) {
     vec2 ci = rc_multiple_angle(turn, mi);
@@ -89,16 +99,14 @@ INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, 
       vec3 acc_odd = vec3(0.0f);
       uint row_e = rc_even_index(li, mi);
       for (int mj = 0; mj < n; ++mj) {
-        vec2 cj = rc_multiple_angle(e.alpha, mj);
         for (int lj = mj; lj < n; ++lj) {
-          uint col_e = rc_even_index(lj, mj);
-          uint ie = row_e * ne + col_e;
+          uint ie = row_e * ne + rc_even_index(lj, mj);
           float te = mix(rc_tilt_entry(r.base + s0 * size + ie), rc_tilt_entry(r.base + s1 * size + ie), f);
-          acc_even += te * rc_turned_mu(record, lj, mj, cj, e.normal, offset);
+          acc_even += te * u[hsh_index(lj, mj)];
           if (mi > 0 && mj > 0) {
             uint io = rc_odd_index(li, -mi) * no + rc_odd_index(lj, -mj) + ne * ne;
             float to = mix(rc_tilt_entry(r.base + s0 * size + io), rc_tilt_entry(r.base + s1 * size + io), f);
-            acc_odd += to * rc_turned_mu(record, lj, -mj, cj, e.normal, offset);
+            acc_odd += to * u[hsh_index(lj, -mj)];
           }
         }
       }

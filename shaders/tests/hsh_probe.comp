@@ -3,7 +3,8 @@
 // Input (vec4s): params.count directions, then k_hsh_max_count record coefficients mu (rgb),
 // then a table's texels. params.param0: the order; params.param1: the table's cos samples;
 // fparams: (slices, roughness_lo, roughness_hi, roughness to read at).
-// Output: per invocation, the k_hsh_max_count basis values then L_o (rgb) and one spare float.
+// Output: per invocation, the k_hsh_max_count basis values (0 past order^2) then L_o (rgb) and one
+// spare float.
 #include "unit_dispatch.glsl"
 
 layout(std430, binding = ICVK_BINDING_TEST_INPUT) readonly buffer In { vec4 data[]; };
@@ -19,10 +20,9 @@ void main() {
   uint order = params.param0;
   vec3 w = data[i].xyz;
   float h[k_hsh_max_count];
-  for (uint j = 0u; j < k_hsh_max_count; ++j) h[j] = 0.0f;
   hsh_eval(order, w, h);
   uint base = i * (k_hsh_max_count + 4u);
-  for (uint j = 0u; j < k_hsh_max_count; ++j) values[base + j] = h[j];
+  for (uint j = 0u; j < k_hsh_max_count; ++j) values[base + j] = j < hsh_count(order) ? h[j] : 0.0f;
 
   RcBsdfTable t;
   t.base = params.count + k_hsh_max_count;

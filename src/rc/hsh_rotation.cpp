@@ -3,12 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "util/gauss_legendre.h"
 
 namespace icvk {
 
 TiltTable tabulate_tilts(uint32_t order, uint32_t samples, float max_tilt, uint32_t cos_nodes) {
+  if (!(max_tilt > 0.0f && max_tilt <= 0.5f * std::numbers::pi_v<float>))
+    throw std::invalid_argument("tilt table: the largest tilt must lie in (0, pi/2] radians, not " + std::to_string(max_tilt));
   TiltTable t;
   t.header.base = 0;
   t.header.order = std::clamp(order, 1u, gpu::k_hsh_max_order);

@@ -169,6 +169,7 @@ TEST(BsdfProjection, ReflectedLightMatchesDirectIntegrationAndImprovesWithOrder)
     double first = 0.0, last = 0.0;
     BsdfTableShape shape;
     shape.order = 8;
+    shape.cos_samples = 16;  // one view is read: half the default's cosines keep the test short
     shape.roughness_lo = shape.roughness_hi = c.m.roughness;
     BsdfTable table = tabulate_bsdf(c.m, k_features, shape);
     for (uint32_t order : {2u, 4u, 6u, 8u}) {

@@ -120,8 +120,9 @@ TEST(HshProjection, BandLimitedFunctionsComeBackExactly) {
 }
 
 TEST(HshProjection, ASmoothLobesErrorFallsWithTheOrder) {
-  // The m != 0 functions vanish at the horizon like sqrt(cos theta), so a function that varies
-  // with phi there (a tilted lobe L) converges slowly; L cos, which vanishes there, converges fast.
+  // The m != 0 functions vanish at the horizon like cos(theta)^(|m|/2), so a function that varies
+  // with phi there (a tilted lobe L) converges slowly; L cos, which vanishes there, converges fast
+  // (for lobes as broad as indirect light; a sharp one, k = 16, converges alike either way).
   std::vector<QuadratureNode> q = hemisphere_quadrature(48, 96);
   glm::vec3 d = unit_direction(0.6, 0.8);
   std::printf("relative L2 error of a projected lobe L = exp(k (w.d - 1)), d at 34 degrees:\n order:   ");
@@ -231,8 +232,10 @@ TEST(HshProjection, CosineStrataConvergeForLCosNotForL) {
   for (size_t i = 1; i < 4; ++i) EXPECT_LT(rms[0][i], 0.7 * rms[0][i - 1]);
   EXPECT_LT(rms[0][3] * 6.0, rms[0][0]);
   EXPECT_LT(rms[0][3], 1e-3);
-  // L: the horizon ring's 1 / cos leaves it several times worse at every count.
-  for (size_t i = 0; i < 4; ++i) EXPECT_GT(rms[1][i], 2.0 * rms[0][i]);
+  // L: the horizon ring's 1 / cos leaves it worse at every count (measured 2.1x to 9.8x), and
+  // several times worse once the strata are fine.
+  for (size_t i = 0; i < 4; ++i) EXPECT_GT(rms[1][i], 1.5 * rms[0][i]);
+  for (size_t i = 2; i < 4; ++i) EXPECT_GT(rms[1][i], 4.0 * rms[0][i]);
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // Radiance-record coefficients and their gradients (shaders/shared/rc_record.h) from a stratified
 // gather of an analytic scene: a bright square above the record, optionally half hidden by a
 // black square nearer (analytic_quads.h, as tests/core/ic_gradient_test.cpp builds them). The
-// truth is an area integral over the squares (smooth, so Gauss-Legendre is exact to ~1e-10) and
-// its finite differences:
+// truth is an area integral over the squares (smooth, so Gauss-Legendre converges fast) and
+// its finite differences (to float precision: H is a float):
 //  - mu converges to the truth for every coefficient of order 4;
 //  - the translational gradients converge to the finite differences of the truth, with and
 //    without the occluder, and an occlusion-unaware estimate (the occluder's hits reporting the
@@ -44,6 +44,7 @@ inline vec4 ic_stratum(uint j, uint k) { return t_strata[j * t_sectors + k]; }
 inline vec3 ic_stratum_dir(uint j, uint k) { return t_dirs[j * t_sectors + k]; }
 }  // namespace icvk::gpu
 
+#include "shared/ic_gradients.h"
 #include "shared/rc_record.h"
 
 namespace {
@@ -79,7 +80,8 @@ Site make_site(dvec3 normal) {
 
 // Calls visit(w, g) for the nodes of the solid-angle integral over quad q seen from x: w the unit
 // direction, g = |w . n_q| / r^2 dA (pieces x pieces pieces of 12 x 12 Gauss-Legendre nodes; the
-// integrand is smooth over a quad well above x, so this is exact to ~1e-10).
+// integrand is smooth over a quad well above x, so the rule converges fast: the truths are good to
+// about the float precision of H).
 template <typename Visit>
 void for_each_quad_node(const Quad& q, const dvec3& x, int pieces, Visit visit) {
   std::vector<double> gx, gw;
@@ -273,6 +275,36 @@ TEST(RcRecord, FirstCoefficientIsTheIrradianceOverSqrt2Pi) {
   EXPECT_NEAR(hsh_irradiance(float(est.mu[0])), e, 0.005 * e);
 }
 
+// Coefficient (0, 0) against the irradiance record's own sums (ic_gradients.h) over the same
+// strata: E, the translational gradient and the rotational gradient, each over sqrt(2 pi).
+TEST(RcRecord, FirstCoefficientEqualsTheIrradianceRecordsSums) {
+  constexpr uint32_t k_m = 16, k_n = 50;
+  const Site s = make_site({0.3, -0.2, 1.0});
+  gather(true, false, s, k_m, k_n, 3);
+  IcSums sums = ic_empty_sums();
+  for (uint32_t j = 0; j < k_m; ++j)
+    for (uint32_t k = 0; k < k_n; ++k) {
+      glm::vec4 c = t_strata[j * k_n + k];
+      ic_add_sample(sums, t_dirs[j * k_n + k], glm::vec3(c), c.w, ic_rotation_min_cos(k_m));
+    }
+  for (uint32_t j = 0; j < k_m; ++j)
+    for (uint32_t k = 0; k < k_n; ++k) ic_add_walls(sums, j, k, k_m, k_n);
+  const RcCoefficient c = rc_coefficient(0, 0, k_m, k_n, ic_rotation_min_cos(k_m));
+  const float root = std::sqrt(k_two_pi), scale = k_pi / float(k_m * k_n);
+  auto near = [](float a, float b) { EXPECT_NEAR(a, b, 1e-5f * std::max(1.0f, std::abs(b))); };
+  for (int ch = 0; ch < 3; ++ch) {
+    near(c.mu[ch] * root, sums.irradiance[ch] * scale);
+    glm::vec3 trans = ch == 0 ? sums.trans_r : (ch == 1 ? sums.trans_g : sums.trans_b);
+    glm::vec3 rot = (ch == 0 ? sums.rot_r : (ch == 1 ? sums.rot_g : sums.rot_b)) * scale;
+    near(c.trans_x[ch] * root, trans.x);
+    near(c.trans_y[ch] * root, trans.y);
+    // The irradiance record's rotational gradient is int L (n x w) = (-int L w_y, int L w_x, 0).
+    near(-c.rot_y[ch] * root, rot.x);
+    near(c.rot_x[ch] * root, rot.y);
+  }
+  EXPECT_GT(std::abs(sums.trans_g.x) + std::abs(sums.trans_g.y), 0.01f);  // the occluder makes it non-trivial
+}
+
 // The true light a glossy BSDF reflects towards wo (query frame f) at x: the area integral over the
 // emitter, less the occluder's (its silhouette lies inside the emitter's), of L f cos_x cos_y / r^2.
 double truth_reflected(bool occluded, const dvec3& x, const Site& f, const Bsdf& b, glm::vec3 wo) {
@@ -303,7 +335,7 @@ TEST(RcRecord, InterpolatedRecordsGiveTheReflectedLight) {
   const Bsdf b = material_bsdf(k_feature_glossy, mat);
 
   // The query: below the emitter's edge, its normal 8 degrees off the records'; four records
-  // around it 0.1 away, normals up.
+  // around it 0.082-0.126 away, normals up.
   const dvec3 xq(0.02, 0.04, 0.0);
   const Site q = make_site({std::sin(0.14), 0.0, std::cos(0.14)});
   const glm::vec3 wo = glm::normalize(glm::vec3(-0.4f, 0.3f, 0.8f));
@@ -334,9 +366,14 @@ TEST(RcRecord, InterpolatedRecordsGiveTheReflectedLight) {
       const glm::mat3 fr(glm::vec3(r.t), glm::vec3(r.b), glm::vec3(r.n));
       const glm::mat3 fq(glm::vec3(q.t), glm::vec3(q.b), glm::vec3(q.n));
       const glm::vec2 offset(float(glm::dot(xq - p, r.t)), float(glm::dot(xq - p, r.b)));
-      icvk::RecordCoefficients bare = rec;  // no gradients at all
-      for (uint32_t i = 0; i < k_hsh_max_count; ++i)
+      // No gradients at all: the record's mu as it is (rc_cosine_mu scales it by n_z, hence the
+      // division), turned into the query's frame.
+      icvk::RecordCoefficients bare = rec;
+      const float nz = float(glm::dot(r.n, q.n));
+      for (uint32_t i = 0; i < k_hsh_max_count; ++i) {
         bare.trans_x[i] = bare.trans_y[i] = bare.rot_x[i] = bare.rot_y[i] = glm::vec3(0.0f);
+        bare.mu[i] = rec.mu[i] / nz;
+      }
       icvk::RecordCoefficients no_trans = rec;  // the cosine's change, no extrapolation
       for (uint32_t i = 0; i < k_hsh_max_count; ++i) no_trans.trans_x[i] = no_trans.trans_y[i] = glm::vec3(0.0f);
       // Ward's weight with the record's harmonic-mean distance ~ the emitter's height.

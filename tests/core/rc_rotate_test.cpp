@@ -53,7 +53,8 @@ const std::vector<QuadratureNode>& quadrature() {
 
 TEST(RcRotate, EulerSplitReproducesTheFrameChange) {
   glm::mat3 fr = glm::mat3(axis_rotation({0.2, 0.9, 0.1}, 0.7));
-  for (double tilt : {0.0, 1e-7, 0.3, 1.2}) {
+  // Tiny tilts too, where alpha and gamma alone are rounding noise and only their sum counts.
+  for (double tilt : {0.0, 1e-7, 2e-6, 1e-5, 1e-4, 0.3, 1.2}) {
     glm::mat3 fq = glm::mat3(axis_rotation(glm::dvec3(fr[2]), 0.8) * axis_rotation(glm::dvec3(fr[0]) + glm::dvec3(fr[1]), tilt)) * fr;
     RcEuler e = rc_euler(fr[0], fr[1], fr[2], fq[0], fq[1], fq[2]);
     auto rz = [](glm::vec2 cs) { return glm::mat3(cs.x, cs.y, 0, -cs.y, cs.x, 0, 0, 0, 1); };
@@ -111,8 +112,6 @@ TEST(RcRotate, TiltMatricesMatchBruteForceReprojection) {
 
   const glm::dmat3 fr = axis_rotation({0.3, -0.5, 0.8}, 0.9);
   const RecordCoefficients rec = record_of(fr);
-  RecordCoefficients plain = rec;  // without the cosine's change: rotational gradients left out
-  for (uint32_t i = 0; i < k_hsh_max_count; ++i) plain.rot_x[i] = plain.rot_y[i] = glm::vec3(0.0f);
   const glm::vec3 wo = glm::normalize(glm::vec3(0.6f, 0.35f, 0.7f));
   std::printf("GGX r=0.4 at a query tilted from the record, L_o against the truth (int L f cos_q):\n");
   std::printf("  tilt  record's frame  turned only  turned, cos_q  matrices vs re-projection\n");
@@ -120,6 +119,13 @@ TEST(RcRotate, TiltMatricesMatchBruteForceReprojection) {
     const double beta = deg * std::numbers::pi / 180.0;
     const glm::dmat3 fq = axis_rotation(fr[2], 1.1) * axis_rotation(fr[0] * 0.6 + fr[1] * 0.8, beta) * fr;
     const glm::dmat3 q = glm::transpose(fr) * fq;
+    // Without the cosine's change: rc_cosine_mu would give n_z mu with the rotational gradients
+    // left out, so mu over n_z keeps the record's own cosine.
+    RecordCoefficients plain = rec;
+    for (uint32_t i = 0; i < k_hsh_max_count; ++i) {
+      plain.rot_x[i] = plain.rot_y[i] = glm::vec3(0.0f);
+      plain.mu[i] = rec.mu[i] / float(q[2].z);
+    }
     double truth = 0.0;
     for (const QuadratureNode& node : quadrature())
       truth += radiance(fq * glm::dvec3(node.w)) * double(luminance(bsdf_eval(b, wo, node.w))) * double(node.w.z) *
