@@ -37,5 +37,15 @@ INLINE uint rc_tilt_slice_size(uint order) {
   return e * e + o * o;
 }
 
+// One coefficient of a radiance record, per colour channel (rc_record.h): mu, its translational
+// gradients along the record's tangent and bitangent, its rotational gradients.
+struct RcCoefficient {
+  vec3 mu;
+  vec3 trans_x;
+  vec3 trans_y;
+  vec3 rot_x;
+  vec3 rot_y;
+};
+
 ICVK_END
 #endif

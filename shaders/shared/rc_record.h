@@ -24,17 +24,10 @@
 #include "prelude.h"
 #include "hsh.h"
 #include "ic_common.h"
+#include "rc_layout.h"
 #include "trig.h"
 
 ICVK_BEGIN
-
-struct RcCoefficient {
-  vec3 mu;
-  vec3 trans_x;
-  vec3 trans_y;
-  vec3 rot_x;
-  vec3 rot_y;
-};
 
 // Coefficient (l, m) of an M x N stratification's record.
 INLINE RcCoefficient rc_coefficient(int l, int m, uint rings, uint sectors, float min_cos) {

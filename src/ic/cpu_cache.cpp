@@ -42,6 +42,7 @@ inline uvec2 ic_tile_range(uint tile) { return uvec2(t_splat.offsets[tile], t_sp
 #include "shared/ic_hessian_record.h"
 #include "shared/ic_interpolate.h"
 #include "shared/pixel_tiles.h"
+#include "shared/rc_record.h"
 
 namespace icvk {
 namespace {
@@ -159,6 +160,23 @@ gpu::IcRecord cpu_record_from(const std::function<glm::vec4(const glm::vec3& loc
     strata[s] = radiance(dirs[s]);
   }
   return shape_record(finish_like_kernel(strata, dirs, rays, m, n, position, normal, t, b, 0.0f, site, push, nullptr), push);
+}
+
+StrataSums cpu_ic_sums(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs, uint32_t m, uint32_t n) {
+  t_strata = {strata.data(), dirs.data(), n};
+  gpu::IcSums s = gpu::ic_empty_sums();
+  for (uint32_t i = 0; i < m * n; ++i) gpu::ic_add_sample(s, dirs[i], glm::vec3(strata[i]), strata[i].w, gpu::ic_rotation_min_cos(m));
+  for (uint32_t i = 0; i < m * n; ++i) gpu::ic_add_walls(s, i / n, i % n, m, n);
+  t_strata = {};
+  return {s.irradiance, {s.rot_r, s.rot_g, s.rot_b}, {s.trans_r, s.trans_g, s.trans_b}};
+}
+
+gpu::RcCoefficient cpu_rc_coefficient(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs,
+                                      uint32_t m, uint32_t n, int l, int mm) {
+  t_strata = {strata.data(), dirs.data(), n};
+  gpu::RcCoefficient c = gpu::rc_coefficient(l, mm, m, n, gpu::ic_rotation_min_cos(m));
+  t_strata = {};
+  return c;
 }
 
 std::vector<glm::vec4> cpu_splat(const gpu::FrameUniforms& frame, const gpu::IcPush& push, const GBufferView& g,

@@ -11,6 +11,7 @@
 
 #include "ic/cache_build_steps.h"
 #include "render/scene_tables.h"
+#include "shared/rc_layout.h"
 #include "shared/types.h"
 
 namespace icvk {
@@ -52,5 +53,19 @@ struct RecordAtPoint {
 // Every record with a positive weight at (x, n), heaviest first.
 std::vector<RecordAtPoint> records_at(const std::vector<gpu::IcRecord>& records, const gpu::IcPush& push, const glm::vec3& x,
                                       const glm::vec3& n);
+
+// Over strata given directly (an M x N gather's radiance and distance, and sample directions,
+// row-major by ring), on the shared code with the same accessors as the record kernel's CPU twin:
+// the irradiance record's sums (ic_add_sample, then ic_add_walls; ic_gradients.h's IcSums, the
+// irradiance and rotational sums still without their pi / (MN)), and a radiance record's
+// coefficient (l, m) (rc_record.h).
+struct StrataSums {
+  glm::vec3 irradiance;
+  glm::vec3 rot[3];    // per channel
+  glm::vec3 trans[3];  // per channel
+};
+StrataSums cpu_ic_sums(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs, uint32_t m, uint32_t n);
+gpu::RcCoefficient cpu_rc_coefficient(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs,
+                                      uint32_t m, uint32_t n, int l, int mm);
 
 }  // namespace icvk

@@ -26,6 +26,7 @@
 
 #include "rc/bsdf_projection.h"
 #include "rc/hsh_rotation.h"
+#include "ic/cpu_cache.h"
 #include "rc/record_reads.h"
 #include "shared/frame.h"
 #include "shared/hsh.h"
@@ -34,18 +35,10 @@
 #include "support/hemisphere_quadrature.h"
 
 namespace {
+// The gather's strata (row-major by ring) and sample directions.
 thread_local std::vector<glm::vec4> t_strata;
 thread_local std::vector<glm::vec3> t_dirs;
-thread_local uint32_t t_sectors = 1;
 }  // namespace
-
-namespace icvk::gpu {
-inline vec4 ic_stratum(uint j, uint k) { return t_strata[j * t_sectors + k]; }
-inline vec3 ic_stratum_dir(uint j, uint k) { return t_dirs[j * t_sectors + k]; }
-}  // namespace icvk::gpu
-
-#include "shared/ic_gradients.h"
-#include "shared/rc_record.h"
 
 namespace {
 using namespace icvk::gpu;
@@ -157,7 +150,6 @@ void gather(bool occluded, bool naive, const Site& s, uint32_t m, uint32_t n, ui
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   t_strata.assign(size_t(m) * n, glm::vec4(0.0f));
   t_dirs.assign(size_t(m) * n, glm::vec3(0.0f));
-  t_sectors = n;
   for (uint32_t j = 0; j < m; ++j)
     for (uint32_t k = 0; k < n; ++k) {
       glm::vec3 d = sample_cosine_stratum(j, k, m, n, vec2(unit(rng), unit(rng)));
@@ -188,7 +180,7 @@ Estimate mean_estimate(bool occluded, bool naive, const Site& s, uint32_t m, uin
     gather(occluded, naive, s, m, n, seed);
     for (int l = 0; l < int(k_order); ++l)
       for (int mm = -l; mm <= l; ++mm) {
-        RcCoefficient c = rc_coefficient(l, mm, m, n, ic_rotation_min_cos(m));
+        RcCoefficient c = icvk::cpu_rc_coefficient(t_strata, t_dirs, m, n, l, mm);
         uint32_t i = hsh_index(l, mm);
         double g = 1.0 / (double(k_seeds) * double(k_radiance.y));
         e.mu[i] += double(c.mu.y) * g;
@@ -275,34 +267,27 @@ TEST(RcRecord, FirstCoefficientIsTheIrradianceOverSqrt2Pi) {
   EXPECT_NEAR(hsh_irradiance(float(est.mu[0])), e, 0.005 * e);
 }
 
-// Coefficient (0, 0) against the irradiance record's own sums (ic_gradients.h) over the same
-// strata: E, the translational gradient and the rotational gradient, each over sqrt(2 pi).
+// Coefficient (0, 0) against the irradiance record's own sums (ic_gradients.h, through the CPU twin)
+// over the same strata: E, the translational gradient and the rotational gradient, each over sqrt(2 pi).
 TEST(RcRecord, FirstCoefficientEqualsTheIrradianceRecordsSums) {
   constexpr uint32_t k_m = 16, k_n = 50;
   const Site s = make_site({0.3, -0.2, 1.0});
   gather(true, false, s, k_m, k_n, 3);
-  IcSums sums = ic_empty_sums();
-  for (uint32_t j = 0; j < k_m; ++j)
-    for (uint32_t k = 0; k < k_n; ++k) {
-      glm::vec4 c = t_strata[j * k_n + k];
-      ic_add_sample(sums, t_dirs[j * k_n + k], glm::vec3(c), c.w, ic_rotation_min_cos(k_m));
-    }
-  for (uint32_t j = 0; j < k_m; ++j)
-    for (uint32_t k = 0; k < k_n; ++k) ic_add_walls(sums, j, k, k_m, k_n);
-  const RcCoefficient c = rc_coefficient(0, 0, k_m, k_n, ic_rotation_min_cos(k_m));
+  const icvk::StrataSums sums = icvk::cpu_ic_sums(t_strata, t_dirs, k_m, k_n);
+  const RcCoefficient c = icvk::cpu_rc_coefficient(t_strata, t_dirs, k_m, k_n, 0, 0);
   const float root = std::sqrt(k_two_pi), scale = k_pi / float(k_m * k_n);
   auto near = [](float a, float b) { EXPECT_NEAR(a, b, 1e-5f * std::max(1.0f, std::abs(b))); };
   for (int ch = 0; ch < 3; ++ch) {
     near(c.mu[ch] * root, sums.irradiance[ch] * scale);
-    glm::vec3 trans = ch == 0 ? sums.trans_r : (ch == 1 ? sums.trans_g : sums.trans_b);
-    glm::vec3 rot = (ch == 0 ? sums.rot_r : (ch == 1 ? sums.rot_g : sums.rot_b)) * scale;
+    glm::vec3 trans = sums.trans[ch];
+    glm::vec3 rot = sums.rot[ch] * scale;
     near(c.trans_x[ch] * root, trans.x);
     near(c.trans_y[ch] * root, trans.y);
     // The irradiance record's rotational gradient is int L (n x w) = (-int L w_y, int L w_x, 0).
     near(-c.rot_y[ch] * root, rot.x);
     near(c.rot_x[ch] * root, rot.y);
   }
-  EXPECT_GT(std::abs(sums.trans_g.x) + std::abs(sums.trans_g.y), 0.01f);  // the occluder makes it non-trivial
+  EXPECT_GT(std::abs(sums.trans[1].x) + std::abs(sums.trans[1].y), 0.01f);  // the occluder makes it non-trivial
 }
 
 // The true light a glossy BSDF reflects towards wo (query frame f) at x: the area integral over the
@@ -353,7 +338,7 @@ TEST(RcRecord, InterpolatedRecordsGiveTheReflectedLight) {
         gather(occluded, false, r, k_m, k_n, seed);
         for (int l = 0; l < int(k_order6); ++l)
           for (int mm = -l; mm <= l; ++mm) {
-            RcCoefficient c = rc_coefficient(l, mm, k_m, k_n, ic_rotation_min_cos(k_m));
+            RcCoefficient c = icvk::cpu_rc_coefficient(t_strata, t_dirs, k_m, k_n, l, mm);
             uint32_t i = hsh_index(l, mm);
             float g = 1.0f / float(k_gathers);
             rec.mu[i] += c.mu * g;
