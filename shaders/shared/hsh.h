@@ -53,6 +53,17 @@ INLINE float hsh_legendre(int l, int m, float x) {
   return p;
 }
 
+// The angle a + b from (cos a, sin a) and (cos b, sin b): the azimuthal factors cos(m phi),
+// sin(m phi) are built by repeated turns.
+INLINE vec2 hsh_turn(vec2 a, vec2 b) { return vec2(a.x * b.x - a.y * b.y, a.y * b.x + a.x * b.y); }
+
+// (cos m a, sin m a) from (cos a, sin a), m >= 0.
+INLINE vec2 hsh_multiple_angle(vec2 cs, int m) {
+  vec2 r = vec2(1.0f, 0.0f);
+  for (int i = 0; i < m; ++i) r = hsh_turn(r, cs);
+  return r;
+}
+
 // (cos phi, sin phi) of a direction; (1, 0) on the pole, where every m != 0 function is 0.
 INLINE vec2 hsh_azimuth(vec3 w) {
   float rho = sqrt(w.x * w.x + w.y * w.y);
@@ -65,9 +76,7 @@ INLINE float hsh_basis(int l, int m, vec3 w) {
   int am = abs(m);
   float v = hsh_normalization(l, m) * hsh_legendre(l, am, x);
   if (m == 0) return v;
-  vec2 e = hsh_azimuth(w);
-  vec2 em = vec2(1.0f, 0.0f);  // (cos m phi, sin m phi) by repeated rotation
-  for (int i = 0; i < am; ++i) em = vec2(em.x * e.x - em.y * e.y, em.y * e.x + em.x * e.y);
+  vec2 em = hsh_multiple_angle(hsh_azimuth(w), am);  // (cos m phi, sin m phi)
   return k_sqrt2 * v * (m > 0 ? em.x : em.y);
 }
 
@@ -84,7 +93,7 @@ INLINE void hsh_eval(uint order, vec3 w, OUT_ARRAY(float, h, k_hsh_max_count)) {
   for (int m = 0; m < n; ++m) {
     if (m > 0) {
       pmm *= -float(2 * m - 1) * s;
-      em = vec2(em.x * e.x - em.y * e.y, em.y * e.x + em.x * e.y);
+      em = hsh_turn(em, e);
     }
     float p_prev = 0.0f;  // P_{l-1}^m (0 at l = m, which the recurrence's first step needs)
     float p = pmm;        // P_l^m
@@ -112,7 +121,7 @@ INLINE void hsh_rotate_z(uint order, vec2 cs, INOUT_ARRAY(float, c, k_hsh_max_co
   int n = int(order);
   vec2 em = vec2(1.0f, 0.0f);
   for (int m = 1; m < n; ++m) {
-    em = vec2(em.x * cs.x - em.y * cs.y, em.y * cs.x + em.x * cs.y);
+    em = hsh_turn(em, cs);
     for (int l = m; l < n; ++l) {
       uint ip = hsh_index(l, m);
       uint ineg = hsh_index(l, -m);

@@ -67,7 +67,7 @@ INLINE vec3 rc_reflected(RcBsdfTable t, float roughness, vec3 wo, uint record) {
   vec3 sum = vec3(0.0f);
   vec2 em = vec2(1.0f, 0.0f);  // (cos m phi_o, sin m phi_o)
   for (int m = 0; m < n; ++m) {
-    if (m > 0) em = vec2(em.x * e.x - em.y * e.y, em.y * e.x + em.x * e.y);
+    if (m > 0) em = hsh_turn(em, e);
     for (int l = m; l < n; ++l) {
       vec3 f = rc_bsdf_coefficient(t, sp, cp, rc_even_index(l, m));
       vec3 turned = m == 0 ? rc_record_mu(record, hsh_index(l, 0))

@@ -54,13 +54,6 @@ INLINE vec3 rc_turned_mu(uint record, int l, int m, vec2 cs_m, vec3 n, vec2 offs
   return m > 0 ? c * cs_m.x + s * cs_m.y : s * cs_m.x - c * cs_m.y;
 }
 
-// (cos m a, sin m a) from (cos a, sin a).
-INLINE vec2 rc_multiple_angle(vec2 cs, int m) {
-  vec2 r = vec2(1.0f, 0.0f);
-  for (int i = 0; i < m; ++i) r = vec2(r.x * cs.x - r.y * cs.y, r.y * cs.x + r.x * cs.y);
-  return r;
-}
-
 // L_o at a query point (wo in the query's frame) from a record whose frame is e away and whose
 // position is `offset` away in its tangent plane (rc_cosine_mu).
 INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, vec3 wo, uint record, RcEuler e,
@@ -71,7 +64,7 @@ INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, 
   vec3 cp = rc_cos_position(t, wo.z);
   // The BSDF turned by phi_o + gamma.
   vec2 eo = hsh_azimuth(wo);
-  vec2 turn = vec2(eo.x * e.gamma.x - eo.y * e.gamma.y, eo.y * e.gamma.x + eo.x * e.gamma.y);
+  vec2 turn = hsh_turn(eo, e.gamma);
   // Tilt slices either side of beta (beyond max_tilt, the last: callers keep beta below it).
   float x = r.samples > 1u && r.max_tilt > 0.0f ? clamp(e.beta / r.max_tilt, 0.0f, 1.0f) * float(r.samples - 1u) : 0.0f;
   uint s0 = uint(min(floor(x), float(r.samples - 1u)));
@@ -83,7 +76,7 @@ INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, 
   // matrix entry.
   vec3 u[k_hsh_max_count];
   for (int m = 0; m < n; ++m) {
-    vec2 cm = rc_multiple_angle(e.alpha, m);
+    vec2 cm = hsh_multiple_angle(e.alpha, m);
     for (int l = m; l < n; ++l) {
       u[hsh_index(l, m)] = rc_turned_mu(record, l, m, cm, e.normal, offset);
       if (m > 0) u[hsh_index(l, -m)] = rc_turned_mu(record, l, -m, cm, e.normal, offset);
@@ -91,7 +84,7 @@ INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, 
   }
   vec3 sum = vec3(0.0f);
   for (int mi = 0; mi < n; ++mi) {
-    vec2 ci = rc_multiple_angle(turn, mi);
+    vec2 ci = hsh_multiple_angle(turn, mi);
     for (int li = mi; li < n; ++li) {
       vec3 fb = rc_bsdf_coefficient(t, sp, cp, rc_even_index(li, mi));
       // f's cos-type coefficient (li, mi) is fb cos(mi turn), its sin-type (li, -mi) fb sin.

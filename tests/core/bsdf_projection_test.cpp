@@ -22,6 +22,7 @@
 #include "rc/record_reads.h"
 #include "support/hemisphere_quadrature.h"
 #include "support/materials.h"
+#include "util/hammersley.h"
 
 namespace {
 using namespace icvk;
@@ -98,13 +99,8 @@ glm::dvec3 albedo(const Bsdf& b, glm::vec3 wo) {
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   glm::dvec3 a(0.0);
   for (uint32_t i = 0; i < k_n; ++i) {
-    uint32_t r = i;
-    r = (r << 16u) | (r >> 16u);
-    r = ((r & 0x55555555u) << 1u) | ((r & 0xAAAAAAAAu) >> 1u);
-    r = ((r & 0x33333333u) << 2u) | ((r & 0xCCCCCCCCu) >> 2u);
-    r = ((r & 0x0F0F0F0Fu) << 4u) | ((r & 0xF0F0F0F0u) >> 4u);
-    r = ((r & 0x00FF00FFu) << 8u) | ((r & 0xFF00FF00u) >> 8u);
-    glm::vec3 u(unit(rng), (float(i) + 0.5f) / float(k_n), float(double(r) / 4294967296.0));
+    glm::vec2 h = icvk::hammersley(i, k_n);
+    glm::vec3 u(unit(rng), h.x, h.y);
     a += glm::dvec3(bsdf_sample(b, wo, glm::min(u, glm::vec3(0.99999994f))).weight);
   }
   return a / double(k_n);
