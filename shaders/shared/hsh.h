@@ -30,7 +30,11 @@ INLINE int hsh_band(uint index) { return int(floor(sqrt(float(index) + 0.5f))); 
 INLINE float hsh_normalization(int l, int m) {
   int am = abs(m);
   float ratio = 1.0f;  // (l - |m|)! / (l + |m|)!, as a product so it never overflows
-  for (int k = l - am + 1; k <= l + am; ++k) ratio /= float(k);
+  // A fixed trip count here and in hsh_legendre (lavapipe's loop cap: see hsh_multiple_angle).
+  for (int i = 0; i < 2 * int(k_hsh_max_order); ++i) {
+    int k = l - am + 1 + i;
+    if (k <= l + am) ratio /= float(k);
+  }
   return sqrt(float(2 * l + 1) * ratio / k_two_pi);
 }
 
@@ -39,16 +43,20 @@ INLINE float hsh_legendre(int l, int m, float x) {
   float pmm = 1.0f;
   float s = sqrt(max(0.0f, (1.0f - x) * (1.0f + x)));
   float odd = 1.0f;
-  for (int i = 1; i <= m; ++i) {
-    pmm *= -odd * s;
-    odd += 2.0f;
+  for (int i = 1; i < int(k_hsh_max_order); ++i) {
+    if (i <= m) {
+      pmm *= -odd * s;
+      odd += 2.0f;
+    }
   }
   float p_prev = 0.0f;
   float p = pmm;
-  for (int k = m + 1; k <= l; ++k) {
-    float next = (x * float(2 * k - 1) * p - float(k + m - 1) * p_prev) / float(k - m);
-    p_prev = p;
-    p = next;
+  for (int k = 1; k < int(k_hsh_max_order); ++k) {
+    if (k > m && k <= l) {
+      float next = (x * float(2 * k - 1) * p - float(k + m - 1) * p_prev) / float(k - m);
+      p_prev = p;
+      p = next;
+    }
   }
   return p;
 }
@@ -57,10 +65,19 @@ INLINE float hsh_legendre(int l, int m, float x) {
 // sin(m phi) are built by repeated turns.
 INLINE vec2 hsh_turn(vec2 a, vec2 b) { return vec2(a.x * b.x - a.y * b.y, a.y * b.x + a.x * b.y); }
 
-// (cos m a, sin m a) from (cos a, sin a), m >= 0.
+// (cos m a, sin m a) from (cos a, sin a), 0 <= m < k_hsh_max_order.
+// Every loop of this file has a fixed trip count, its steps switched by a condition, so that the
+// driver unrolls it. lavapipe ends every loop of an invocation once its loops have run 65535
+// iterations in total, silently (docs/architecture.md), and counts each loop's iterations for the
+// whole SIMD batch: with data-dependent bounds, the record kernel (a lane per coefficient, each
+// summing 1026 strata with three basis functions each) ran past the cap from coefficient (4, 4)
+// on, and its coefficients and then its sums came out wrong while the probes' few evaluations
+// were right (tests/gpu/rc_cache_test.cpp).
 INLINE vec2 hsh_multiple_angle(vec2 cs, int m) {
   vec2 r = vec2(1.0f, 0.0f);
-  for (int i = 0; i < m; ++i) r = hsh_turn(r, cs);
+  for (int i = 0; i < int(k_hsh_max_order) - 1; ++i) {
+    if (i < m) r = hsh_turn(r, cs);
+  }
   return r;
 }
 

@@ -37,27 +37,42 @@ ICVK_BEGIN
 
 // Coefficient `index` of L cos theta_q in the record's frame at the query (n: the query's normal
 // there; offset: the query's position less the record's, along the record's tangent and
-// bitangent): mu extrapolated by its translational gradients, then the cosine changed.
-INLINE vec3 rc_cosine_mu(uint record, uint index, vec3 n, vec2 offset) {
-  vec3 mu = rc_record_mu(record, index) + rc_record_trans_x(record, index) * offset.x +
-            rc_record_trans_y(record, index) * offset.y;
+// bitangent): mu extrapolated by its translational gradients, then the cosine changed. The
+// gradients are capped as rc_splat.comp asks (RcGradientCap; none: rc_no_gradient_cap()).
+struct RcGradientCap {
+  vec3 scale;         // per channel, every coefficient's gradient times this
+  vec3 max_gradient;  // then each one's length at most this, per channel
+};
+INLINE RcGradientCap rc_no_gradient_cap() {
+  RcGradientCap c;
+  c.scale = vec3(1.0f);
+  c.max_gradient = vec3(3.0e38f);
+  return c;
+}
+INLINE vec3 rc_cosine_mu(uint record, uint index, vec3 n, vec2 offset, RcGradientCap cap) {
+  vec3 gx = rc_record_trans_x(record, index) * cap.scale;
+  vec3 gy = rc_record_trans_y(record, index) * cap.scale;
+  vec3 len = sqrt(gx * gx + gy * gy);
+  vec3 m = cap.max_gradient;
+  vec3 scale = vec3(len.x > m.x ? m.x / len.x : 1.0f, len.y > m.y ? m.y / len.y : 1.0f, len.z > m.z ? m.z / len.z : 1.0f);
+  vec3 mu = rc_record_mu(record, index) + (gx * offset.x + gy * offset.y) * scale;
   return mu * n.z + rc_record_rot_x(record, index) * n.x + rc_record_rot_y(record, index) * n.y;
 }
 
 // Coefficient (l, m) of Z(-alpha) applied to rc_cosine_mu.
-INLINE vec3 rc_turned_mu(uint record, int l, int m, vec2 cs_m, vec3 n, vec2 offset) {
-  if (m == 0) return rc_cosine_mu(record, hsh_index(l, 0), n, offset);
+INLINE vec3 rc_turned_mu(uint record, int l, int m, vec2 cs_m, vec3 n, vec2 offset, RcGradientCap cap) {
+  if (m == 0) return rc_cosine_mu(record, hsh_index(l, 0), n, offset, cap);
   int am = abs(m);
-  vec3 c = rc_cosine_mu(record, hsh_index(l, am), n, offset);
-  vec3 s = rc_cosine_mu(record, hsh_index(l, -am), n, offset);
+  vec3 c = rc_cosine_mu(record, hsh_index(l, am), n, offset, cap);
+  vec3 s = rc_cosine_mu(record, hsh_index(l, -am), n, offset, cap);
   // The turn by -alpha: (c, s) -> (c cos + s sin, -c sin + s cos) of m alpha.
   return m > 0 ? c * cs_m.x + s * cs_m.y : s * cs_m.x - c * cs_m.y;
 }
 
 // L_o at a query point (wo in the query's frame) from a record whose frame is e away and whose
-// position is `offset` away in its tangent plane (rc_cosine_mu).
+// position is `offset` away in its tangent plane (rc_cosine_mu, with its gradient cap).
 INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, vec3 wo, uint record, RcEuler e,
-                                 vec2 offset) {
+                                 vec2 offset, RcGradientCap cap) {
   if (wo.z <= 0.0f) return vec3(0.0f);
   int n = int(t.order);
   vec3 sp = rc_slice_position(t, roughness);
@@ -70,16 +85,19 @@ INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, 
   uint s0 = uint(min(floor(x), float(r.samples - 1u)));
   uint s1 = min(s0 + 1u, r.samples - 1u);
   float f = x - float(s0);
-  uint size = rc_tilt_slice_size(t.order);
-  uint ne = rc_even_count(t.order), no = rc_odd_count(t.order);
+  // The tilt table is of the records' order r.order (>= t.order, the material's): T's rows are the
+  // material's coefficients, its columns all the record's, so no record coefficient is dropped.
+  int nr = int(r.order);
+  uint size = rc_tilt_slice_size(r.order);
+  uint ne = rc_even_count(r.order), no = rc_odd_count(r.order);
   // Z(-alpha) of the query-cosine coefficients, once per coefficient (by hsh_index), not once per
   // matrix entry.
   vec3 u[k_hsh_max_count];
-  for (int m = 0; m < n; ++m) {
+  for (int m = 0; m < nr; ++m) {
     vec2 cm = hsh_multiple_angle(e.alpha, m);
-    for (int l = m; l < n; ++l) {
-      u[hsh_index(l, m)] = rc_turned_mu(record, l, m, cm, e.normal, offset);
-      if (m > 0) u[hsh_index(l, -m)] = rc_turned_mu(record, l, -m, cm, e.normal, offset);
+    for (int l = m; l < nr; ++l) {
+      u[hsh_index(l, m)] = rc_turned_mu(record, l, m, cm, e.normal, offset, cap);
+      if (m > 0) u[hsh_index(l, -m)] = rc_turned_mu(record, l, -m, cm, e.normal, offset, cap);
     }
   }
   vec3 sum = vec3(0.0f);
@@ -91,8 +109,8 @@ INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, 
       vec3 acc_even = vec3(0.0f);
       vec3 acc_odd = vec3(0.0f);
       uint row_e = rc_even_index(li, mi);
-      for (int mj = 0; mj < n; ++mj) {
-        for (int lj = mj; lj < n; ++lj) {
+      for (int mj = 0; mj < nr; ++mj) {
+        for (int lj = mj; lj < nr; ++lj) {
           uint ie = row_e * ne + rc_even_index(lj, mj);
           float te = mix(rc_tilt_entry(r.base + s0 * size + ie), rc_tilt_entry(r.base + s1 * size + ie), f);
           acc_even += te * u[hsh_index(lj, mj)];

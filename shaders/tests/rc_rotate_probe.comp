@@ -42,5 +42,5 @@ void main() {
   r.max_tilt = header.w;
   RcEuler e = rc_euler(data[f].xyz, data[f + 1u].xyz, data[f + 2u].xyz, data[f + 3u].xyz, data[f + 4u].xyz,
                        data[f + 5u].xyz);
-  values[i] = vec4(rc_reflected_rotated(t, r, params.fparams.w, data[i].xyz, 0u, e, data[f + 7u].xy), 0.0f);
+  values[i] = vec4(rc_reflected_rotated(t, r, params.fparams.w, data[i].xyz, 0u, e, data[f + 7u].xy, rc_no_gradient_cap()), 0.0f);
 }

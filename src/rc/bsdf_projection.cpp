@@ -1,5 +1,8 @@
 #include "rc/bsdf_projection.h"
 
+#include <atomic>
+#include <thread>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -87,17 +90,26 @@ BsdfTable tabulate_bsdf(const gpu::GpuMaterial& m, uint32_t features, const Bsdf
   t.header.slices = std::max(shape.slices, 1u);
   t.header.roughness_lo = shape.roughness_lo;
   t.header.roughness_hi = t.header.slices > 1 ? shape.roughness_hi : shape.roughness_lo;
-  uint32_t even = gpu::rc_even_count(t.header.order);
-  t.texels.reserve(size_t(t.header.slices) * t.header.cos_samples * even);
-  for (uint32_t s = 0; s < t.header.slices; ++s) {
-    float f = t.header.slices > 1 ? float(s) / float(t.header.slices - 1) : 0.0f;
-    float roughness = t.header.roughness_lo + f * (t.header.roughness_hi - t.header.roughness_lo);
-    gpu::Bsdf b = bsdf_with_roughness(m, features, roughness);
-    for (uint32_t i = 0; i < t.header.cos_samples; ++i) {
-      float cos_o = (float(i) + 0.5f) / float(t.header.cos_samples);
-      for (glm::vec3 c : project_bsdf(b, cos_o, t.header.order, shape.samples)) t.texels.emplace_back(c, 0.0f);
+  const uint32_t even = gpu::rc_even_count(t.header.order);
+  const uint32_t rows = t.header.slices * t.header.cos_samples;
+  t.texels.assign(size_t(rows) * even, glm::vec4(0.0f));
+  // Rows (slice, cos theta_o) are independent: spread over the host's threads.
+  std::atomic<uint32_t> next{0};
+  const auto work = [&] {
+    for (uint32_t row; (row = next.fetch_add(1)) < rows;) {
+      const uint32_t s = row / t.header.cos_samples, i = row % t.header.cos_samples;
+      const float f = t.header.slices > 1 ? float(s) / float(t.header.slices - 1) : 0.0f;
+      const float roughness = t.header.roughness_lo + f * (t.header.roughness_hi - t.header.roughness_lo);
+      const gpu::Bsdf b = bsdf_with_roughness(m, features, roughness);
+      const float cos_o = (float(i) + 0.5f) / float(t.header.cos_samples);
+      const std::vector<glm::vec3> c = project_bsdf(b, cos_o, t.header.order, shape.samples);
+      for (uint32_t e = 0; e < even; ++e) t.texels[size_t(row) * even + e] = glm::vec4(c[e], 0.0f);
     }
-  }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned w = 1; w < std::max(1u, std::thread::hardware_concurrency()); ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& th : pool) th.join();
   return t;
 }
 

@@ -1,5 +1,8 @@
 #include "rc/hsh_rotation.h"
 
+#include <atomic>
+#include <thread>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -26,9 +29,12 @@ TiltTable tabulate_tilts(uint32_t order, uint32_t samples, float max_tilt, uint3
   gauss_legendre(int(cos_nodes), gx, gw);
   const uint32_t phi_nodes = 2 * cos_nodes;
   const double dphi = 2.0 * std::numbers::pi / phi_nodes;
+  // The tilts are independent: spread over the host's threads (each has its own sums).
+  std::atomic<uint32_t> next{0};
+  const auto work = [&] {
   float hq[gpu::k_hsh_max_count], hr[gpu::k_hsh_max_count];
   std::vector<double> even(size_t(ne) * ne), odd(size_t(no) * no);
-  for (uint32_t s = 0; s < t.header.samples; ++s) {
+  for (uint32_t s; (s = next.fetch_add(1)) < t.header.samples;) {
     const double beta = double(max_tilt) * s / double(t.header.samples - 1);
     const double cb = std::cos(beta), sb = std::sin(beta);
     std::fill(even.begin(), even.end(), 0.0);
@@ -62,6 +68,11 @@ TiltTable tabulate_tilts(uint32_t order, uint32_t samples, float max_tilt, uint3
     for (size_t i = 0; i < even.size(); ++i) out[i] = float(even[i]);
     for (size_t i = 0; i < odd.size(); ++i) out[even.size() + i] = float(odd[i]);
   }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned w = 1; w < std::max(1u, std::thread::hardware_concurrency()); ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& th : pool) th.join();
   return t;
 }
 

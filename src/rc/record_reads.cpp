@@ -43,7 +43,7 @@ glm::vec3 rotated_reflected(const BsdfTable& table, const TiltTable& tilts, floa
   t_reads = Reads{&table.texels, &tilts.entries, &record, record.mu};
   gpu::RcEuler e = gpu::rc_euler(record_frame[0], record_frame[1], record_frame[2], query_frame[0], query_frame[1],
                                  query_frame[2]);
-  glm::vec3 l = gpu::rc_reflected_rotated(table.header, tilts.header, roughness, wo, 0u, e, offset);
+  glm::vec3 l = gpu::rc_reflected_rotated(table.header, tilts.header, roughness, wo, 0u, e, offset, gpu::rc_no_gradient_cap());
   t_reads = Reads{};
   return l;
 }
