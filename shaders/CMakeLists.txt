@@ -20,7 +20,11 @@ set(ICVK_PASS_SHADERS
   passes/cache_select.comp
   passes/cache_scan.comp
   passes/cache_bin.comp
-  passes/cache_shape.comp)
+  passes/cache_shape.comp
+  passes/rc_select.comp
+  passes/rc_sample.comp
+  passes/rc_splat.comp
+  passes/rc_resolve.comp)
 
 # Kernels used only by tests: embedded into the test binaries, never into icvk.
 set(ICVK_TEST_SHADERS

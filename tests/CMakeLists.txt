@@ -88,6 +88,7 @@ add_executable(icvk_gpu_tests
   gpu/traverse_dispatch_test.cpp
   gpu/render_test.cpp
   gpu/ic_test.cpp
+  gpu/rc_cache_test.cpp
   gpu/reference_test.cpp
   gpu/hard_case_test.cpp
   gpu/method_table_test.cpp)

@@ -44,22 +44,30 @@ uint32_t div_up(uint64_t a, uint64_t b) { return static_cast<uint32_t>((a + b - 
 
 }  // namespace
 
-const std::vector<VkDescriptorType>& CacheBuilder::binding_types() {
-  static const std::vector<VkDescriptorType> types = [] {
+const std::vector<VkDescriptorType>& CacheBuilder::binding_types() const {
+  // A diffuse scene's kernels keep the irradiance cache's layout: the radiance bindings exist only
+  // for the radiance kind.
+  static const auto types_up_to = [](uint32_t count) {
     std::vector<VkDescriptorType> t(k_render_bindings.begin(), k_render_bindings.begin() + ICVK_BINDING_IC_SITES);
-    t.resize(ICVK_IC_BINDING_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    t.resize(count, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     return t;
-  }();
-  return types;
+  };
+  static const std::vector<VkDescriptorType> irradiance = types_up_to(ICVK_IC_BINDING_COUNT);
+  static const std::vector<VkDescriptorType> radiance = types_up_to(ICVK_RC_BINDING_COUNT);
+  return radiance_ ? radiance : irradiance;
 }
 
 CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables,
                            const gpu::FrameUniforms& frame, const RenderBuffers& buffers, const IcSettings& settings,
-                           const gpu::IcPush& push, vk::TimingTable& timings, const RecordKind& kind)
+                           const gpu::IcPush& push, vk::TimingTable& timings, const RecordKind& kind,
+                           const RadianceTables* radiance)
     : ctx_(ctx),
       pipelines_(pipelines),
       tables_(tables),
       kind_(kind),
+      radiance_(kind.reflect_kernel ? radiance : nullptr),
+      rc_order_(radiance_ ? radiance_->order : 0u),
+      coefficient_floats_(size_t{rc_order_} * rc_order_ * kind.coefficient_bytes / sizeof(float)),
       frame_(frame),
       buffers_(buffers),
       settings_(settings),
@@ -94,6 +102,8 @@ CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, con
     throw std::runtime_error(ctx.info().name + " has " + std::to_string(ctx.info().max_shared_memory) +
                              " bytes of compute shared memory; the irradiance cache's record kernel needs " +
                              std::to_string(shared_bytes));
+  if (kind_.reflect_kernel && !radiance_) throw std::invalid_argument("radiance records need their tables (RadianceTables)");
+  if (radiance_ && rc_order_ == 0) throw std::invalid_argument("radiance records need an order of at least 1");
   const uint64_t record_bytes = uint64_t{capacity_} * kind_.record_bytes;
   if (record_bytes > ctx.info().max_storage_buffer_range)
     throw std::runtime_error("the irradiance cache's " + std::to_string(capacity_) + " records need " +
@@ -105,6 +115,19 @@ CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, con
   // The budget search keeps Hessian records raw per site, a site traced once over its tries: at
   // most one raw record per pixel, as far as a storage buffer reaches.
   const bool use_memo = settings.target_records > 0 && kind_.needs_shape(push_);
+  if (use_memo && radiance_)
+    throw std::invalid_argument("--ic-records with --ic-metric hessian keeps raw records per site, which radiance records "
+                                "do not support yet; drop --ic-records, use another metric, or --no-radiance-cache");
+  if (radiance_) {
+    const uint64_t bytes = uint64_t{capacity_} * coefficient_floats_ * sizeof(float);
+    if (bytes > ctx.info().max_storage_buffer_range)
+      throw std::runtime_error("the radiance cache's " + std::to_string(capacity_) + " records of order " +
+                               std::to_string(rc_order_) + " need " + std::to_string(bytes >> 20) +
+                               " MiB of coefficients, more than a storage buffer may span on " + ctx.info().name +
+                               " (a lower --rc-order or --ic-max-records)");
+    coefficients_ = storage(ctx, bytes, "rc coefficients");
+    rc_result_ = image_buffer(ctx, pixels_, "rc result");
+  }
   raw_capacity_ = use_memo ? static_cast<uint32_t>(std::min<uint64_t>(pixels_, ctx.info().max_storage_buffer_range / kind_.record_bytes))
                        : 0u;
   raw_ = storage(ctx, size_t{raw_capacity_} * kind_.record_bytes, "ic raw records");
@@ -125,14 +148,19 @@ std::vector<vk::Binding> CacheBuilder::bindings() const {
   for (const vk::Buffer* buffer : {&sites_, &records_gpu_, &tile_ranges_, &tile_entries_, &result_, &direct_, &image_,
                                    &counters_, &taken_, &memo_, &select_, &groups_, &raw_, &tile_rects_, &tile_cursor_})
     b.push_back(vk::Binding::storage(*buffer));
+  if (radiance_)
+    for (const vk::Buffer* buffer : {&coefficients_, &radiance_->materials, &radiance_->texels, &radiance_->tilts, &rc_result_})
+      b.push_back(vk::Binding::storage(*buffer));
   return b;
 }
 
 const vk::ComputePipeline& CacheBuilder::kernel(const char* shader, uint32_t switches,
                                                 const std::vector<vk::SpecConstant>& extra, uint32_t push_size,
                                                 uint32_t local_size) const {
+  std::vector<vk::SpecConstant> constants = extra;
+  if (radiance_) constants.push_back({ICVK_SPEC_RC_ORDER, rc_order_});
   return render_pipeline(pipelines_, shader, KernelSwitches{tables_.feature_mask, push_.flags, switches, push_.metric},
-                         binding_types(), push_size, extra, local_size);
+                         binding_types(), push_size, constants, local_size);
 }
 
 gpu::IcCounters CacheBuilder::counters() const {
@@ -318,6 +346,13 @@ bool CacheBuilder::splat(bool with_value, const glm::vec3& fallback, const std::
     const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(pipeline, n);
     batch.dispatch(pipeline, std::span<const vk::Binding>(b), p, grid.x, grid.y);
     batch.end_pass();
+    if (with_value && kind_.reflect_kernel) {
+      // The same pixels' reflected light (it reads the records, not the splat's result).
+      const vk::ComputePipeline& reflect = kernel(kind_.reflect_kernel, kind_.interpolate_switches);
+      batch.begin_pass("rc splat");
+      batch.dispatch(reflect, std::span<const vk::Binding>(b), p, grid.x, grid.y);
+      batch.end_pass();
+    }
     submit_slice(batch, name, n);
     first += n;
     if (first < all && keep_going && !keep_going()) return false;
@@ -531,9 +566,24 @@ void CacheBuilder::keep_finished_records(const gpu::IcCounters& c) {
       ctx_, c.level_sites, size_t{c.level_first} * sizeof(gpu::IcRecord));
   const std::vector<glm::uvec4> sites =
       sites_.download<glm::uvec4>(ctx_, c.level_sites, size_t{c.level_first} * sizeof(glm::uvec4));
+  // Radiance records' coefficients move with their records.
+  std::vector<float> coefficients;
+  const std::vector<float> level_coefficients = radiance_ ? this->coefficients(c.level_first, c.level_sites) : std::vector<float>{};
   for (size_t i = 0; i < level.size(); ++i)
-    if (sites[i].w & gpu::k_ic_site_made) kept.push_back(level[i]);
+    if (sites[i].w & gpu::k_ic_site_made) {
+      kept.push_back(level[i]);
+      if (radiance_)
+        coefficients.insert(coefficients.end(), level_coefficients.begin() + i * coefficient_floats_,
+                            level_coefficients.begin() + (i + 1) * coefficient_floats_);
+    }
+  if (!coefficients.empty())
+    coefficients_.upload(ctx_, std::span<const float>(coefficients), size_t{c.level_first} * coefficient_floats_ * sizeof(float));
   set_records(kept);
+}
+
+std::vector<float> CacheBuilder::coefficients(uint32_t first, uint32_t count) const {
+  if (!radiance_ || count == 0) return {};
+  return coefficients_.download<float>(ctx_, size_t{count} * coefficient_floats_, size_t{first} * coefficient_floats_ * sizeof(float));
 }
 
 // ---- The record budget ----

@@ -23,6 +23,7 @@
 
 #include "ic/cache_build_steps.h"
 #include "ic/ic_settings.h"
+#include "ic/radiance_tables.h"
 #include "ic/record_kind.h"
 #include "render/render_passes.h"
 #include "util/slice_budget.h"
@@ -33,7 +34,8 @@ class CacheBuilder {
  public:
   CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables,
                const gpu::FrameUniforms& frame, const RenderBuffers& buffers, const IcSettings& settings,
-               const gpu::IcPush& push, vk::TimingTable& timings, const RecordKind& kind = irradiance_records());
+               const gpu::IcPush& push, vk::TimingTable& timings, const RecordKind& kind = irradiance_records(),
+               const RadianceTables* radiance = nullptr);
 
   // Pass 1 (with a record budget, build_to_budget). Returns false when progress asked to stop
   // (the records made so far stay).
@@ -41,8 +43,10 @@ class CacheBuilder {
   // One coarse-to-fine build at the current knob, adding to the records there are.
   bool build_levels(IcStats& stats, std::vector<PassTime>& host_passes, const CacheProgress& progress);
 
-  // Pass 2 (with_value) or the coverage alone into result(): xyz E, w the weight sum. With a slice
-  // budget, in slices, asking keep_going between them; false when it said stop.
+  // Pass 2 (with_value) or the coverage alone into result(): xyz E, w the weight sum; with_value
+  // and a view-dependent kind (radiance records) also the light each pixel reflects into
+  // rc_result() (rc_splat.comp). With a slice budget, in slices, asking keep_going between them;
+  // false when it said stop.
   bool splat(bool with_value, const glm::vec3& fallback, const std::function<bool()>& keep_going = {});
 
   // Cuts the build's and the splat's dispatches to `budget` (null: one submission a level, the
@@ -61,6 +65,12 @@ class CacheBuilder {
   // Records for `sites` (pixel indices) computed on the GPU but not added to the cache (the
   // reference and tests). At most the cache's capacity of sites.
   std::vector<gpu::IcRecord> compute_records(const std::vector<uint32_t>& sites, uint32_t level, uint64_t* rays = nullptr);
+  // Radiance records: the coefficients of records [first, first + count) (order^2 each,
+  // gpu::k_rc_coefficient_floats floats per coefficient), as the record kernel wrote them; and
+  // the records' order (0 for irradiance records).
+  std::vector<float> coefficients(uint32_t first, uint32_t count) const;
+  uint32_t rc_order() const { return rc_order_; }
+  const RecordKind& kind() const { return kind_; }
   const gpu::IcPush& push() const { return push_; }
   const IcSettings& settings() const { return settings_; }
   // The budget search's knob: eps for the Hessian metric, a otherwise (ic_settings.h).
@@ -69,8 +79,10 @@ class CacheBuilder {
   vk::Buffer& result() { return result_; }
   vk::Buffer& direct() { return direct_; }
   vk::Buffer& image() { return image_; }
+  vk::Buffer& rc_result() { return rc_result_; }
   std::vector<vk::Binding> bindings() const;
-  static const std::vector<VkDescriptorType>& binding_types();
+  // The kernels' bindings: the irradiance cache's, and with radiance records theirs too.
+  const std::vector<VkDescriptorType>& binding_types() const;
   // The pipeline of one of the kind's kernels, specialized with the scene's features, the cache
   // switches in `switches` and `extra` constants.
   const vk::ComputePipeline& kernel(const char* shader, uint32_t switches, const std::vector<vk::SpecConstant>& extra = {},
@@ -112,6 +124,9 @@ class CacheBuilder {
   vk::PipelineLibrary& pipelines_;
   const SceneTables& tables_;
   const RecordKind& kind_;
+  const RadianceTables* radiance_;
+  uint32_t rc_order_;
+  size_t coefficient_floats_;  // per record
   gpu::FrameUniforms frame_;
   const RenderBuffers& buffers_;
   IcSettings settings_;
@@ -127,6 +142,7 @@ class CacheBuilder {
   LevelHook level_hook_;
   vk::Buffer sites_, records_gpu_, tile_ranges_, tile_entries_, result_, direct_, image_;
   vk::Buffer counters_, taken_, memo_, select_, groups_, raw_, tile_rects_, tile_cursor_;
+  vk::Buffer coefficients_, rc_result_;  // radiance records only
 };
 
 // The record-budget search (IcSettings::target_records): builds until the record count is within

@@ -4,8 +4,10 @@
 #include <bit>
 #include <chrono>
 #include <limits>
+#include <memory>
 
 #include "ic/cache_builder.h"
+#include "ic/radiance_tables.h"
 #include "ic/record_overlay.h"
 #include "shared/bvh_layout.h"
 #include "shared/features.h"
@@ -34,27 +36,35 @@ class IcSteps final : public CacheSteps {
         frame_(frame),
         timings_(timings),
         glossy_((tables.feature_mask & gpu::k_feature_glossy) != 0u),
-        builder_(ctx, pipelines, tables, frame, buffers, checked(options.ic, glossy_),
-                 ic_push(options.ic, 2.0f * tables.scene_radius, effective_max_depth(options)), timings) {
+        plan_(plan_radiance_records(tables, checked(options.ic, glossy_))),
+        kind_(record_kind_for(tables.features, plan_.order)),
+        radiance_(plan_.order > 0 ? std::make_unique<RadianceTables>(ctx, tables, plan_) : nullptr),
+        builder_(ctx, pipelines, tables, frame, buffers, options.ic,
+                 ic_push(options.ic, 2.0f * tables.scene_radius, effective_max_depth(options)), timings,
+                 kind_ ? *kind_ : irradiance_records(), radiance_.get()) {
     // The direct pass (emission seen, one-bounce light) per pixel, unless the records hold it. On
-    // glossy surfaces it also path-traces the indirect light of the BSDF's non-Lambertian rest, which
-    // the irradiance records cannot serve (shared/path_tracer.h direct_sample): slower, never wrong.
+    // glossy surfaces the radiance records do not serve, it also path-traces the indirect light of
+    // the BSDF's non-Lambertian rest (shared/path_tracer.h direct_sample): slower, never wrong.
     if (!options.ic.cache_direct) direct_ = &render_pipeline(pipelines, "passes/direct", tables.feature_mask);
-    // The scene's features decide which record passes run (record_kinds_for): with nothing that
-    // reflects light, none does, and no record pipeline is made.
-    const std::vector<const RecordKind*> kinds = record_kinds_for(tables.features);
-    irradiance_ = std::find(kinds.begin(), kinds.end(), &irradiance_records()) != kinds.end();
+    if (options.ic_initial_records && radiance_)
+      throw std::invalid_argument(
+          "the cache file holds irradiance records, and this glossy scene's cache makes radiance records (their "
+          "coefficients are not in the file yet); render it without --cache-in, or with --no-radiance-cache");
     if (options.ic_initial_records) builder_.set_records(*options.ic_initial_records);
   }
 
   const vk::ComputePipeline* direct_pipeline() const override { return direct_; }
-  uint32_t direct_flags() const override { return glossy_ ? gpu::k_sample_glossy_indirect : 0u; }
+  // The rest is path-traced when some glossy lobe has no radiance records; where the records serve
+  // a pixel, the resolve then takes the direct pass's direct light alone.
+  uint32_t direct_flags() const override {
+    return glossy_ && (!radiance_ || plan_.any_unserved_glossy) ? gpu::k_sample_glossy_indirect : 0u;
+  }
   void set_slice_budget(SliceBudget* budget) override { builder_.set_slice_budget(budget); }
   void set_level_hook(std::function<bool(uint32_t, uint32_t)> hook) override { builder_.set_level_hook(std::move(hook)); }
 
   bool build(RenderResult& r, const CacheProgress& progress) override {
     r.ic.initial_records = options_.ic_initial_records ? static_cast<uint32_t>(options_.ic_initial_records->size()) : 0u;
-    if (options_.ic_records_only || !irradiance_) {
+    if (options_.ic_records_only || !kind_) {
       r.ic.records = static_cast<uint32_t>(builder_.records().size());
       r.ic.strata = ic_strata(options_.ic.rays);  // the settings' (the build, skipped here, would set it)
       return true;
@@ -73,6 +83,15 @@ class IcSteps final : public CacheSteps {
   void resolve(const RenderAccumulators& acc, RenderResult& r) override;
 
  private:
+  // Whether pixel i's material is served by radiance records (its rc_splat result then replaces
+  // albedo / pi E and the path-traced rest).
+  bool served_by_radiance(const RenderAccumulators& acc, size_t i) const {
+    if (!radiance_) return false;
+    const uint32_t m = std::bit_cast<uint32_t>(acc.normal_material[i].w);
+    return m != gpu::k_no_hit && m < plan_.material_order.size() && plan_.material_order[m] > 0;
+  }
+  void count_radiance_pixels(const RenderAccumulators& acc, RenderResult& r);
+
   static const IcSettings& checked(const IcSettings& s, bool glossy) {
     validate(s);
     if (glossy && s.cache_direct) {
@@ -88,9 +107,14 @@ class IcSteps final : public CacheSteps {
   gpu::FrameUniforms frame_;
   vk::TimingTable& timings_;
   bool glossy_;
+  // The scene's features and its glossy materials decide which record kind the build makes
+  // (record_kind_for): none when nothing reflects light (no record pipeline is made), radiance
+  // records when some glossy material is served by them, else irradiance records.
+  RadiancePlan plan_;
+  const RecordKind* kind_;
+  std::unique_ptr<RadianceTables> radiance_;
   CacheBuilder builder_;
   const vk::ComputePipeline* direct_ = nullptr;
-  bool irradiance_ = false;
 };
 
 void IcSteps::resolve(const RenderAccumulators& acc, RenderResult& r) {
@@ -98,12 +122,17 @@ void IcSteps::resolve(const RenderAccumulators& acc, RenderResult& r) {
   const size_t pixels = size_t{options_.width} * options_.height;
   // Resolve: the direct pass's colour (direct light, and on glossy surfaces the indirect light of
   // the BSDF's rest) + albedo / pi * E.
+  // Where radiance records serve the pixel they give all its indirect light: the direct pass's
+  // direct light alone goes in (its colour holds the path-traced rest too when some other lobe
+  // needed it).
   std::vector<glm::vec4> direct_mean(pixels);
-  for (size_t i = 0; i < pixels; ++i)
-    direct_mean[i] = glm::vec4(r.color[3 * i], r.color[3 * i + 1], r.color[3 * i + 2], 0.0f);
+  for (size_t i = 0; i < pixels; ++i) {
+    const std::vector<float>& base = served_by_radiance(acc, i) ? r.direct : r.color;
+    direct_mean[i] = glm::vec4(base[3 * i], base[3 * i + 1], base[3 * i + 2], 0.0f);
+  }
   builder_.direct().upload(ctx_, std::span<const glm::vec4>(direct_mean));
   {
-    const RecordKind& kind = irradiance_records();
+    const RecordKind& kind = kind_ ? *kind_ : irradiance_records();
     const vk::ComputePipeline& resolve = builder_.kernel(kind.resolve_kernel, kind.resolve_switches);
     gpu::IcPush p = builder_.push();
     p.direct_scale = 1.0f;
@@ -150,11 +179,35 @@ void IcSteps::resolve(const RenderAccumulators& acc, RenderResult& r) {
   r.ic_records = builder_.records();
   r.ic_overlay = record_overlay(r.color, frame_, builder_.push().accuracy, r.ic_records);
   r.rays += r.ic.gather_rays;
-  for (const char* pass : {"ic coverage", "ic select", "ic records", "ic shape", "ic bin", "ic splat", "ic resolve"}) {
+  if (glossy_) count_radiance_pixels(acc, r);
+  if (glossy_) add_pass_ms(r.host_passes, "rc orders", plan_.plan_ms);
+  if (radiance_) add_pass_ms(r.host_passes, "rc tables", radiance_->tabulate_ms);
+  for (const char* pass : {"ic coverage", "ic select", "ic records", "ic shape", "ic bin", "ic splat", "rc splat", "ic resolve"}) {
     const vk::PassTiming* t = timings_.find(pass);
     add_pass_time(r.passes, timings_, pass, t ? t->count : 0);
     if (t) r.ic_gpu_ms += t->total_ms;
   }
+}
+
+void IcSteps::count_radiance_pixels(const RenderAccumulators& acc, RenderResult& r) {
+  const size_t pixels = size_t{options_.width} * options_.height;
+  const std::vector<glm::vec4> rc =
+      radiance_ ? builder_.rc_result().download<glm::vec4>(ctx_, pixels) : std::vector<glm::vec4>(pixels, glm::vec4(-1.0f));
+  r.ic.rc_order = builder_.rc_order();
+  r.ic.rc_pixels = r.ic.rc_fallback_pixels = r.ic.rc_cut_pixels = r.ic.rc_traced_pixels = 0;
+  for (size_t i = 0; i < pixels; ++i) {
+    const uint32_t m = std::bit_cast<uint32_t>(acc.normal_material[i].w);
+    if (m == gpu::k_no_hit || m >= plan_.material_order.size()) continue;
+    if (served_by_radiance(acc, i)) {
+      ++r.ic.rc_pixels;
+      if (rc[i].w <= -2.0f) ++r.ic.rc_cut_pixels;
+      else if (!(rc[i].w > 0.0f)) ++r.ic.rc_fallback_pixels;
+    } else if (plan_.glossy[m]) {
+      ++r.ic.rc_traced_pixels;
+    }
+  }
+  r.ic.rc_coefficient_bytes = uint64_t{r.ic.records} * builder_.rc_order() * builder_.rc_order() * gpu::k_rc_coefficient_floats * sizeof(float);
+  r.ic.rc_table_bytes = radiance_ ? radiance_->table_bytes + radiance_->tilt_bytes : 0u;
 }
 
 }  // namespace

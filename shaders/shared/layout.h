@@ -57,6 +57,13 @@
 #define ICVK_BINDING_IC_TILE_RECTS (ICVK_BINDING_PASS0 + 18)  // uvec4 per record: its tile rectangle
 #define ICVK_BINDING_IC_TILE_CURSOR (ICVK_BINDING_PASS0 + 19) // uint per tile: entry counts, then fill cursors
 #define ICVK_IC_BINDING_COUNT (ICVK_BINDING_PASS0 + 20)
+// Radiance records (glossy scenes only: the radiance kind's kernels bind these too, record_kind.h).
+#define ICVK_BINDING_RC_COEFFICIENTS (ICVK_BINDING_PASS0 + 20) // float per record, coefficient, k_rc_coefficient_floats
+#define ICVK_BINDING_RC_MATERIALS (ICVK_BINDING_PASS0 + 21)    // RcBsdfTable per material (order 0: not cached)
+#define ICVK_BINDING_RC_TEXELS (ICVK_BINDING_PASS0 + 22)       // vec4: the BSDF tables' texels
+#define ICVK_BINDING_RC_TILTS (ICVK_BINDING_PASS0 + 23)        // RcTiltTable, then the tilt matrices' floats
+#define ICVK_BINDING_RC_RESULT (ICVK_BINDING_PASS0 + 24)       // vec4 per pixel: reflected L_o (xyz), weight sum (w)
+#define ICVK_RC_BINDING_COUNT (ICVK_BINDING_PASS0 + 25)
 
 // Specialization constants of the render passes: the scene's features (SceneFeatures), so code a
 // scene does not need is folded away when the pipeline is created.
@@ -84,6 +91,8 @@
 #define ICVK_SPEC_IC_STEP 9
 // cache_sample / cache_shape: 1 when raw Hessian records go to the budget search's memo store.
 #define ICVK_SPEC_IC_MEMO 10
+// rc_sample / rc_splat: the radiance records' order (order^2 coefficients per record).
+#define ICVK_SPEC_RC_ORDER 16
 
 // Default 1D workgroup size the host specializes kernels with.
 #define ICVK_DEFAULT_LOCAL_SIZE_X 64

@@ -46,6 +46,9 @@ struct RcCoefficient {
   vec3 rot_x;
   vec3 rot_y;
 };
+// In the records' coefficient buffer, a coefficient is these 15 floats in this order, packed (60
+// bytes; record r's coefficient c at (r order^2 + c) k_rc_coefficient_floats).
+const uint k_rc_coefficient_floats = 15u;
 
 ICVK_END
 #endif

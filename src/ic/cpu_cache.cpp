@@ -113,9 +113,11 @@ gpu::IcRecord shape_record(const gpu::IcRecord& raw, const gpu::IcPush& push) {
 
 std::vector<gpu::IcRecord> cpu_records(const SceneTables& tables, const gpu::FrameUniforms& frame, const gpu::IcPush& push,
                                        const GBufferView& g, const std::vector<uint32_t>& sites, uint32_t level,
-                                       std::vector<uint32_t>* rays) {
+                                       std::vector<uint32_t>* rays, uint32_t rc_order, std::vector<float>* coefficients) {
   std::vector<gpu::IcRecord> out(sites.size());
   if (rays) rays->assign(sites.size(), 0);
+  const size_t per_record = size_t{rc_order} * rc_order * gpu::k_rc_coefficient_floats;
+  if (coefficients) coefficients->assign(sites.size() * per_record, 0.0f);
   gpu::IcPush p = push;
   p.level = level;
   const gpu::FrameUniforms gf = gpu::ic_gather_frame(frame, p.bounces);
@@ -137,6 +139,19 @@ std::vector<gpu::IcRecord> cpu_records(const SceneTables& tables, const gpu::Fra
       strata[s] = glm::vec4(gs.radiance, gs.distance);
       dirs[s] = gs.local_dir;
       ray_counts[s] = gs.rays;
+    }
+    if (coefficients && rc_order > 0) {
+      // rc_sample.comp's coefficient step, coefficient c in hsh_index order.
+      t_strata = {strata.data(), dirs.data(), n};
+      for (uint32_t c = 0; c < rc_order * rc_order; ++c) {
+        int l = 0;
+        while (uint32_t((l + 1) * (l + 1)) <= c) ++l;
+        const gpu::RcCoefficient k = gpu::rc_coefficient(l, int(c) - l * (l + 1), m, n, gpu::ic_rotation_min_cos(m));
+        float* dst = coefficients->data() + r * per_record + c * gpu::k_rc_coefficient_floats;
+        for (const glm::vec3& part : {k.mu, k.trans_x, k.trans_y, k.rot_x, k.rot_y})
+          for (int ch = 0; ch < 3; ++ch) *dst++ = part[ch];
+      }
+      t_strata = {};
     }
     uint32_t total = 0;
     const float pixel_width = gpu::ic_pixel_width(geo.w, glm::normalize(position - frame.cam_position), ng);

@@ -28,9 +28,12 @@ struct GBufferView {
 gpu::IcRecord shape_record(const gpu::IcRecord& raw, const gpu::IcPush& push);
 
 // Records for `sites` (pixel indices), as cache_sample.comp computes them and shape_record shapes them; rays[i] gets record i's ray count.
+// With `rc_order` > 0 and `coefficients`, also the radiance records' coefficients as rc_sample.comp
+// writes them (rc_order^2 per record, gpu::k_rc_coefficient_floats floats each).
 std::vector<gpu::IcRecord> cpu_records(const SceneTables& tables, const gpu::FrameUniforms& frame, const gpu::IcPush& push,
                                        const GBufferView& g, const std::vector<uint32_t>& sites, uint32_t level,
-                                       std::vector<uint32_t>* rays = nullptr);
+                                       std::vector<uint32_t>* rays = nullptr, uint32_t rc_order = 0,
+                                       std::vector<float>* coefficients = nullptr);
 
 // One record from radiance and distance supplied per stratum by `radiance(local direction) ->
 // vec4(L, distance)`, with jitter from the same random numbers as the kernels: the gradient

@@ -102,7 +102,16 @@ struct IcLevelStats {
   F(uint64_t, gather_rays)      /* rays traced by the records (gather paths and their shadow rays) */                  \
   F(uint32_t, fallback_pixels)  /* surface pixels no record reached */                                                 \
   F(uint32_t, surface_pixels)                                                                                          \
-  F(uint32_t, neighbor_clamped)
+  F(uint32_t, neighbor_clamped)                                                                                        \
+  /* radiance records (glossy scenes, docs/radiance-cache.md) */                                                       \
+  F(uint32_t, rc_order)            /* the records' order (0: no radiance records) */                                   \
+  F(uint32_t, rc_pixels)           /* glossy pixels the radiance records serve */                                      \
+  F(uint32_t, rc_fallback_pixels)  /* ... of those, no record had weight: the nearest record's light, or with none */  \
+                                   /* in the tile the Lambertian part alone */                                         \
+  F(uint32_t, rc_cut_pixels)       /* ... of those, lavapipe's loop budget left some weighted records out */         \
+  F(uint32_t, rc_traced_pixels)    /* glossy pixels whose non-Lambertian rest is path-traced per pixel */              \
+  F(uint64_t, rc_coefficient_bytes) /* the records' coefficients */                                                    \
+  F(uint64_t, rc_table_bytes)      /* the BSDF tables and the tilt matrices on the device */
 
 #define ICVK_IC_STATS_DECLARE(type, member) type member = 0;
 struct IcStats {

@@ -122,6 +122,16 @@ inline constexpr unsigned k_ic_out_hessian = 4u;  // only with --ic-metric hessi
   /* records hold total irradiance; no per-pixel direct pass */                                                        \
   F(bool, cache_direct, false, "--ic-cache-direct", "Records hold direct light too (no per-pixel direct pass)", 0, 0,  \
     true)                                                                                                              \
+  /* glossy surfaces: radiance records (hemispherical harmonics, docs/radiance-cache.md), or off: */                    \
+  /* the BSDF's non-Lambertian rest path-traced per pixel */                                                           \
+  F(bool, radiance_cache, true, "--no-radiance-cache",                                                                 \
+    "Glossy surfaces: path-trace the BSDF's non-Lambertian rest instead of caching radiance records", 0,              \
+    ::icvk::k_ic_out_attr | ::icvk::k_ic_out_json, true)                                                               \
+  /* the radiance records' order (0: per material, the lowest within 2 % on a 20-degree cap of light) */                \
+  F(uint32_t, rc_order, 0, "--rc-order",                                                                               \
+    "Radiance records' hemispherical-harmonic order, 1..10, for every glossy material; default: per material from "   \
+    "its lobe (docs/radiance-cache.md)",                                                                               \
+    10, ::icvk::k_ic_out_attr | ::icvk::k_ic_out_json, true)                                                           \
   /* no weight behind an obstacle the record's low gather rays hit (shaders/shared/ic_horizon.h) */                    \
   F(bool, leak_control, true, "--leak-control,!--no-leak-control",                                                     \
     "Leak control: records get no weight behind what their low gather rays hit; default on", 0,                        \

@@ -107,7 +107,7 @@ TEST(IcSettingsFields, EveryOptionReachesItsFieldAndOnlyIt) {
   } while (false);
   ICVK_IC_SETTINGS_FIELDS(ICVK_TEST_FIELD)
 #undef ICVK_TEST_FIELD
-  EXPECT_EQ(options, 24u);
+  EXPECT_EQ(options, 26u);
   // The strata and footprint are written from their fields too.
   IcSettingsInput in = hessian_input();
   in.rays = 64;
@@ -124,10 +124,12 @@ TEST(IcSettingsFields, AttributesAndJsonKeepTheirNamesAndValues) {
   const std::map<std::string, std::string> ward = {{"icvk.ic.accuracy", "0.400000"}, {"icvk.ic.metric", "ward"},
                                                    {"icvk.ic.rays", "18x57"},        {"icvk.ic.gradients", "on"},
                                                    {"icvk.ic.screen_px", "6.000000..48.000000"},
-                                                   {"icvk.ic.leak_control", "on"}};
+                                                   {"icvk.ic.leak_control", "on"},   {"icvk.ic.radiance_cache", "on"},
+                                                   {"icvk.ic.rc_order", "0"}};
   EXPECT_EQ(a, ward);
   const nlohmann::json j = json_of(s);
-  EXPECT_EQ(j, nlohmann::json({{"accuracy", 0.4f}, {"metric", "ward"}, {"gradients", true}, {"gradient", "wh"}, {"leak_control", true}}));
+  EXPECT_EQ(j, nlohmann::json({{"accuracy", 0.4f}, {"metric", "ward"}, {"gradients", true}, {"gradient", "wh"}, {"leak_control", true},
+                               {"radiance_cache", true}, {"rc_order", 0}}));
   icvk::use_metric(s, icvk::IcMetric::Hessian);
   s.second_order = true;
   s.gradient = icvk::IcGradient::Triangles;
@@ -170,7 +172,7 @@ TEST(IcSettingsFields, SameRecordsReactsToEveryRecordShapingField) {
   ICVK_IC_SETTINGS_FIELDS(ICVK_TEST_SAME)
 #undef ICVK_TEST_SAME
   // All but the interpolation's switches: gradients and second-order extrapolation.
-  EXPECT_EQ(shaping, 28u);
+  EXPECT_EQ(shaping, 30u);
 }
 
 TEST(IcSettingsFields, HessianOptionsNeedTheHessianMetricAndValidationStillApplies) {

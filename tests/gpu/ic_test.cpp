@@ -508,9 +508,10 @@ TEST_F(Cache, CornellIndirectIsWithinTheBiasBoundAndGradientsHelp) {
   EXPECT_LT(with, without) << "gradients should lower the error at the same " << stats.records << " records";
 }
 
-// Glossy surfaces before radiance caching: the cache serves the Lambertian part and the direct
-// pass path-traces the rest per pixel, so the image is the path tracer's up to the cache's own
-// error on the diffuse part. A conductor pixel gets no record (its Lambertian part is 0).
+// Glossy surfaces: radiance records serve the lobes they can (docs/radiance-cache.md; every lobe of
+// the glossy box, the glTF room's untextured ones, its metal sphere among them), and the direct
+// pass path-traces the rest of the others per pixel (the room's textured lobes), so the image is
+// the path tracer's up to the caches' own error.
 class GlossyCache : public Cache, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(GlossyCache, MatchesThePathTracer) {
@@ -532,8 +533,11 @@ TEST_P(GlossyCache, MatchesThePathTracer) {
     EXPECT_NEAR(got_all, want_all, 0.03 * want_all) << "channel " << c;
   }
   for (float v : r.color) ASSERT_TRUE(std::isfinite(v));
-  // On metal (Lambertian part 0: albedo layer 0) no record serves anything, so all of the pixel's
-  // indirect light is the per-pixel rest: it must be there, and match the path tracer's.
+  EXPECT_GT(r.ic.rc_pixels, 0u) << "the radiance records should serve some glossy pixels";
+  EXPECT_EQ(r.ic.rc_order > 0, r.ic.rc_pixels > 0);
+  // On metal (Lambertian part 0: albedo layer 0) the irradiance records serve nothing: all of the
+  // pixel's indirect light is the radiance records' (or the per-pixel rest): it must be there, and
+  // match the path tracer's.
   double got_metal = 0.0, want_metal = 0.0;
   size_t metal = 0;
   for (size_t i = 0; i < size_t{size} * size; ++i) {
@@ -548,8 +552,9 @@ TEST_P(GlossyCache, MatchesThePathTracer) {
               want_metal / double(metal));
   ASSERT_GE(metal, 50u) << "the scene should show metal";
   EXPECT_GT(got_metal, 0.0);
-  // At these sample counts the metal pixels' mean is noisy: +7.8 % (glossy box) and +4.2 % (glTF
-  // room) here, -0.9 % for the box with 512 spp against 2048.
+  // At these sample counts the metal pixels' mean is noisy. With the rest path-traced it was
+  // +7.8 % (glossy box) and +4.2 % (glTF room) here, -0.9 % for the box with 512 spp against 2048;
+  // with radiance records +5.9 % and -2.0 %.
   EXPECT_NEAR(got_metal, want_metal, 0.15 * want_metal);
 }
 
