@@ -121,10 +121,11 @@ struct PlannedRun {
   double value;
 };
 
-std::vector<PlannedRun> plan(const StudyLadders& ladders, bool hard, const std::vector<std::string>& only) {
+std::vector<PlannedRun> plan(const StudyLadders& ladders, bool hard, const std::vector<std::string>& only, bool glossy) {
   std::vector<PlannedRun> runs;
   for (const StudyMethod& m : study_methods()) {
     if (!only.empty() && std::find(only.begin(), only.end(), m.id) == only.end()) continue;
+    if (m.glossy_only && !glossy) continue;  // on a diffuse scene the same runs as another method
     if (hard && m.family == StudyFamily::Cache && !m.headline) continue;
     if (m.family == StudyFamily::PathTracer) {
       std::vector<uint32_t> spp = ladders.spp;
@@ -198,7 +199,8 @@ StudyResults run_study(vk::Context& ctx, vk::PipelineLibrary& pipelines, const s
   const uint32_t default_side = settings.quick ? 256 : 512;
 
   size_t total_runs = 0;
-  for (const StudySceneSpec& s : specs) total_runs += plan(ladders, s.hard, settings.methods).size();
+  for (const StudySceneSpec& s : specs)
+    total_runs += plan(ladders, s.hard, settings.methods, scene_features(load_scene(s.file)).has_glossy()).size();
   Progress progress("study", std::max<size_t>(total_runs, 1), "runs", settings.quiet);
   size_t done_runs = 0;
   bool first_scene = true;
@@ -224,6 +226,7 @@ StudyResults run_study(vk::Context& ctx, vk::PipelineLibrary& pipelines, const s
     // study's own size, so buffers and pipelines are as the sweep will use them.
     auto cold_start = [&](StudyFamily family) {
       for (const StudyMethod& m : study_methods()) {
+        if (m.glossy_only && !scene_features(scene).has_glossy()) continue;
         if (m.family != family || (!settings.methods.empty() && std::find(settings.methods.begin(),
                                                                            settings.methods.end(), m.id) ==
                                                                      settings.methods.end()))
@@ -271,7 +274,7 @@ StudyResults run_study(vk::Context& ctx, vk::PipelineLibrary& pipelines, const s
     size_t headline_index = SIZE_MAX;
     std::vector<std::pair<float, uint64_t>> tried;  // (a, records) of the current method
     std::string tried_method;
-    for (const PlannedRun& p : plan(ladders, spec.hard, settings.methods)) {
+    for (const PlannedRun& p : plan(ladders, spec.hard, settings.methods, scene_features(scene).has_glossy())) {
       if (interrupt_requested()) break;
       RenderOptions o = base;
       o.seed = 1 + uint32_t(out.runs.size());

@@ -48,12 +48,32 @@ StudyMethod hessian(std::string id, std::string label, IcHessian h, IcGradient g
   return m;
 }
 
+// Glossy scenes: the split sphere with gradients, its glossy lobes served by radiance records
+// of one order (0: each material's own, the default, which ic-ward-grad is), or path-traced per
+// pixel (`rest`: radiance caching off).
+StudyMethod radiance(std::string id, std::string label, uint32_t order, bool rest = false) {
+  StudyMethod m = cache(std::move(id), std::move(label), IcMetric::Ward, true, false, false);
+  m.configure = [=](RenderOptions& o) {
+    o.method = RenderMethod::IrradianceCache;
+    o.ic.metric = IcMetric::Ward;
+    o.ic.radiance_cache = !rest;
+    o.ic.rc_order = order;
+  };
+  m.glossy_only = true;
+  return m;
+}
+
 }  // namespace
 
 const std::vector<StudyMethod>& study_methods() {
   static const std::vector<StudyMethod> methods = {
       {"pt", "path tracer", StudyFamily::PathTracer, [](RenderOptions& o) { o.method = RenderMethod::PathTrace; }},
-      cache("ic-ward-grad", "IC split sphere + gradients", IcMetric::Ward, true, false, true, true),
+      cache("ic-ward-grad", "IC split sphere + gradients (glossy lobes: radiance records, order per lobe)", IcMetric::Ward,
+            true, false, true, true),
+      radiance("ic-ward-grad-pt-rest", "IC split sphere + gradients, glossy rest path-traced per pixel", 0, true),
+      radiance("rc-order-3", "IC split sphere + gradients, radiance records of order 3", 3),
+      radiance("rc-order-6", "IC split sphere + gradients, radiance records of order 6", 6),
+      radiance("rc-order-10", "IC split sphere + gradients, radiance records of order 10", 10),
       pure_split_sphere(),
       hessian("ic-hessian-occlusion", "IC occlusion Hessian + triangle gradients", IcHessian::Occlusion,
               IcGradient::Triangles),

@@ -22,6 +22,7 @@ struct StudyMethod {
   bool budgets = false;                           // also swept over record budgets
   bool headline = false;                          // the method the report's headline speaks of
   bool hessian = false;  // swept over the error threshold eps (StudyLadders::errors), not a
+  bool glossy_only = false;  // differs from another method only on glossy scenes: run only there
 };
 
 // Every method, the path tracer first.
