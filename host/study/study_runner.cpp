@@ -69,6 +69,22 @@ Measured measure(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& 
   const ImageRef ref_color{&ref.color, ref.width, ref.height, 3}, ref_indirect{&ref.indirect, ref.width, ref.height, 3};
   run.full = compare_images({&r.color, r.width, r.height, 3}, ref_color, &ref.color_variance);
   run.indirect = compare_images({&r.indirect, r.width, r.height, 3}, ref_indirect, &ref.indirect_variance);
+  // The glossy surfaces' pixels (from the run's own G-buffer, which every run shares), compared as
+  // one row of pixels.
+  std::vector<float> glossy, glossy_ref, glossy_var;
+  for (size_t i = 0; i < r.material.size() && i < size_t{ref.width} * ref.height; ++i) {
+    const uint32_t mat = r.material[i];
+    if (mat >= scene.materials.size() || scene.materials[mat].type == MaterialType::diffuse) continue;
+    for (int c = 0; c < 3; ++c) {
+      glossy.push_back(r.color[3 * i + c]);
+      glossy_ref.push_back(ref.color[3 * i + c]);
+      if (!ref.color_variance.empty()) glossy_var.push_back(ref.color_variance[3 * i + c]);
+    }
+  }
+  if (!glossy.empty()) {
+    const uint32_t n = static_cast<uint32_t>(glossy.size() / 3);
+    run.glossy = compare_images({&glossy, n, 1, 3}, {&glossy_ref, n, 1, 3}, glossy_var.empty() ? nullptr : &glossy_var);
+  }
   return m;
 }
 

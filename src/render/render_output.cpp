@@ -36,6 +36,7 @@ void finish_images(const RenderAccumulators& acc, uint32_t width, uint32_t heigh
   r.samples_done = samples;
   for (std::vector<float>* image : {&r.color, &r.direct, &r.indirect, &r.albedo, &r.normal}) image->assign(3 * n, 0.0f);
   r.depth.assign(n, std::numeric_limits<float>::infinity());
+  r.material.assign(n, gpu::k_no_hit);
   const double scale = samples > 0 ? 1.0 / static_cast<double>(samples) : 0.0;
   for (size_t i = 0; i < n; ++i) {
     const glm::vec3 color(glm::dvec3(acc.color[i]) * scale);
@@ -44,6 +45,7 @@ void finish_images(const RenderAccumulators& acc, uint32_t width, uint32_t heigh
     put3(r.direct, i, direct);
     put3(r.indirect, i, color - direct);
     if (std::bit_cast<uint32_t>(acc.normal_material[i].w) == gpu::k_no_hit) continue;
+    r.material[i] = std::bit_cast<uint32_t>(acc.normal_material[i].w);
     put3(r.albedo, i, glm::vec3(acc.albedo_emission[i]));
     put3(r.normal, i, glm::vec3(acc.normal_material[i]));
     const float depth = acc.position_depth[i].w;

@@ -88,6 +88,7 @@ struct RenderResult {
   std::vector<float> albedo;    // RGB of the surface seen through the pixel centre (0 on a miss)
   std::vector<float> normal;    // RGB: shading normal facing the camera (0 on a miss)
   std::vector<float> depth;     // 1 channel: distance along the camera ray (+inf on a miss)
+  std::vector<uint32_t> material;  // per pixel: the scene material seen (gpu::k_no_hit on a miss)
   uint32_t samples_done = 0;    // per pixel; < spp when interrupted
   uint64_t rays = 0;            // rays traced (camera, bounce and shadow rays)
   bool interrupted = false;

@@ -62,7 +62,7 @@ double PathTracerCurve::error_at_time(double time_ms, bool& extrapolated) const 
 }
 
 double study_error(const StudyRun& run, ErrorPart part) {
-  const ImageMetrics& m = part == ErrorPart::Full ? run.full : run.indirect;
+  const ImageMetrics& m = part == ErrorPart::Full ? run.full : part == ErrorPart::Indirect ? run.indirect : run.glossy;
   return m.has_variance ? m.nrmse_corrected : m.nrmse;
 }
 
@@ -89,7 +89,9 @@ std::string describe(const StudyRun& r) {
   return format("a = %.2f", r.accuracy) + " (" + std::to_string(r.records) + " records)";
 }
 
-std::string part_name(ErrorPart part) { return part == ErrorPart::Full ? "the image" : "the indirect light"; }
+std::string part_name(ErrorPart part) {
+  return part == ErrorPart::Full ? "the image" : part == ErrorPart::Indirect ? "the indirect light" : "the light glossy surfaces reflect";
+}
 
 // "At 2.10 % relative RMSE of the image, IC ... (a = 0.40, 2589 records) takes 3.1 s; the path tracer
 // needs 106 s to reach it: the cache is 34x faster."
@@ -180,6 +182,12 @@ void analyse_study_scene(StudyScene& scene) {
                                  equal_error_sentence(*head, ErrorPart::Full, full, sf),
                                  equal_time_sentence(*head, ErrorPart::Full, full)})
       if (!sentence.empty()) scene.findings.push_back(std::move(sentence));
+    // Glossy scenes: the light their glossy surfaces reflect, at equal time (issue #17's target).
+    if (head->glossy.values > 0) {
+      const PathTracerCurve glossy = path_tracer_curve(scene, ErrorPart::Glossy);
+      const std::string sentence = equal_time_sentence(*head, ErrorPart::Glossy, glossy);
+      if (!sentence.empty()) scene.findings.push_back(sentence);
+    }
   }
   for (const auto& [method, b] : best) {
     double s = 0;

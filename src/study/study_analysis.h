@@ -27,7 +27,8 @@ class PathTracerCurve {
   std::vector<TimeErrorPoint> points_;  // by time, errors non-increasing
 };
 
-enum class ErrorPart { Full, Indirect };
+// Glossy: the image on the glossy surfaces alone (the light they reflect; issue #17's measure).
+enum class ErrorPart { Full, Indirect, Glossy };
 
 // The Pareto frontier of (time, error) points: by time, each point with a lower error than every
 // faster one (ties in time keep the lower error). What a method's knobs can buy: the best error at

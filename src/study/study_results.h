@@ -22,6 +22,7 @@ struct StudyRun {
   double wall_ms = 0, gpu_ms = 0, compile_ms = 0;
   std::vector<PassTime> passes, host_passes;
   ImageMetrics full, indirect;  // against the reference's image and its indirect part
+  ImageMetrics glossy;          // the image on glossy surfaces alone (pixels whose material is glossy; empty: none)
   bool finite = true;           // every value of the image was finite
   bool headline = false;        // the run the headline sentence is about (default settings)
   std::string image, heatmap;   // PNG paths relative to the study directory (some runs only)
