@@ -554,7 +554,7 @@ TEST_P(GlossyCache, MatchesThePathTracer) {
   EXPECT_GT(got_metal, 0.0);
   // At these sample counts the metal pixels' mean is noisy. With the rest path-traced it was
   // +7.8 % (glossy box) and +4.2 % (glTF room) here, -0.9 % for the box with 512 spp against 2048;
-  // with radiance records +5.9 % and -2.0 %.
+  // with radiance records -1.4 % and -3.8 %.
   EXPECT_NEAR(got_metal, want_metal, 0.15 * want_metal);
 }
 
