@@ -70,6 +70,7 @@ class CacheBuilder {
   // the records' order (0 for irradiance records).
   std::vector<float> coefficients(uint32_t first, uint32_t count) const;
   uint32_t rc_order() const { return rc_order_; }
+  size_t coefficient_bytes_per_record() const { return coefficient_floats_ * sizeof(float); }
   const RecordKind& kind() const { return kind_; }
   const gpu::IcPush& push() const { return push_; }
   const IcSettings& settings() const { return settings_; }

@@ -9,6 +9,7 @@
 #include "ic/cache_builder.h"
 #include "ic/radiance_tables.h"
 #include "ic/record_overlay.h"
+#include "shared/rc_layout.h"
 #include "shared/bvh_layout.h"
 #include "shared/features.h"
 #include "shared/ic_common.h"
@@ -121,10 +122,9 @@ void IcSteps::resolve(const RenderAccumulators& acc, RenderResult& r) {
   const IcSettings& s = options_.ic;
   const size_t pixels = size_t{options_.width} * options_.height;
   // Resolve: the direct pass's colour (direct light, and on glossy surfaces the indirect light of
-  // the BSDF's rest) + albedo / pi * E.
-  // Where radiance records serve the pixel they give all its indirect light: the direct pass's
-  // direct light alone goes in (its colour holds the path-traced rest too when some other lobe
-  // needed it).
+  // the BSDF's rest) + albedo / pi * E. Where radiance records serve the pixel they give all its
+  // indirect light: the direct pass's direct light alone goes in (its colour holds the path-traced
+  // rest too when some other lobe needed it).
   std::vector<glm::vec4> direct_mean(pixels);
   for (size_t i = 0; i < pixels; ++i) {
     const std::vector<float>& base = served_by_radiance(acc, i) ? r.direct : r.color;
@@ -192,7 +192,8 @@ void IcSteps::resolve(const RenderAccumulators& acc, RenderResult& r) {
 void IcSteps::count_radiance_pixels(const RenderAccumulators& acc, RenderResult& r) {
   const size_t pixels = size_t{options_.width} * options_.height;
   const std::vector<glm::vec4> rc =
-      radiance_ ? builder_.rc_result().download<glm::vec4>(ctx_, pixels) : std::vector<glm::vec4>(pixels, glm::vec4(-1.0f));
+      radiance_ ? builder_.rc_result().download<glm::vec4>(ctx_, pixels)
+                : std::vector<glm::vec4>(pixels, glm::vec4(gpu::k_rc_not_served));
   r.ic.rc_order = builder_.rc_order();
   r.ic.rc_pixels = r.ic.rc_fallback_pixels = r.ic.rc_cut_pixels = r.ic.rc_traced_pixels = 0;
   for (size_t i = 0; i < pixels; ++i) {
@@ -200,13 +201,13 @@ void IcSteps::count_radiance_pixels(const RenderAccumulators& acc, RenderResult&
     if (m == gpu::k_no_hit || m >= plan_.material_order.size()) continue;
     if (served_by_radiance(acc, i)) {
       ++r.ic.rc_pixels;
-      if (rc[i].w <= -2.0f) ++r.ic.rc_cut_pixels;
+      if (gpu::rc_result_cut(rc[i].w)) ++r.ic.rc_cut_pixels;
       else if (!(rc[i].w > 0.0f)) ++r.ic.rc_fallback_pixels;
     } else if (plan_.glossy[m]) {
       ++r.ic.rc_traced_pixels;
     }
   }
-  r.ic.rc_coefficient_bytes = uint64_t{r.ic.records} * builder_.rc_order() * builder_.rc_order() * gpu::k_rc_coefficient_floats * sizeof(float);
+  r.ic.rc_coefficient_bytes = uint64_t{r.ic.records} * builder_.coefficient_bytes_per_record();
   r.ic.rc_table_bytes = radiance_ ? radiance_->table_bytes + radiance_->tilt_bytes : 0u;
 }
 

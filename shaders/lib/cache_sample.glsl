@@ -48,24 +48,16 @@ vec3 ic_stratum_dir(uint j, uint k) {
 #ifdef ICVK_RC_RECORDS
 #include "shared/rc_record.h"
 
-void store_part(uint b, vec3 v) {
-  rc_coefficients[b] = v.x;
-  rc_coefficients[b + 1u] = v.y;
-  rc_coefficients[b + 2u] = v.z;
-}
-
 // Coefficient c (hsh_index order) of the record, from the strata in shared memory.
 void store_coefficient(uint record, uint c, uint m, uint n) {
-  int l = int(sqrt(float(c)));
-  if (uint(l * l) > c) --l;  // sqrt rounded up at a square
-  if (uint((l + 1) * (l + 1)) <= c) ++l;
-  RcCoefficient k = rc_coefficient(l, int(c) - l * (l + 1), m, n, ic_rotation_min_cos(m));
+  RcCoefficient k = rc_coefficient_at(c, m, n);
   uint b = (record * c_rc_order * c_rc_order + c) * k_rc_coefficient_floats;
-  store_part(b, k.mu);
-  store_part(b + 3u, k.trans_x);
-  store_part(b + 6u, k.trans_y);
-  store_part(b + 9u, k.rot_x);
-  store_part(b + 12u, k.rot_y);
+  for (uint p = 0u; p < 5u; ++p) {
+    vec3 v = rc_coefficient_part(k, p);
+    rc_coefficients[b + 3u * p] = v.x;
+    rc_coefficients[b + 3u * p + 1u] = v.y;
+    rc_coefficients[b + 3u * p + 2u] = v.z;
+  }
 }
 #endif
 

@@ -11,6 +11,7 @@
 #include "shared/layout.h"
 #include "shared/types.h"
 #include "shared/ic_common.h"
+#include "shared/rc_layout.h"
 
 layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
 #include "lib/invocation.glsl"
@@ -33,8 +34,7 @@ void main() {
   vec3 color = direct_sums[i].xyz * pc.direct_scale;
   if (material != k_no_hit) {
     vec4 rc = rc_result[i];
-    // w >= 0: the records' light; w <= -2: the same, from fewer records (rc_splat.comp's budget).
-    color += rc.w >= 0.0 || rc.w <= -2.0 ? rc.xyz : g_albedo[i].xyz * k_inv_pi * result[i].xyz;
+    color += rc_result_served(rc.w) ? rc.xyz : g_albedo[i].xyz * k_inv_pi * result[i].xyz;
   }
   image[i] = vec4(color, 1.0);
 }

@@ -8,10 +8,10 @@
 //                pixel's frame and dotted with the material's BSDF table (shared/rc_rotate.h),
 // with w_i the irradiance record's weight (shared/ic_interpolate.h ic_weight: the same metric,
 // fix-ups and switches). A record tilted further than the tilt table reaches is skipped.
-// Output per pixel (ICVK_BINDING_RC_RESULT): xyz L_o / sum w, w sum w (-2 - sum w when lavapipe's
-// loop budget left some records out); where no record has weight, the nearest record's L_o read at
-// its own position and w = 0; w = -1 where the records do not serve the pixel (sky, Lambertian or
-// path-traced lobes, no record in the tile).
+// Output per pixel (ICVK_BINDING_RC_RESULT, encoded as shared/rc_layout.h says): xyz L_o / sum w,
+// w sum w (rc_cut_weight when lavapipe's loop budget left some records out); where no record has
+// weight, the nearest record's L_o read at its own position and w = 0; k_rc_not_served where the
+// records do not serve the pixel (sky, Lambertian or path-traced lobes, no record in the tile).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/layout.h"
 #include "shared/types.h"
@@ -63,7 +63,7 @@ float rc_tilt_entry(uint index) { return rc_tilts[index]; }
 #include "shared/frame.h"
 #include "shared/pixel_tiles.h"
 
-const vec4 k_rc_not_served = vec4(0.0, 0.0, 0.0, -1.0);
+const vec4 k_rc_nothing = vec4(0.0, 0.0, 0.0, k_rc_not_served);
 
 // The loop iterations a pixel may spend (of lavapipe's 65535 per invocation, less a margin for
 // the tile loop's own and the fallback's).
@@ -124,7 +124,7 @@ void main() {
   vec4 gn = g_normal[i];
   uint material = floatBitsToUint(gn.w);
   if (material == k_no_hit || rc_materials[material].order == 0u) {
-    rc_result[i] = k_rc_not_served;
+    rc_result[i] = k_rc_nothing;
     return;
   }
   RcBsdfTable t = rc_materials[material];
@@ -164,13 +164,13 @@ void main() {
     weights += w;
   }
   if (weights > 0.0) {
-    rc_result[i] = vec4(sum / weights, cut ? -2.0 - weights : weights);
+    rc_result[i] = vec4(sum / weights, cut ? rc_cut_weight(weights) : weights);
     return;
   }
   uint nearest = ic_nearest_record(x, n, tile);
   vec3 light;
   if (nearest == k_ic_no_record || rc_record_light(nearest, t, roughness, x, tq, bq, n, wo, false, light) < 0.0) {
-    rc_result[i] = k_rc_not_served;
+    rc_result[i] = k_rc_nothing;
     return;
   }
   rc_result[i] = vec4(light, 0.0);

@@ -50,5 +50,14 @@ struct RcCoefficient {
 // bytes; record r's coefficient c at (r order^2 + c) k_rc_coefficient_floats).
 const uint k_rc_coefficient_floats = 15u;
 
+// The radiance splat's result per pixel (rc_splat.comp writes it, rc_resolve.comp and the host's
+// stats read it): xyz the reflected light, w the weight sum of the records it came from (0: the
+// nearest record's, none had weight), -2 - the weight sum when lavapipe's loop budget left some
+// records out, and k_rc_not_served where the records do not serve the pixel.
+const float k_rc_not_served = -1.0f;
+INLINE float rc_cut_weight(float weights) { return -2.0f - weights; }
+INLINE bool rc_result_cut(float w) { return w <= -2.0f; }
+INLINE bool rc_result_served(float w) { return w >= 0.0f || rc_result_cut(w); }
+
 ICVK_END
 #endif

@@ -84,5 +84,22 @@ INLINE RcCoefficient rc_coefficient(int l, int m, uint rings, uint sectors, floa
   return c;
 }
 
+// Coefficient `index` (hsh_index order) of the record: what the record kernel's lane `index`
+// computes (cache_sample.glsl) and its CPU twin (src/ic/cpu_cache.cpp).
+INLINE RcCoefficient rc_coefficient_at(uint index, uint rings, uint sectors) {
+  int l = hsh_band(index);
+  return rc_coefficient(l, int(index) - l * (l + 1), rings, sectors, ic_rotation_min_cos(rings));
+}
+
+// Part p of a coefficient in the order the coefficient buffer packs them (rc_layout.h
+// k_rc_coefficient_floats): 0 mu, 1 trans_x, 2 trans_y, 3 rot_x, 4 rot_y.
+INLINE vec3 rc_coefficient_part(RcCoefficient k, uint p) {
+  if (p == 0u) return k.mu;
+  if (p == 1u) return k.trans_x;
+  if (p == 2u) return k.trans_y;
+  if (p == 3u) return k.rot_x;
+  return k.rot_y;
+}
+
 ICVK_END
 #endif

@@ -144,12 +144,10 @@ std::vector<gpu::IcRecord> cpu_records(const SceneTables& tables, const gpu::Fra
       // rc_sample.comp's coefficient step, coefficient c in hsh_index order.
       t_strata = {strata.data(), dirs.data(), n};
       for (uint32_t c = 0; c < rc_order * rc_order; ++c) {
-        int l = 0;
-        while (uint32_t((l + 1) * (l + 1)) <= c) ++l;
-        const gpu::RcCoefficient k = gpu::rc_coefficient(l, int(c) - l * (l + 1), m, n, gpu::ic_rotation_min_cos(m));
+        const gpu::RcCoefficient k = gpu::rc_coefficient_at(c, m, n);
         float* dst = coefficients->data() + r * per_record + c * gpu::k_rc_coefficient_floats;
-        for (const glm::vec3& part : {k.mu, k.trans_x, k.trans_y, k.rot_x, k.rot_y})
-          for (int ch = 0; ch < 3; ++ch) *dst++ = part[ch];
+        for (uint32_t part = 0; part < 5; ++part)
+          for (int ch = 0; ch < 3; ++ch) *dst++ = gpu::rc_coefficient_part(k, part)[ch];
       }
       t_strata = {};
     }
