@@ -8,7 +8,10 @@
 
 namespace icvk {
 
-constexpr uint64_t k_fnv1a_basis = 1469598103934665603ull;
+// The 64-bit FNV offset basis (0xcbf29ce484222325). Until cache file format 4 it lacked its last
+// digit, so the files' checksums and scene hashes were not the FNV-1a 64 docs/cache-file.md names.
+constexpr uint64_t k_fnv1a_basis = 14695981039346656037ull;
+static_assert(k_fnv1a_basis == 0xcbf29ce484222325ull, "the FNV-1a 64 offset basis");
 
 // FNV-1a over bytes, chained through `h`.
 uint64_t fnv1a(const void* data, size_t size, uint64_t h = k_fnv1a_basis);
