@@ -1,6 +1,8 @@
 // `icvk cache info FILE`: what a cache file holds (format, scene, settings, camera, records per
-// level, radius, ellipse, irradiance and gradient statistics). `icvk cache dump FILE --csv`: one row per
-// record with every field of gpu::IcRecord, for users' own plots. Neither needs a GPU.
+// level, radius, ellipse, irradiance and gradient statistics; for radiance records their order,
+// memory and light per band). `icvk cache dump FILE --csv`: one row per record with every field of
+// gpu::IcRecord and, for radiance records, every coefficient, for users' own plots. Neither needs
+// a GPU.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -18,7 +20,9 @@
 #include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "shared/ic_common.h"
+#include "shared/hsh.h"
 #include "shared/ic_horizon.h"
+#include "shared/rc_layout.h"
 #include "study/reference.h"
 
 namespace icvk::cli {
@@ -65,6 +69,28 @@ std::string hessian_variant_name(uint32_t code) {
   return "unknown (" + std::to_string(code) + ")";
 }
 
+// Radiance records: the order, the memory their coefficients take, and per band l the share of
+// the light's energy (the luminance coefficients' squares summed over m, over all bands' sum):
+// how much of the incident light is detail that a lower order would drop.
+void print_radiance_records(const CacheFile& f) {
+  const uint32_t order = f.rc_order, count = gpu::hsh_count(order);
+  const size_t floats = cache_coefficient_floats(order);
+  std::printf("radiance     order %u: %u coefficients per record, %zu bytes of coefficients each, %.2f MiB in all\n",
+              order, count, 4 * floats, double(4 * floats * f.records.size()) / (1024.0 * 1024.0));
+  std::vector<double> band(order, 0.0);
+  for (size_t i = 0; i < f.records.size(); ++i)
+    for (uint32_t c = 0; c < count; ++c) {
+      const float* k = f.coefficients.data() + i * floats + size_t{c} * gpu::k_rc_coefficient_floats;
+      const double mu = luminance(glm::vec3(k[0], k[1], k[2]));  // RcCoefficient::mu first
+      band[size_t(gpu::hsh_band(c))] += mu * mu;
+    }
+  double all = 0.0;
+  for (double e : band) all += e;
+  std::printf("             light per band");
+  for (uint32_t l = 0; l < order; ++l) std::printf(" %u: %.3g%%", l, all > 0.0 ? 100.0 * band[l] / all : 0.0);
+  std::printf("\n");
+}
+
 void print_info(const std::string& path, const CacheFile& f) {
   const CacheFileSettings& s = f.settings;
   const Camera& c = f.camera;
@@ -88,6 +114,7 @@ void print_info(const std::string& path, const CacheFile& f) {
                 double(s.error), double(s.max_aspect));
   std::printf("flags        %s\n", describe_flags(s.flags).c_str());
   std::printf("records      %zu\n", f.records.size());
+  if (f.rc_order) print_radiance_records(f);
 
   std::map<uint32_t, size_t> levels;
   size_t zero = 0, limited = 0, capped = 0, min_clamped = 0, max_clamped = 0, neighbor = 0, aspect = 0, geometric = 0;
@@ -172,14 +199,28 @@ std::string csv(const CacheFile& f) {
 #define ICVK_CSV_HEADER(type, name) add_header(out, #name, components<decltype(gpu::IcRecord::name)>());
   ICVK_FIELDS_IcRecord(ICVK_CSV_HEADER)
 #undef ICVK_CSV_HEADER
-  out += ",level\n";
+  out += ",level";
+  // Radiance records: each coefficient H_l^m's fields (RcCoefficient), per channel.
+  static const char* k_parts[] = {"mu", "trans_x", "trans_y", "rot_x", "rot_y"};
+  static const char* k_channels[] = {"_r", "_g", "_b"};
+  const uint32_t count = gpu::hsh_count(f.rc_order);
+  for (uint32_t c = 0; c < count; ++c) {
+    const int l = gpu::hsh_band(c), m = int(c) - l * (l + 1);
+    for (const char* part : k_parts)
+      for (const char* channel : k_channels)
+        out += ",hsh_" + std::to_string(l) + "_" + std::to_string(m) + "_" + part + channel;
+  }
+  out += "\n";
+  const size_t floats = cache_coefficient_floats(f.rc_order);
   for (size_t i = 0; i < f.records.size(); ++i) {
     const gpu::IcRecord& r = f.records[i];
     out += std::to_string(i);
 #define ICVK_CSV_VALUE(type, name) add_value(out, r.name);
     ICVK_FIELDS_IcRecord(ICVK_CSV_VALUE)
 #undef ICVK_CSV_VALUE
-    out += "," + std::to_string(r.level_flags & gpu::k_ic_level_mask) + "\n";
+    out += "," + std::to_string(r.level_flags & gpu::k_ic_level_mask);
+    for (size_t k = 0; k < floats; ++k) add_value(out, f.coefficients[i * floats + k]);
+    out += "\n";
   }
   return out;
 }
@@ -187,13 +228,17 @@ std::string csv(const CacheFile& f) {
 }  // namespace
 
 CLI::App* add_cache_command(CLI::App& app, CacheCliOptions& c) {
-  CLI::App* cmd = app.add_subcommand("cache", "Irradiance-cache files (icvk render --cache-out): info and CSV dump");
+  CLI::App* cmd =
+      app.add_subcommand("cache", "Cache files (icvk render --cache-out), irradiance or radiance records: info and CSV dump");
   CLI::App* info = cmd->add_subcommand("info", "Format, scene hash, settings, camera and record statistics of a cache file");
   info->add_option("FILE", c.file, "Cache file")->required();
   info->callback([&c] { c.action = "info"; });
   CLI::App* dump = cmd->add_subcommand("dump", "Every record of a cache file, one row each");
   dump->add_option("FILE", c.file, "Cache file")->required();
-  dump->add_flag("--csv", c.csv, "As CSV: index, every field of the record (vec3 as _x _y _z), level")->required();
+  dump->add_flag("--csv", c.csv,
+                 "As CSV: index, every field of the record (vec3 as _x _y _z), level; radiance records also every "
+                 "coefficient (hsh_l_m_part_channel)")
+      ->required();
   dump->add_option("-o,--output", c.output, "Write to this file instead of stdout");
   dump->callback([&c] { c.action = "dump"; });
   cmd->require_subcommand(1);

@@ -26,7 +26,7 @@ SceneIdentity scene_identity(const Scene& scene) {
   return {scene_content_hash(scene), scene_table_origin(scene)};
 }
 
-std::shared_ptr<const std::vector<gpu::IcRecord>> load_cache(const std::filesystem::path& path, const Scene& scene,
+std::shared_ptr<const CacheRecords> load_cache(const std::filesystem::path& path, const Scene& scene,
                                                              const SceneIdentity& id, const RenderOptions& options,
                                                              bool quiet) {
   CacheFile file = read_cache_file(path);
@@ -55,9 +55,16 @@ std::shared_ptr<const std::vector<gpu::IcRecord>> load_cache(const std::filesyst
   }
   if (!quiet) {
     for (const std::string& n : c.notes) std::cerr << name << ": reusing records made with other settings: " << n << "\n";
-    std::cerr << name << ": " << file.records.size() << " records loaded\n";
+    std::cerr << name << ": " << file.records.size()
+              << (file.rc_order ? " radiance records of order " + std::to_string(file.rc_order) : std::string(" records"))
+              << " loaded\n";
   }
-  return std::make_shared<const std::vector<gpu::IcRecord>>(std::move(file.records));
+  CacheRecords records;
+  records.records = std::move(file.records);
+  records.rc_order = file.rc_order;
+  records.coefficients = std::move(file.coefficients);
+  records.source = name;
+  return std::make_shared<const CacheRecords>(std::move(records));
 }
 
 void save_cache(const std::filesystem::path& path, const Scene& scene, const SceneIdentity& id,
@@ -74,6 +81,8 @@ void save_cache(const std::filesystem::path& path, const Scene& scene, const Sce
   file.settings = cache_file_settings(made, effective_max_depth(options), options.rr_start_depth);
   file.icvk_version = std::string(version());
   file.records = r.ic_records;
+  file.rc_order = r.ic.rc_order;
+  file.coefficients = r.ic_coefficients;
   write_cache_file(path, file);
 }
 

@@ -27,8 +27,9 @@ SceneIdentity scene_identity(const Scene& scene);
 
 // Reads `path` and checks it: the scene hash, the settings that decide what a record means (an
 // error each), the others (reported on stderr unless quiet), and whether the records fit this
-// render's cache. Returns the records in this scene's table space.
-std::shared_ptr<const std::vector<gpu::IcRecord>> load_cache(const std::filesystem::path& path, const Scene& scene,
+// render's cache. Returns the records in this scene's table space, radiance records with their
+// coefficients (whether their order is this render's, the render checks: it knows the order).
+std::shared_ptr<const CacheRecords> load_cache(const std::filesystem::path& path, const Scene& scene,
                                                              const SceneIdentity& id, const RenderOptions& options,
                                                              bool quiet);
 

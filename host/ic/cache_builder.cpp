@@ -139,7 +139,7 @@ CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, con
   clear.fill_buffer(memo_, 0u);
   clear.submit_and_wait();
   write_counters(gpu::IcCounters{});
-  set_records({});
+  set_records(std::vector<gpu::IcRecord>{});
 }
 
 std::vector<vk::Binding> CacheBuilder::bindings() const {
@@ -187,6 +187,34 @@ void CacheBuilder::set_records(const std::vector<gpu::IcRecord>& records) {
   c.entries_capacity = static_cast<uint32_t>(tile_entries_.size() / sizeof(uint32_t));
   write_counters(c);
   bin_all();
+}
+
+void CacheBuilder::set_records(const CacheRecords& records) {
+  if (records.rc_order != rc_order_) {
+    const auto what = [](uint32_t order) {
+      return order ? "radiance records of order " + std::to_string(order) : std::string("irradiance records");
+    };
+    throw std::invalid_argument((records.source.empty() ? std::string("the records given") : records.source + ": its records") +
+                                " are " + what(records.rc_order) + ", and this render's cache makes " +
+                                what(rc_order_) +
+                                " (make them again with this render's --rc-order, or --no-radiance-cache for "
+                                "irradiance records)");
+  }
+  const size_t floats = records.size() * coefficient_floats_;
+  if (records.coefficients.size() != floats)
+    throw std::invalid_argument(std::to_string(records.size()) + " radiance records need " + std::to_string(floats) +
+                                " coefficient floats, given " + std::to_string(records.coefficients.size()));
+  if (records.size() > capacity_) throw std::invalid_argument("more records than the cache holds");
+  if (floats) coefficients_.upload(ctx_, std::span<const float>(records.coefficients));
+  set_records(records.records);
+}
+
+CacheRecords CacheBuilder::cache_records() const {
+  CacheRecords c;
+  c.records = records_;
+  c.rc_order = rc_order_;
+  c.coefficients = coefficients(0, static_cast<uint32_t>(records_.size()));
+  return c;
 }
 
 gpu::IcStepPush CacheBuilder::step_push(const Level& level) const {

@@ -60,6 +60,12 @@ class CacheBuilder {
   const std::vector<gpu::IcRecord>& records() const { return records_; }
   // Replaces the records (tests: splat given records; the budget search's tries) and bins them.
   void set_records(const std::vector<gpu::IcRecord>& records);
+  // Replaces the records with `records` and their coefficients (a cache file's, an earlier view's):
+  // radiance records must be of this cache's order, irradiance records only serve an irradiance
+  // cache (std::invalid_argument, naming both).
+  void set_records(const CacheRecords& records);
+  // The records and, for radiance records, their coefficients.
+  CacheRecords cache_records() const;
   // The tile lists the GPU made (downloaded: for tests and the CPU reference).
   TileBins bins() const;
   // Records for `sites` (pixel indices) computed on the GPU but not added to the cache (the

@@ -47,10 +47,6 @@ class IcSteps final : public CacheSteps {
     // glossy surfaces the radiance records do not serve, it also path-traces the indirect light of
     // the BSDF's non-Lambertian rest (shared/path_tracer.h direct_sample): slower, never wrong.
     if (!options.ic.cache_direct) direct_ = &render_pipeline(pipelines, "passes/direct", tables.feature_mask);
-    if (options.ic_initial_records && radiance_)
-      throw std::invalid_argument(
-          "the cache file holds irradiance records, and this glossy scene's cache makes radiance records (their "
-          "coefficients are not in the file yet); render it without --cache-in, or with --no-radiance-cache");
     if (options.ic_initial_records) builder_.set_records(*options.ic_initial_records);
   }
 
@@ -73,7 +69,7 @@ class IcSteps final : public CacheSteps {
     return builder_.build(r.ic, r.host_passes, progress);
   }
 
-  std::vector<gpu::IcRecord> records() const override { return builder_.records(); }
+  CacheRecords records() const override { return builder_.cache_records(); }
   gpu::IcPush push() const override { return builder_.push(); }
 
   bool splat(const std::function<bool()>& keep_going) override {
@@ -177,6 +173,7 @@ void IcSteps::resolve(const RenderAccumulators& acc, RenderResult& r) {
       }
   }
   r.ic_records = builder_.records();
+  r.ic_coefficients = builder_.coefficients(0, static_cast<uint32_t>(r.ic_records.size()));
   r.ic_overlay = record_overlay(r.color, frame_, builder_.push().accuracy, r.ic_records);
   r.rays += r.ic.gather_rays;
   if (glossy_) count_radiance_pixels(acc, r);

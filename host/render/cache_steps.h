@@ -27,7 +27,7 @@ class CacheSteps {
   // Pass 1: the records (from the options' initial records on); false when stopped.
   virtual bool build(RenderResult& r, const CacheProgress& progress) = 0;
   // The records so far (an interrupted build's included): the preview keeps them for the next view.
-  virtual std::vector<gpu::IcRecord> records() const = 0;
+  virtual CacheRecords records() const = 0;
   // The weights' parameters (the preview's pixel inspector evaluates them on the CPU).
   virtual gpu::IcPush push() const = 0;
   // Pass 2: every pixel's interpolated value from the records so far; false when stopped.

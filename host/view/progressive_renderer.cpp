@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 
-#include "ic/radiance_tables.h"
 #include "methods/render_methods.h"
 #include "render/frame_setup.h"
 #include "render/render_passes.h"
@@ -187,10 +186,8 @@ void ProgressiveRenderer::run_cache_job(JobContext& j) {
   const uint64_t generation = j.generation;
   RenderOptions with_records = o;
   const KeptRecords kept = kept_records();
-  // Radiance records' coefficients are not kept across views (only the records): a glossy scene
-  // that makes them builds afresh.
-  if (kept.records && same_records(kept.options, o) && plan_radiance_records(st.tables, o.ic).order == 0)
-    with_records.ic_initial_records = kept.records;
+  // Radiance records travel with their coefficients; the same record settings give the same order.
+  if (kept.records && same_records(kept.options, o)) with_records.ic_initial_records = kept.records;
   const std::unique_ptr<CacheSteps> steps =
       method.cache_steps(st.ctx, st.pipelines, st.tables, j.frame, st.buffers, with_records, j.timings);
   steps->set_slice_budget(&st.budget);
@@ -234,10 +231,10 @@ void ProgressiveRenderer::run_cache_job(JobContext& j) {
   };
   const auto keep = [&] {
     // Records made before an interruption are as valid as the others: the next view keeps them.
-    std::vector<gpu::IcRecord> records = steps->records();
+    CacheRecords records = steps->records();
     if (records.empty()) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    kept_.records = std::make_shared<const std::vector<gpu::IcRecord>>(std::move(records));
+    kept_.records = std::make_shared<const CacheRecords>(std::move(records));
     kept_.options = o;
   };
   const auto direct_status = [&] {

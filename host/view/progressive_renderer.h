@@ -46,7 +46,7 @@ struct ViewProgress {
 // The cache's records and the options they were made with: kept from view to view, and across a
 // new renderer of another image size (a window resize), since records are world-space.
 struct KeptRecords {
-  std::shared_ptr<const std::vector<gpu::IcRecord>> records;
+  std::shared_ptr<const CacheRecords> records;  // radiance records with their coefficients
   RenderOptions options;
 };
 

@@ -13,7 +13,9 @@
 
 #include "io/atomic_file.h"
 #include "io/image_io.h"
+#include "shared/hsh.h"
 #include "shared/ic_common.h"
+#include "shared/rc_layout.h"
 #include "study/reference.h"
 #include "util/hash.h"
 
@@ -165,6 +167,10 @@ void check_header(const CacheFile& f, const std::filesystem::path& path) {
 
 }  // namespace
 
+size_t cache_coefficient_floats(uint32_t rc_order) {
+  return size_t{rc_order} * rc_order * gpu::k_rc_coefficient_floats;
+}
+
 CacheFileSettings cache_file_settings(const IcSettings& s, uint32_t max_depth, uint32_t rr_start_depth) {
   const gpu::IcPush p = ic_push(s, 1.0f, max_depth);
   CacheFileSettings c;
@@ -190,12 +196,14 @@ CacheFileSettings cache_file_settings(const IcSettings& s, uint32_t max_depth, u
 
 std::vector<uint8_t> encode_cache_file(const CacheFile& f) {
   Writer w;
-  w.out.reserve(k_cache_header_bytes + f.records.size() * k_cache_record_bytes + k_cache_checksum_bytes);
+  const size_t floats = cache_coefficient_floats(f.rc_order);
+  if (f.coefficients.size() != f.records.size() * floats) throw std::logic_error("cache file: coefficients per record");
+  w.out.reserve(k_cache_header_bytes + f.records.size() * (k_cache_record_bytes + 4 * floats) + k_cache_checksum_bytes);
   w.bytes(k_magic, sizeof k_magic);
   w.u32(k_cache_file_version);
   w.u32(k_cache_header_bytes);
   w.u32(k_cache_record_bytes);
-  w.u32(0);  // reserved
+  w.u32(f.rc_order);
   w.u64(f.records.size());
   w.u64(f.scene_hash);
   for (int i = 0; i < 3; ++i) w.f64(f.origin[i]);
@@ -219,6 +227,7 @@ std::vector<uint8_t> encode_cache_file(const CacheFile& f) {
     std::memcpy(words, &r, sizeof words);
     for (uint32_t v : words) w.u32(v);
   }
+  for (float v : f.coefficients) w.f32(v);
   w.u64(fnv1a(w.out.data(), w.out.size()));
   return std::move(w.out);
 }
@@ -241,7 +250,7 @@ CacheFile decode_cache_file(const std::vector<uint8_t>& b, const std::filesystem
     bad(path, "truncated: " + std::to_string(size) + " bytes, less than the " + std::to_string(minimum) +
                   " of a header and checksum");
   const uint32_t header_bytes = r.u32(), record_bytes = r.u32();
-  r.u32();  // reserved
+  f.rc_order = r.u32();
   const uint64_t count = r.u64();
   if (header_bytes != k_cache_header_bytes)
     bad(path, "corrupt header: header size " + std::to_string(header_bytes) + ", expected " +
@@ -249,15 +258,19 @@ CacheFile decode_cache_file(const std::vector<uint8_t>& b, const std::filesystem
   if (record_bytes != k_cache_record_bytes)
     bad(path, "records of " + std::to_string(record_bytes) + " bytes, but this icvk's records have " +
                   std::to_string(k_cache_record_bytes));
-  const uint64_t room = (size - minimum) / k_cache_record_bytes;
+  if (f.rc_order > gpu::k_hsh_max_order)
+    bad(path, "corrupt header: radiance records of order " + std::to_string(f.rc_order) + ", above the highest, " +
+                  std::to_string(gpu::k_hsh_max_order));
+  // A record and its coefficients (none for irradiance records).
+  const uint64_t per_record = k_cache_record_bytes + 4 * cache_coefficient_floats(f.rc_order);
+  const uint64_t room = (size - minimum) / per_record;
   const std::string counted = "the header announces " + std::to_string(count) + " records";
   if (count > room)
     bad(path, "truncated: " + std::to_string(size) + " bytes, but " + counted + " (" +
-                  (count <= (UINT64_MAX - minimum) / k_cache_record_bytes
-                       ? std::to_string(minimum + count * k_cache_record_bytes) + " bytes"
-                       : std::string("more than can exist")) +
+                  (count <= (UINT64_MAX - minimum) / per_record ? std::to_string(minimum + count * per_record) + " bytes"
+                                                                : std::string("more than can exist")) +
                   ")");
-  const uint64_t expected = minimum + count * k_cache_record_bytes;
+  const uint64_t expected = minimum + count * per_record;
   if (size != expected)
     bad(path, std::to_string(size - expected) + " bytes after the end: " + counted + " (" + std::to_string(expected) +
                   " bytes)");
@@ -294,6 +307,14 @@ CacheFile decode_cache_file(const std::vector<uint8_t>& b, const std::filesystem
     for (uint32_t& v : words) v = rec.u32();
     std::memcpy(&f.records[i], words, sizeof words);
     check_record(f.records[i], i, path);
+  }
+  const size_t floats = cache_coefficient_floats(f.rc_order);
+  f.coefficients.resize(count * floats);
+  for (size_t i = 0; i < f.coefficients.size(); ++i) {
+    f.coefficients[i] = rec.f32();
+    if (!std::isfinite(f.coefficients[i]))
+      bad(path, "record " + std::to_string(i / floats) + ": radiance coefficient " +
+                    std::to_string(i % floats / gpu::k_rc_coefficient_floats) + " is not finite");
   }
   return f;
 }

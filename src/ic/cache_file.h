@@ -1,6 +1,7 @@
 // cache_file.h: irradiance-cache records on disk (`icvk render --cache-out/--cache-in`, `icvk cache`).
 // A versioned little-endian binary file: a header (format version, a hash of the scene, the camera
-// and settings the records were made with, SceneTables::origin), the records, and a checksum, so a
+// and settings the records were made with, SceneTables::origin, the radiance records' order), the
+// records, the radiance records' coefficients, and a checksum, so a
 // file from another scene or version, or a corrupt or truncated one, is an error rather than
 // garbage. The format, byte by byte: docs/cache-file.md.
 #pragma once
@@ -18,7 +19,7 @@
 namespace icvk {
 
 // The version this icvk writes and the only one it reads.
-constexpr uint32_t k_cache_file_version = 3;
+constexpr uint32_t k_cache_file_version = 4;
 // Bytes of the header, of one record and of the checksum that ends the file.
 constexpr uint32_t k_cache_header_bytes = 216;
 constexpr uint32_t k_cache_record_bytes = 256;
@@ -62,7 +63,14 @@ struct CacheFile {
   CacheFileSettings settings;
   std::string icvk_version;                 // of the writer (at most 31 bytes are kept)
   std::vector<gpu::IcRecord> records;       // in SceneTables space
+  // Radiance records (rc_order > 0): rc_order^2 coefficients of gpu::k_rc_coefficient_floats
+  // floats per record, after the records (shared/rc_layout.h); none for irradiance records.
+  uint32_t rc_order = 0;
+  std::vector<float> coefficients;
 };
+
+// The floats of one record's coefficients at `rc_order` (0 for irradiance records).
+size_t cache_coefficient_floats(uint32_t rc_order);
 
 // The settings of a render (its IcSettings and path depths) as a cache file states them.
 CacheFileSettings cache_file_settings(const IcSettings& s, uint32_t max_depth, uint32_t rr_start_depth);

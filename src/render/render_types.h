@@ -21,6 +21,19 @@ enum class RenderMethod {
   IrradianceCache,  // "ic": the direct pass per pixel + indirect light from the irradiance cache
 };
 
+// A cache's records as a render ends with them and another starts from them (a cache file's, an
+// earlier view's): irradiance records, or radiance records with their coefficients.
+struct CacheRecords {
+  std::vector<gpu::IcRecord> records;  // in the scene tables' space (SceneTables::origin)
+  uint32_t rc_order = 0;               // radiance records' HSH order; 0: irradiance records
+  // Radiance records: rc_order^2 coefficients of gpu::k_rc_coefficient_floats floats each, per
+  // record in the records' order (shared/rc_layout.h).
+  std::vector<float> coefficients;
+  std::string source;  // where they came from, for errors: the cache file's path
+  size_t size() const { return records.size(); }
+  bool empty() const { return records.empty(); }
+};
+
 struct RenderOptions {
   RenderMethod method = RenderMethod::PathTrace;
   uint32_t width = 512;
@@ -41,10 +54,10 @@ struct RenderOptions {
   // G-buffer passes (direct, ic) always see the centre; a reference made this way measures them
   // without the aliasing at edges that anti-aliasing would count as their error.
   bool pixel_centres = false;
-  // Method ic: records to start from (a cache file's, or an earlier view's), in the scene tables'
-  // space (SceneTables::origin). They are re-binned for this camera, and the build adds records
-  // only where they leave pixels uncovered; with ic_records_only, none at all.
-  std::shared_ptr<const std::vector<gpu::IcRecord>> ic_initial_records;
+  // Method ic: records to start from (a cache file's, or an earlier view's). They are re-binned
+  // for this camera, and the build adds records only where they leave pixels uncovered; with
+  // ic_records_only, none at all. Radiance records must be of the order this render makes.
+  std::shared_ptr<const CacheRecords> ic_initial_records;
   bool ic_records_only = false;
 };
 
@@ -110,6 +123,7 @@ struct RenderResult {
   // overlay (RGB: the image with record centres and footprint circles drawn over it).
   std::vector<float> ic_irradiance, ic_coverage, ic_overlay;
   std::vector<gpu::IcRecord> ic_records;
+  std::vector<float> ic_coefficients;  // radiance records (order ic.rc_order): CacheRecords::coefficients
   IcStats ic;
   std::vector<PassTime> host_passes;  // CPU-side steps of the cache build (ms of wall time)
   // Wall time of the cache (build, splat, resolve), and the GPU time of its passes in it: the

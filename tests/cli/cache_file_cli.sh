@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Irradiance-cache files end to end (docs/cache-file.md) on a tiny Cornell box: --cache-out, then
+# Cache files end to end (docs/cache-file.md) on a tiny Cornell box: --cache-out, then
 # --cache-in --ic-reuse-only with the same seed gives the same image bits; --cache-in alone adds no
 # records for the same camera; `icvk cache info` and `dump --csv` agree with the file; another
 # scene, other settings, truncated and corrupted files, and misused options are clear errors with
-# exit code 1. Usage: cache_file_cli.sh ICVK WORKDIR
+# exit code 1. Radiance records (the glossy box) the same way, with their coefficients, and records
+# of another order or kind refused. Usage: cache_file_cli.sh ICVK WORKDIR
 set -euo pipefail
 icvk=$1
 work=$2
@@ -73,7 +74,7 @@ PY
 
 # info and dump.
 "$icvk" cache info box.icc > info.txt
-for word in "format       version 3" "scene hash" "camera" "ward metric, a = 0.4" "records      $records" "level 0" \
+for word in "format       version 4" "scene hash" "camera" "ward metric, a = 0.4" "records      $records" "level 0" \
             "radius" "radius_v" "aspect (radius_v/radius)" "aspect-clamped" "geometric-Hessian" \
             "irradiance (luminance)" "translational gradient" "zero irradiance"; do
   grep -qF "$word" info.txt || fail "cache info printed no '$word': $(cat info.txt)"
@@ -138,7 +139,7 @@ b = bytearray(open("box.icc", "rb").read())
 b[8] = 9
 open("v9.icc", "wb").write(bytes(b))
 PY
-expect_error "v9.icc: cache file format version 9, but this icvk reads only version 3" cache info v9.icc
+expect_error "v9.icc: cache file format version 9, but this icvk reads only version 4" cache info v9.icc
 # A version 1 file (the format before Hessian records: 200-byte header, 144-byte records): refused
 # by its version, both named.
 python3 - <<'PY'
@@ -150,7 +151,7 @@ for x in b:
     h = ((h ^ x) * 0x100000001b3) & 0xffffffffffffffff
 open("v1.icc", "wb").write(bytes(b) + struct.pack("<Q", h))
 PY
-expect_error "v1.icc: cache file format version 1, but this icvk reads only version 3 \(write the cache again" cache info v1.icc
+expect_error "v1.icc: cache file format version 1, but this icvk reads only version 4 \(write the cache again" cache info v1.icc
 expect_error "v1.icc: cache file format version 1" render "${box[@]}" -o g.exr --cache-in v1.icc
 
 # Hessian records: info shows the Hessian settings and the ellipses, the CSV their fields.
@@ -174,6 +175,49 @@ for r in rows:
     n = [float(r["normal_" + a]) for a in "xyz"]
     assert abs(math.hypot(*u) - 1) < 1e-3 and abs(sum(a * b for a, b in zip(u, n))) < 1e-3, r
 PY
+
+# Radiance records (the glossy box at order 2): the coefficients travel with the records, so reuse
+# gives the same bits; info and dump show them; another order or kind of record is refused, naming
+# the file and both.
+glossy=(cornell-glossy --method ic --resolution 32x32 --seed 7 --spp 4 --ic-rays 256 --rc-order 2)
+"$icvk" -q render "${glossy[@]}" -o ga.exr --cache-out glossy.icc --stats-json ga.json
+"$icvk" -q render "${glossy[@]}" -o gb.exr --cache-in glossy.icc --ic-reuse-only --stats-json gb.json
+cmp -s ga.exr gb.exr || fail "the glossy box's EXR files differ after --cache-in --ic-reuse-only"
+grecords=$(python3 - <<'PY' || fail "radiance records' stats or file size"
+import json, os
+a, b = json.load(open("ga.json"))["ic"], json.load(open("gb.json"))["ic"]
+n = a["records"]
+assert n > 0 and a["rc_order"] == 2 and a["rc_pixels"] > 0, a
+assert b["records"] == n and b["initial_records"] == n and b["gather_rays"] == 0 and b["rc_pixels"] == a["rc_pixels"], b
+# 224 bytes of header and checksum, 256 per record and 4 coefficients of 15 floats each.
+assert os.path.getsize("glossy.icc") == 224 + n * (256 + 4 * 15 * 4), (os.path.getsize("glossy.icc"), n)
+print(n)
+PY
+)
+"$icvk" cache info glossy.icc > ginfo.txt
+for word in "format       version 4" "records      $grecords" "radiance     order 2: 4 coefficients per record, 240 bytes" \
+            "light per band 0: "; do
+  grep -qF "$word" ginfo.txt || fail "cache info of radiance records printed no '$word': $(cat ginfo.txt)"
+done
+"$icvk" cache dump glossy.icc --csv -o glossy.csv
+python3 - "$grecords" <<'PY' || fail "dump --csv of radiance records"
+import csv, math, sys
+rows = list(csv.DictReader(open("glossy.csv")))
+assert len(rows) == int(sys.argv[1]), len(rows)
+# The record's columns, then 4 coefficients x 5 parts x 3 channels.
+assert len(rows[0]) == 1 + 52 + 16 + 4 + 1 + 4 * 15, len(rows[0])
+for col in ["hsh_0_0_mu_r", "hsh_1_-1_mu_g", "hsh_1_1_trans_x_b", "hsh_1_0_rot_y_r"]:
+    assert col in rows[0], (col, list(rows[0])[-8:])
+for r in rows:
+    # Irradiance is the first coefficient, scaled (shared/hsh.h hsh_irradiance: sqrt(2 pi) mu00).
+    e, mu = float(r["irradiance_y"]), float(r["hsh_0_0_mu_g"])
+    assert abs(math.sqrt(2 * math.pi) * mu - e) <= 1e-4 * max(1.0, e), (e, mu)
+PY
+expect_error "glossy.icc: its records are radiance records of order 2, and this render's cache makes radiance records of order 3" \
+  render cornell-glossy --method ic --resolution 32x32 --seed 7 --spp 4 --ic-rays 256 --rc-order 3 -o gc.exr --cache-in glossy.icc
+expect_error "glossy.icc: its records are radiance records of order 2, and this render's cache makes irradiance records" \
+  render "${glossy[@]}" --no-radiance-cache -o gc.exr --cache-in glossy.icc
+[ ! -e gc.exr ] || fail "an image was written despite records of another order"
 
 # Misused options, all before anything renders.
 expect_error "need --method ic" render cornell-box --resolution 32x32 -o h.exr --cache-out h.icc

@@ -211,10 +211,10 @@ TEST_F(CacheFileTest, BytesSitWhereTheFormatDocumentSays) {
   };
   auto u64 = [&](size_t at) { return uint64_t{u32(at)} | (uint64_t{u32(at + 4)} << 32); };
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data()), 8), "ICVKCACH");
-  EXPECT_EQ(u32(8), 3u);
+  EXPECT_EQ(u32(8), 4u);
   EXPECT_EQ(u32(12), 216u);
   EXPECT_EQ(u32(16), 256u);
-  EXPECT_EQ(u32(20), 0u);
+  EXPECT_EQ(u32(20), 0u);  // irradiance records: order 0
   EXPECT_EQ(u64(24), 2u);
   EXPECT_EQ(u64(32), in.scene_hash);
   EXPECT_EQ(std::bit_cast<double>(u64(40)), 1e6);
@@ -258,6 +258,9 @@ TEST_F(CacheFileTest, BytesSitWhereTheFormatDocumentSays) {
     EXPECT_EQ(std::bit_cast<float>(u32(at + 204)), r.radius_v_unclamped);
   }
   EXPECT_EQ(u64(b.size() - 8), icvk::fnv1a(b.data(), b.size() - 8));
+  // The checksum is the standard FNV-1a 64 (its published test vectors), as the document says.
+  EXPECT_EQ(icvk::fnv1a("a", 1), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(icvk::fnv1a("foobar", 6), 0x85944171f73967e8ull);
 }
 
 TEST_F(CacheFileTest, EmptyCacheIsAllowed) {
@@ -308,11 +311,11 @@ TEST_F(CacheFileTest, WrongMagicAndOtherVersionsAreNamed) {
   write_bytes(path, c, c.size());
   EXPECT_NE(read_error(path).find("not an icvk cache file"), std::string::npos) << read_error(path);
   c = b;
-  c[8] = 4;
+  c[8] = 5;
   write_bytes(path, c, c.size());
   std::string e = read_error(path);
-  EXPECT_NE(e.find("version 4"), std::string::npos) << e;
-  EXPECT_NE(e.find("only version 3"), std::string::npos) << e;
+  EXPECT_NE(e.find("version 5"), std::string::npos) << e;
+  EXPECT_NE(e.find("only version 4"), std::string::npos) << e;
   // A version 1 file as the icvk before Hessian records wrote it: a 200-byte header, 144-byte
   // records, the checksum. Refused by its version, both named, with what to do.
   std::vector<uint8_t> v1(b.begin(), b.begin() + 8);
@@ -331,7 +334,7 @@ TEST_F(CacheFileTest, WrongMagicAndOtherVersionsAreNamed) {
   put(static_cast<uint32_t>(sum >> 32));
   write_bytes(path, v1, v1.size());
   e = read_error(path);
-  EXPECT_NE(e.find(path.string() + ": cache file format version 1, but this icvk reads only version 3"), std::string::npos)
+  EXPECT_NE(e.find(path.string() + ": cache file format version 1, but this icvk reads only version 4"), std::string::npos)
       << e;
   EXPECT_NE(e.find("write the cache again"), std::string::npos) << e;
   // Another kind of file altogether.
@@ -366,6 +369,69 @@ TEST_F(CacheFileTest, NonFiniteOrImpossibleRecordsAreRejected) {
   f.settings.accuracy = std::numeric_limits<float>::quiet_NaN();
   icvk::write_cache_file(path, f);
   EXPECT_NE(read_error(path).find("accuracy"), std::string::npos) << read_error(path);
+}
+
+// Radiance records of order 3: 9 coefficients of 15 floats after the records, each with its own value.
+CacheFile radiance_file(uint32_t records) {
+  CacheFile f = sample_file(records);
+  f.rc_order = 3;
+  const size_t floats = icvk::cache_coefficient_floats(3);
+  for (size_t i = 0; i < records * floats; ++i) f.coefficients.push_back(0.5f - 0.001f * float(i));
+  return f;
+}
+
+TEST_F(CacheFileTest, RadianceRecordsKeepTheirOrderAndEveryCoefficient) {
+  const CacheFile in = radiance_file(3);
+  ASSERT_EQ(icvk::cache_coefficient_floats(3), 9u * 15u);
+  const std::vector<uint8_t> b = icvk::encode_cache_file(in);
+  // The header's order word, the records, then 135 floats per record, then the checksum.
+  ASSERT_EQ(b.size(), 216u + 3u * 256u + 3u * 135u * 4u + 8u);
+  auto u32 = [&b](size_t at) {
+    uint32_t v = 0;
+    for (size_t i = 0; i < 4; ++i) v |= uint32_t{b[at + i]} << (8 * i);
+    return v;
+  };
+  EXPECT_EQ(u32(20), 3u);
+  const size_t c0 = 216 + 3 * 256;
+  EXPECT_EQ(std::bit_cast<float>(u32(c0)), in.coefficients[0]);
+  EXPECT_EQ(std::bit_cast<float>(u32(c0 + 4 * 136)), in.coefficients[136]);  // record 1, coefficient 0, mu green
+  icvk::write_cache_file(file("rc.icc"), in);
+  const CacheFile out = icvk::read_cache_file(file("rc.icc"));
+  EXPECT_EQ(out.rc_order, 3u);
+  EXPECT_EQ(out.coefficients, in.coefficients);
+  ASSERT_EQ(out.records.size(), 3u);
+  EXPECT_EQ(out.records[2].site, in.records[2].site);
+  // Cut anywhere, it is truncated; a byte more, trailing bytes.
+  const fs::path path = file("rc-cut.icc");
+  for (size_t n : {size_t{224}, b.size() - 9, b.size() - 1}) {
+    write_bytes(path, b, n);
+    EXPECT_NE(read_error(path).find("truncated"), std::string::npos) << n << ": " << read_error(path);
+  }
+  // The coefficients must fit the records (a writer's bug, not bad input).
+  CacheFile short_of = in;
+  short_of.coefficients.pop_back();
+  EXPECT_THROW(icvk::encode_cache_file(short_of), std::logic_error);
+}
+
+TEST_F(CacheFileTest, BadRadianceOrdersAndCoefficientsAreRejected) {
+  const fs::path path = file("rc-bad.icc");
+  CacheFile f = radiance_file(2);
+  f.coefficients[135 + 15 * 4 + 7] = std::numeric_limits<float>::infinity();  // record 1, coefficient 4
+  icvk::write_cache_file(path, f);
+  std::string e = read_error(path);
+  EXPECT_NE(e.find(path.string() + ": record 1: radiance coefficient 4 is not finite"), std::string::npos) << e;
+  // An order above the highest the kernels have, with a valid checksum.
+  f = sample_file(0);
+  f.rc_order = 11;
+  icvk::write_cache_file(path, f);
+  e = read_error(path);
+  EXPECT_NE(e.find("radiance records of order 11, above the highest, 10"), std::string::npos) << e;
+  // An irradiance file's records read as radiance records (the order word changed): the sizes disagree.
+  std::vector<uint8_t> b = icvk::encode_cache_file(sample_file(2));
+  b[20] = 2;
+  write_bytes(path, b, b.size());
+  e = read_error(path);
+  EXPECT_NE(e.find("truncated"), std::string::npos) << e;
 }
 
 TEST_F(CacheFileTest, FailedWriteLeavesTheOldFile) {
