@@ -93,12 +93,13 @@ struct StudyCliOptions {
 
 // `icvk view`: the interactive preview (host/view/); unset values keep the scene's own settings.
 struct ViewCliOptions {
-  std::string scene, method, resolution, camera_path, screenshot, stats_json, reference, ic_metric, panel,
-      level_screenshots, inspect;
+  std::string scene, method, resolution, camera_path, screenshot, stats_json, reference, panel, level_screenshots,
+      inspect;
   std::optional<uint32_t> spp, seed, max_depth, frames, camera, advance_at_level;
-  std::optional<float> ic_accuracy, ic_error, frame_budget;
+  std::optional<float> frame_budget;
   float exposure = 0.0f;
-  bool no_gradients = false, neighbor_clamp = false, no_panel = false;
+  bool no_panel = false;
+  IcSettingsInput ic;  // --method ic: the options of ICVK_IC_SETTINGS_FIELDS, as `icvk render` has them
 };
 
 vk::ContextOptions context_options(const GlobalOptions& options);

@@ -38,12 +38,7 @@ view::ViewSettings view_settings(const GlobalOptions& global, const ViewCliOptio
   else if (o.method == RenderMethod::IrradianceCache) o.spp = std::min(o.spp, k_ic_default_direct_spp);
   if (cli.seed) o.seed = *cli.seed;
   if (cli.max_depth) o.max_depth = *cli.max_depth;
-  if (cli.ic_accuracy) o.ic.accuracy = *cli.ic_accuracy;
-  if (!cli.ic_metric.empty()) use_metric(o.ic, parse_metric(cli.ic_metric));
-  if (cli.ic_error) o.ic.error = *cli.ic_error;
-  o.ic.gradients = !cli.no_gradients;
-  o.ic.neighbor_clamp = cli.neighbor_clamp;
-  validate(o.ic);
+  o.ic = ic_settings_from(cli.ic);
   s.context = context_options(global);
   if (!cli.camera_path.empty()) s.path = view::read_camera_path(cli.camera_path);
   s.frames = cli.frames.value_or(0);
@@ -108,11 +103,7 @@ CLI::App* add_view_command(CLI::App& app, ViewCliOptions& v) {
       ->check(resolution_check());
   cmd->add_option("--seed", v.seed, "Random seed; default: the scene's");
   cmd->add_option("--max-depth", v.max_depth, "Bounces, 1 = direct lighting only")->check(CLI::Range(1u, 64u));
-  cmd->add_option("--ic-accuracy", v.ic_accuracy, "Cache accuracy a in (0, 1]")->check(CLI::Range(0.001f, 1.0f));
-  cmd->add_option("--ic-metric", v.ic_metric, "ward, tl or hessian")->check(CLI::IsMember({"ward", "tl", "hessian"}));
-  cmd->add_option("--ic-error", v.ic_error, "Hessian metric's error threshold eps in (0, 1]")->check(CLI::Range(1e-9f, 1.0f));
-  cmd->add_flag("--no-gradients", v.no_gradients, "Interpolate without gradients");
-  cmd->add_flag("--neighbor-clamp", v.neighbor_clamp, "Neighbour clamping of record radii");
+  add_ic_settings_options(cmd, v.ic, "Irradiance cache (--method ic)");
   cmd->add_option("--exposure", v.exposure, "Exposure in stops")->check(CLI::Range(-64.0f, 64.0f));
   cmd->add_option("--frame-budget", v.frame_budget,
                   "Longest GPU submission of the renderer in ms (0: whole passes); default 50 on a CPU device, 8 on a GPU")

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # `icvk view` end to end under Xvfb: scripted runs open the window, render, and read the swapchain
 # image back. Checks: the path tracer's screenshot against `icvk render` of the same camera; a
-# camera change with the cache keeps every record and adds new ones, and its image matches a fresh
-# headless render of the new camera; a window resize keeps the records; the docked panel's image
+# camera change with the cache (irradiance, and radiance records on the glossy box) keeps every
+# record and adds new ones, and its image matches a fresh headless render of the new camera; a
+# window resize keeps the records; the docked panel's image
 # is `icvk render`'s beside its column; the panel draws; no display gives the clear message; bad
 # camera paths and options name the problem; where libXtst is installed, keys, a drag, F2 (dock)
 # and a drag-resize (one new renderer). Usage: view_xvfb.sh ICVK WORKDIR SCENE_DIR
@@ -72,6 +73,13 @@ for i, key in enumerate(path):
     s["camera"] = cam
     json.dump(s, open(f"camera{i}.json", "w"))
 json.dump(path[:1], open("path0.json", "w"))
+# The glossy box at the second keyframe (section 3b).
+glossy = json.load(open(os.path.join(scenes, "cornell-glossy.json")))
+for mesh in glossy.get("meshes", []):
+    mesh["file"] = os.path.join(scenes, mesh["file"])
+key = path[1]
+glossy["camera"] = {"position": key["position"], "target": key["target"], "up": [0, 1, 0], "fov": glossy["camera"]["fov"]}
+json.dump(glossy, open("glossy-camera1.json", "w"))
 PY
 
 # A PNG decoder (zlib and the five row filters) so the comparison needs nothing beyond python3.
@@ -167,6 +175,23 @@ assert k1["new_records"] < k0["records"], ("the move should reuse most records",
 print("records", k0["records"], "->", k1["records"], "new", k1["new_records"])
 PY
 python3 png_diff.py view-ic.png render-ic.png 1.5 || fail "ic screenshot after the move differs from a fresh render"
+
+# 3b. Radiance records (the glossy box, order 2) are kept across the move too, with their
+#     coefficients: the second view starts from all of the first view's records, and its image
+#     matches a fresh headless render of the second camera within the cache's own variation
+#     (measured 2.0 of 255, mean; the fresh render with another seed differs by 3.5).
+rc=(--method ic --resolution 64x64 --spp 4 --ic-rays 256 --rc-order 2)
+xvfb "$icvk" view cornell-glossy "${rc[@]}" --frames 2 --camera-path path.json --no-panel --stats-json view-rc.json \
+  --screenshot view-rc.png > view-rc.txt
+"$icvk" render glossy-camera1.json "${rc[@]}" -o render-rc.png -q
+python3 png_diff.py view-rc.png render-rc.png 3 || fail "glossy screenshot after the move differs from a fresh render"
+python3 - <<'PY' || fail "radiance records across a move: $(cat view-rc.txt)"
+import json
+k0, k1 = json.load(open("view-rc.json"))["keyframes"]
+assert k0["initial_records"] == 0 and k0["records"] > 0, k0
+assert k1["initial_records"] == k0["records"] and k1["new_records"] < k0["records"], (k0, k1)
+print("radiance records", k0["records"], "->", k1["records"], "new", k1["new_records"])
+PY
 
 # 4. Progressive display: the window shows each level of the build as it lands. A frame showing
 #    the first levels (fewer records than the final cache) comes before the build is done, and its
