@@ -225,9 +225,9 @@ void print_ic_stats(const RenderOptions& options, const RenderResult& r) {
   std::printf("fallback     %u of %u surface pixels\n", st.fallback_pixels, st.surface_pixels);
   if (st.rc_order > 0 || st.rc_traced_pixels > 0)
     std::printf("glossy       %u pixels from radiance records (order %u; %u of them with no record's weight, %u with "
-                "records left out for lavapipe's loop budget), %u path-traced (lobes the records cannot serve); %.2f MiB "
-                "of coefficients, %.2f MiB of tables\n",
-                st.rc_pixels, st.rc_order, st.rc_fallback_pixels, st.rc_cut_pixels, st.rc_traced_pixels,
+                "records left out for lavapipe's loop budget), %u path-traced (lobes the records cannot serve, and %u "
+                "seen at a grazing angle); %.2f MiB of coefficients, %.2f MiB of tables\n",
+                st.rc_pixels, st.rc_order, st.rc_fallback_pixels, st.rc_cut_pixels, st.rc_traced_pixels, st.rc_grazing_pixels,
                 double(st.rc_coefficient_bytes) / 1048576.0, double(st.rc_table_bytes) / 1048576.0);
   for (const PassTime& p : r.host_passes) std::printf("  host %-17s %10.3f ms (%u times)\n", p.name.c_str(), p.ms, p.dispatches);
 }

@@ -1,6 +1,7 @@
 #include "ic/cache_builder.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -113,11 +114,10 @@ CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, con
     throw std::invalid_argument("--ic-records " + std::to_string(settings.target_records) + " is more than this render can make (" +
                                 std::to_string(capacity_) + ": one record per pixel at most, and --ic-max-records)");
   // The budget search keeps Hessian records raw per site, a site traced once over its tries: at
-  // most one raw record per pixel, as far as a storage buffer reaches.
-  const bool use_memo = settings.target_records > 0 && kind_.needs_shape(push_);
-  if (use_memo && radiance_)
-    throw std::invalid_argument("--ic-records with --ic-metric hessian keeps raw records per site, which radiance records "
-                                "do not support yet; drop --ic-records, use another metric, or --no-radiance-cache");
+  // most one raw record per pixel, as far as a storage buffer reaches. Radiance records trace
+  // every try afresh, as split-sphere records do: a memo of their coefficients would take order^2
+  // x 60 bytes per pixel (1 GiB at 512^2 and order 8).
+  const bool use_memo = settings.target_records > 0 && kind_.needs_shape(push_) && !radiance_;
   if (radiance_) {
     const uint64_t bytes = uint64_t{capacity_} * coefficient_floats_ * sizeof(float);
     if (bytes > ctx.info().max_storage_buffer_range)
@@ -376,7 +376,9 @@ bool CacheBuilder::splat(bool with_value, const glm::vec3& fallback, const std::
     batch.end_pass();
     if (with_value && kind_.reflect_kernel) {
       // The same pixels' reflected light (it reads the records, not the splat's result).
-      const vk::ComputePipeline& reflect = kernel(kind_.reflect_kernel, kind_.interpolate_switches);
+      const vk::ComputePipeline& reflect =
+          kernel(kind_.reflect_kernel, kind_.interpolate_switches,
+                 {{ICVK_SPEC_RC_MIN_VIEW_COS, std::bit_cast<uint32_t>(settings_.rc_min_view_cos)}});
       batch.begin_pass("rc splat");
       batch.dispatch(reflect, std::span<const vk::Binding>(b), p, grid.x, grid.y);
       batch.end_pass();
@@ -628,8 +630,9 @@ bool build_to_budget(CacheBuilder& builder, IcStats& stats, std::vector<PassTime
   uint64_t rays = 0;
   constexpr uint32_t k_max_tries = 12;
   // Hessian records are traced once per site over all tries, so the search starts coarse (few
-  // records) and works up: each try then traces only the sites it adds. The split sphere traces
-  // every try afresh and starts from the settings' a.
+  // records) and works up: each try then traces only the sites it adds. The split sphere (and
+  // radiance records, any metric) traces every try afresh; the split sphere starts from the
+  // settings' a.
   const bool hessian = settings.metric == IcMetric::Hessian;
   float knob = hessian ? k_budget_first_error : budget_knob(settings);
   // One build at `k` from the initial records; the stats say which try it was.

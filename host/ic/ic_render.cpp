@@ -51,10 +51,12 @@ class IcSteps final : public CacheSteps {
   }
 
   const vk::ComputePipeline* direct_pipeline() const override { return direct_; }
-  // The rest is path-traced when some glossy lobe has no radiance records; where the records serve
-  // a pixel, the resolve then takes the direct pass's direct light alone.
+  // The glossy rest is path-traced for the lobes without radiance records and, with
+  // --rc-min-view-cos, for the pixels seen too grazing for them (shared/rc_layout.h
+  // rc_serves_view); where the records serve a pixel, the resolve takes the direct light alone.
   uint32_t direct_flags() const override {
-    return glossy_ && (!radiance_ || plan_.any_unserved_glossy) ? gpu::k_sample_glossy_indirect : 0u;
+    const bool rest = !radiance_ || plan_.any_unserved_glossy || options_.ic.rc_min_view_cos > 0.0f;
+    return glossy_ && rest ? gpu::k_sample_glossy_indirect : 0u;
   }
   void set_slice_budget(SliceBudget* budget) override { builder_.set_slice_budget(budget); }
   void set_level_hook(std::function<bool(uint32_t, uint32_t)> hook) override { builder_.set_level_hook(std::move(hook)); }
@@ -80,14 +82,14 @@ class IcSteps final : public CacheSteps {
   void resolve(const RenderAccumulators& acc, RenderResult& r) override;
 
  private:
-  // Whether pixel i's material is served by radiance records (its rc_splat result then replaces
-  // albedo / pi E and the path-traced rest).
-  bool served_by_radiance(const RenderAccumulators& acc, size_t i) const {
-    if (!radiance_) return false;
-    const uint32_t m = std::bit_cast<uint32_t>(acc.normal_material[i].w);
-    return m != gpu::k_no_hit && m < plan_.material_order.size() && plan_.material_order[m] > 0;
+  // The radiance splat's result per pixel (shared/rc_layout.h; all k_rc_not_served without
+  // radiance records): where it serves a pixel, it replaces albedo / pi E and the path-traced rest.
+  std::vector<glm::vec4> radiance_result() {
+    const size_t pixels = size_t{options_.width} * options_.height;
+    return radiance_ ? builder_.rc_result().download<glm::vec4>(ctx_, pixels)
+                     : std::vector<glm::vec4>(pixels, glm::vec4(gpu::k_rc_not_served));
   }
-  void count_radiance_pixels(const RenderAccumulators& acc, RenderResult& r);
+  void count_radiance_pixels(const RenderAccumulators& acc, const std::vector<glm::vec4>& rc, RenderResult& r);
 
   static const IcSettings& checked(const IcSettings& s, bool glossy) {
     validate(s);
@@ -122,8 +124,9 @@ void IcSteps::resolve(const RenderAccumulators& acc, RenderResult& r) {
   // indirect light: the direct pass's direct light alone goes in (its colour holds the path-traced
   // rest too when some other lobe needed it).
   std::vector<glm::vec4> direct_mean(pixels);
+  const std::vector<glm::vec4> rc = radiance_result();
   for (size_t i = 0; i < pixels; ++i) {
-    const std::vector<float>& base = served_by_radiance(acc, i) ? r.direct : r.color;
+    const std::vector<float>& base = gpu::rc_result_served(rc[i].w) ? r.direct : r.color;
     direct_mean[i] = glm::vec4(base[3 * i], base[3 * i + 1], base[3 * i + 2], 0.0f);
   }
   builder_.direct().upload(ctx_, std::span<const glm::vec4>(direct_mean));
@@ -176,7 +179,7 @@ void IcSteps::resolve(const RenderAccumulators& acc, RenderResult& r) {
   r.ic_coefficients = builder_.coefficients(0, static_cast<uint32_t>(r.ic_records.size()));
   r.ic_overlay = record_overlay(r.color, frame_, builder_.push().accuracy, r.ic_records);
   r.rays += r.ic.gather_rays;
-  if (glossy_) count_radiance_pixels(acc, r);
+  if (glossy_) count_radiance_pixels(acc, rc, r);
   if (glossy_) add_pass_ms(r.host_passes, "rc orders", plan_.plan_ms);
   if (radiance_) add_pass_ms(r.host_passes, "rc tables", radiance_->tabulate_ms);
   for (const char* pass : {"ic coverage", "ic select", "ic records", "ic shape", "ic bin", "ic splat", "rc splat", "ic resolve"}) {
@@ -186,22 +189,20 @@ void IcSteps::resolve(const RenderAccumulators& acc, RenderResult& r) {
   }
 }
 
-void IcSteps::count_radiance_pixels(const RenderAccumulators& acc, RenderResult& r) {
+void IcSteps::count_radiance_pixels(const RenderAccumulators& acc, const std::vector<glm::vec4>& rc, RenderResult& r) {
   const size_t pixels = size_t{options_.width} * options_.height;
-  const std::vector<glm::vec4> rc =
-      radiance_ ? builder_.rc_result().download<glm::vec4>(ctx_, pixels)
-                : std::vector<glm::vec4>(pixels, glm::vec4(gpu::k_rc_not_served));
   r.ic.rc_order = builder_.rc_order();
-  r.ic.rc_pixels = r.ic.rc_fallback_pixels = r.ic.rc_cut_pixels = r.ic.rc_traced_pixels = 0;
+  r.ic.rc_pixels = r.ic.rc_fallback_pixels = r.ic.rc_cut_pixels = r.ic.rc_traced_pixels = r.ic.rc_grazing_pixels = 0;
   for (size_t i = 0; i < pixels; ++i) {
     const uint32_t m = std::bit_cast<uint32_t>(acc.normal_material[i].w);
     if (m == gpu::k_no_hit || m >= plan_.material_order.size()) continue;
-    if (served_by_radiance(acc, i)) {
+    if (gpu::rc_result_served(rc[i].w)) {
       ++r.ic.rc_pixels;
       if (gpu::rc_result_cut(rc[i].w)) ++r.ic.rc_cut_pixels;
       else if (!(rc[i].w > 0.0f)) ++r.ic.rc_fallback_pixels;
     } else if (plan_.glossy[m]) {
       ++r.ic.rc_traced_pixels;
+      if (rc[i].w == gpu::k_rc_grazing) ++r.ic.rc_grazing_pixels;
     }
   }
   r.ic.rc_coefficient_bytes = uint64_t{r.ic.records} * builder_.coefficient_bytes_per_record();

@@ -10,8 +10,9 @@
 // fix-ups and switches). A record tilted further than the tilt table reaches is skipped.
 // Output per pixel (ICVK_BINDING_RC_RESULT, encoded as shared/rc_layout.h says): xyz L_o / sum w,
 // w sum w (rc_cut_weight when lavapipe's loop budget left some records out); where no record has
-// weight, the nearest record's L_o read at its own position and w = 0; k_rc_not_served where the
-// records do not serve the pixel (sky, Lambertian or path-traced lobes, no record in the tile).
+// weight, the nearest record's L_o read at its own position and w = 0; k_rc_grazing where the
+// view is too grazing (rc_serves_view); k_rc_not_served where the records do not serve the pixel
+// (sky, Lambertian or path-traced lobes, no record in the tile).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/layout.h"
 #include "shared/types.h"
@@ -22,6 +23,7 @@ layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
 #include "lib/invocation.glsl"
 #include "lib/ic_switches.glsl"
 layout(constant_id = ICVK_SPEC_RC_ORDER) const uint c_rc_order = 1u;
+layout(constant_id = ICVK_SPEC_RC_MIN_VIEW_COS) const float c_rc_min_view_cos = 0.0;
 layout(push_constant) uniform Push { IcPush pc; };
 layout(std140, binding = ICVK_BINDING_FRAME) uniform Frame { FrameUniforms frame; };
 layout(std430, binding = ICVK_BINDING_MATERIALS) readonly buffer Materials { GpuMaterial materials[]; };
@@ -136,6 +138,10 @@ void main() {
   frame_from_normal(n, tq, bq);
   vec3 view = -camera_direction(frame, float(p.x) + 0.5, float(p.y) + 0.5);
   vec3 wo = vec3(dot(view, tq), dot(view, bq), dot(view, n));
+  if (!rc_serves_view(wo.z, c_rc_min_view_cos)) {
+    rc_result[i] = vec4(0.0, 0.0, 0.0, k_rc_grazing);
+    return;
+  }
   IcPush s = ic_switched(pc, k_ic_splat_switches);
   bool gradients = (s.flags & k_ic_gradients) != 0u;
   uint tile = (p.y / k_ic_tile_size) * pc.tiles_x + p.x / k_ic_tile_size;

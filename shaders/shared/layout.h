@@ -93,6 +93,8 @@
 #define ICVK_SPEC_IC_MEMO 10
 // rc_sample / rc_splat: the radiance records' order (order^2 coefficients per record).
 #define ICVK_SPEC_RC_ORDER 16
+// rc_splat: --rc-min-view-cos, the float's bits (shared/rc_layout.h rc_serves_view)
+#define ICVK_SPEC_RC_MIN_VIEW_COS 17
 
 // Default 1D workgroup size the host specializes kernels with.
 #define ICVK_DEFAULT_LOCAL_SIZE_X 64

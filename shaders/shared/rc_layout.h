@@ -53,8 +53,15 @@ const uint k_rc_coefficient_floats = 15u;
 // The radiance splat's result per pixel (rc_splat.comp writes it, rc_resolve.comp and the host's
 // stats read it): xyz the reflected light, w the weight sum of the records it came from (0: the
 // nearest record's, none had weight), -2 - the weight sum when lavapipe's loop budget left some
-// records out, and k_rc_not_served where the records do not serve the pixel.
+// records out, k_rc_grazing where the view is too grazing for them (rc_serves_view), and
+// k_rc_not_served where the records do not serve the pixel.
 const float k_rc_not_served = -1.0f;
+// A pixel seen at a grazing angle (cos theta_o in its shading frame below --rc-min-view-cos) is
+// not served either: its mirror direction lies near the records' horizon, where the records are
+// least accurate, and the direct pass path-traces its glossy rest instead (docs/radiance-cache.md,
+// "Grazing views").
+const float k_rc_grazing = -1.5f;
+INLINE bool rc_serves_view(float cos_o, float min_cos) { return cos_o >= min_cos; }
 INLINE float rc_cut_weight(float weights) { return -2.0f - weights; }
 INLINE bool rc_result_cut(float w) { return w <= -2.0f; }
 INLINE bool rc_result_served(float w) { return w >= 0.0f || rc_result_cut(w); }

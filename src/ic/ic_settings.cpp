@@ -34,6 +34,8 @@ void validate(const IcSettings& s) {
           "--ic-min-px and --ic-max-px must be positive pixel counts up to 4096");
   require(s.min_px <= s.max_px, "--ic-min-px " + std::to_string(s.min_px) + " is larger than --ic-max-px " +
                                     std::to_string(s.max_px));
+  require(std::isfinite(s.rc_min_view_cos) && s.rc_min_view_cos >= 0.0f && s.rc_min_view_cos < 1.0f,
+          "--rc-min-view-cos " + std::to_string(s.rc_min_view_cos) + " is not in [0, 1)");
   require(s.bounces <= 64, "--bounces " + std::to_string(s.bounces) + " is more than 64");
   require(finite_positive(s.world_min_fraction) && finite_positive(s.world_max_fraction) &&
               s.world_min_fraction <= s.world_max_fraction,

@@ -110,6 +110,7 @@ struct IcLevelStats {
                                    /* in the tile the Lambertian part alone */                                         \
   F(uint32_t, rc_cut_pixels)       /* ... of those, lavapipe's loop budget left some weighted records out */         \
   F(uint32_t, rc_traced_pixels)    /* glossy pixels whose non-Lambertian rest is path-traced per pixel */              \
+  F(uint32_t, rc_grazing_pixels)   /* ... of those, the records' material seen at a grazing angle (rc_serves_view) */  \
   F(uint64_t, rc_coefficient_bytes) /* the records' coefficients */                                                    \
   F(uint64_t, rc_table_bytes)      /* the BSDF tables and the tilt matrices on the device */
 

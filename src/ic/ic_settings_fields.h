@@ -132,6 +132,12 @@ inline constexpr unsigned k_ic_out_hessian = 4u;  // only with --ic-metric hessi
     "Radiance records' hemispherical-harmonic order, 1..10, for every glossy material; default: per material from "   \
     "its lobe (docs/radiance-cache.md)",                                                                               \
     10, ::icvk::k_ic_out_attr | ::icvk::k_ic_out_json, true)                                                           \
+  /* radiance records serve a glossy pixel only where its view's cos theta_o is at least this (0: */                   \
+  /* every view); below it the direct pass path-traces the rest (docs/radiance-cache.md, "Grazing views") */           \
+  F(float, rc_min_view_cos, 0.0f, "--rc-min-view-cos",                                                                 \
+    "Radiance records serve glossy pixels seen at cos theta_o >= this, in [0, 1); the rest are path-traced; default 0 " \
+    "(every view)",                                                                                                    \
+    0, ::icvk::k_ic_out_attr | ::icvk::k_ic_out_json, false)                                                           \
   /* no weight behind an obstacle the record's low gather rays hit (shaders/shared/ic_horizon.h) */                    \
   F(bool, leak_control, true, "--leak-control,!--no-leak-control",                                                     \
     "Leak control: records get no weight behind what their low gather rays hit; default on", 0,                        \

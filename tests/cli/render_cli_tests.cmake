@@ -233,6 +233,7 @@ icvk_render_test(cli.render.ic_neighbor_clamp ARGS ${icvk_ic} --neighbor-clamp -
                  STDOUT_REGEX "records +[1-9][0-9]* \\([0-9]+ neighbour-clamped\\)")
 icvk_render_rejects(cli.render.ic_accuracy_zero "--ic-accuracy 0.000000 is not in \\(0, 1\\]" ${icvk_ic} --ic-accuracy 0 -o out.exr)
 icvk_render_rejects(cli.render.ic_accuracy_nan "--ic-accuracy nan is not in \\(0, 1\\]" ${icvk_ic} --ic-accuracy nan -o out.exr)
+icvk_render_rejects(cli.render.rc_min_view_cos_one "--rc-min-view-cos 1.000000 is not in \\[0, 1\\)" ${icvk_ic} --rc-min-view-cos 1 -o out.exr)
 icvk_render_rejects(cli.render.ic_rays_too_many "--ic-rays 5000 is not in \\[6, 1600\\]" cornell-box --method ic ${icvk_tiny} --ic-rays 5000 -o out.exr)
 icvk_render_rejects(cli.render.ic_min_above_max "--ic-min-px 10.000000 is larger than --ic-max-px 5.000000"
                     ${icvk_ic} --ic-min-px 10 --ic-max-px 5 -o out.exr)

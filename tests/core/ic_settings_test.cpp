@@ -19,7 +19,7 @@ using icvk::IcSettings;
 using icvk::IcSettingsInput;
 
 // Another valid value for a field, whatever its type (valid alone, with the Hessian metric).
-float other(float v) { return v == 0.0f ? 1.0f : 0.9f * v; }
+float other(float v) { return v == 0.0f ? 0.5f : 0.9f * v; }
 uint32_t other(uint32_t v) { return v <= 1 ? 2 : v / 2; }
 bool other(bool v) { return !v; }
 template <class E>
@@ -107,7 +107,7 @@ TEST(IcSettingsFields, EveryOptionReachesItsFieldAndOnlyIt) {
   } while (false);
   ICVK_IC_SETTINGS_FIELDS(ICVK_TEST_FIELD)
 #undef ICVK_TEST_FIELD
-  EXPECT_EQ(options, 26u);
+  EXPECT_EQ(options, 27u);
   // The strata and footprint are written from their fields too.
   IcSettingsInput in = hessian_input();
   in.rays = 64;
@@ -125,11 +125,11 @@ TEST(IcSettingsFields, AttributesAndJsonKeepTheirNamesAndValues) {
                                                    {"icvk.ic.rays", "18x57"},        {"icvk.ic.gradients", "on"},
                                                    {"icvk.ic.screen_px", "6.000000..48.000000"},
                                                    {"icvk.ic.leak_control", "on"},   {"icvk.ic.radiance_cache", "on"},
-                                                   {"icvk.ic.rc_order", "0"}};
+                                                   {"icvk.ic.rc_order", "0"},        {"icvk.ic.rc_min_view_cos", "0.000000"}};
   EXPECT_EQ(a, ward);
   const nlohmann::json j = json_of(s);
   EXPECT_EQ(j, nlohmann::json({{"accuracy", 0.4f}, {"metric", "ward"}, {"gradients", true}, {"gradient", "wh"}, {"leak_control", true},
-                               {"radiance_cache", true}, {"rc_order", 0}}));
+                               {"radiance_cache", true}, {"rc_order", 0}, {"rc_min_view_cos", 0.0f}}));
   icvk::use_metric(s, icvk::IcMetric::Hessian);
   s.second_order = true;
   s.gradient = icvk::IcGradient::Triangles;

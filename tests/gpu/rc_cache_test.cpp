@@ -125,5 +125,29 @@ TEST_F(RadianceCache, DiffuseSceneMakesNoRadianceRecordsOrPipelines) {
   }
 }
 
+// --rc-min-view-cos: glossy pixels seen more grazing than it are not served by the records (the
+// splat marks them) and get the path-traced rest instead; every glossy pixel is either served or
+// traced, and with the default 0 none is grazing.
+TEST_F(RadianceCache, GrazingViewsGetThePathTracedRest) {
+  const Scene scene = load_scene(resolve_scene_path("cornell-glossy"));
+  RenderOptions o = rc_options(scene, 32, 2);
+  o.ic.rays = 64;
+  o.spp = 2;
+  const RenderResult all = render_gpu(ctx(), pipelines(), scene, o);
+  o.ic.rc_min_view_cos = 0.5f;
+  const RenderResult grazing = render_gpu(ctx(), pipelines(), scene, o);
+  EXPECT_EQ(all.ic.rc_grazing_pixels, 0u);
+  EXPECT_EQ(all.ic.rc_traced_pixels, 0u) << "every glossy lobe of the glossy box is served at order 2";
+  EXPECT_GT(grazing.ic.rc_grazing_pixels, 0u);
+  EXPECT_EQ(grazing.ic.rc_traced_pixels, grazing.ic.rc_grazing_pixels);
+  EXPECT_EQ(grazing.ic.rc_pixels + grazing.ic.rc_traced_pixels, all.ic.rc_pixels);
+  for (float v : grazing.color) ASSERT_TRUE(std::isfinite(v) && v >= 0.0f);
+  // The grazing pixels' light differs (path-traced rest); the image as a whole stays close.
+  double a = 0.0, b = 0.0;
+  for (size_t i = 0; i < all.color.size(); ++i) a += all.color[i], b += grazing.color[i];
+  EXPECT_NE(a, b);
+  EXPECT_NEAR(b / a, 1.0, 0.05);
+}
+
 }  // namespace
 }  // namespace icvk::test
