@@ -245,6 +245,11 @@ icvk_render_test(cli.render.ic_hessian_budget_json ARGS ${icvk_ic} --ic-metric h
                  --png-layer records --stats-json s.json FILES out.png s.json JSON s.json
                  STDOUT_REGEX "budget +150 records asked"
                  JSON_CHECKS ic.metric=hessian ic.hessian=occlusion ic.budget=150 ic.budget_tries:NUMBER ic.error:NUMBER)
+# Radiance records (the glossy box) under a Hessian record budget: the search traces each try afresh.
+icvk_render_test(cli.render.rc_hessian_budget_json ARGS cornell-glossy --method ic --resolution 24x24 --spp 1 --ic-rays 64
+                 --rc-order 2 --ic-metric hessian --ic-records 150 --stats -o out.exr --stats-json s.json FILES out.exr s.json
+                 JSON s.json STDOUT_REGEX "budget +150 records asked"
+                 JSON_CHECKS ic.budget=150 ic.rc_order=2 ic.budget_tries:NUMBER ic.rc_pixels:NUMBER)
 icvk_render_rejects(cli.render.ic_hessian_options_need_the_metric "--hessian, --ic-error and --ic-max-aspect need --ic-metric hessian"
                     ${icvk_ic} --ic-error 1e-3 -o out.exr)
 icvk_render_rejects(cli.render.ic_triangles_need_the_occlusion_mesh "--ic-gradient triangles needs the occlusion Hessian"
