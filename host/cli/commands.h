@@ -89,6 +89,7 @@ struct StudyCliOptions {
   std::vector<uint32_t> spp, budgets;
   std::vector<float> accuracies;
   std::vector<float> errors;  // Hessian methods' eps ladder
+  std::optional<uint32_t> cache_spp;  // the caches' direct pass
 };
 
 // `icvk view`: the interactive preview (host/view/); unset values keep the scene's own settings.

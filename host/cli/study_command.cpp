@@ -82,6 +82,8 @@ CLI::App* add_study_command(CLI::App& app, StudyCliOptions& s) {
       ->delimiter(',')
       ->check(CLI::Range(1e-9f, 1.0f));
   cmd->add_option("--budgets", s.budgets, "The caches' record budgets")->delimiter(',')->check(CLI::Range(10u, 1u << 22));
+  cmd->add_option("--cache-spp", s.cache_spp, "Samples per pixel of the caches' direct pass (default 16)")
+      ->check(CLI::Range(1u, 1u << 16));
   cmd->add_flag("--no-plots", s.no_plots, "Skip the plots (no python3/matplotlib needed)");
   return cmd;
 }
@@ -112,6 +114,7 @@ int run_study(const GlobalOptions& global, const StudyCliOptions& cli) {
   if (!cli.accuracies.empty()) settings.ladders.accuracies = cli.accuracies;
   if (!cli.errors.empty()) settings.ladders.errors = cli.errors;
   if (!cli.budgets.empty()) settings.ladders.budgets = cli.budgets;
+  if (cli.cache_spp) settings.ladders.cache_direct_spp = *cli.cache_spp;
   if (!cli.resolution.empty()) std::tie(settings.width, settings.height) = *parse_resolution(cli.resolution);
   settings.reference.rel_error = cli.reference_error.value_or(cli.quick ? 0.02 : 0.005);
   settings.reference.max_spp = cli.reference_max_spp.value_or(cli.quick ? 4096 : 65536);

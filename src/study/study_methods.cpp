@@ -63,6 +63,20 @@ StudyMethod radiance(std::string id, std::string label, uint32_t order, bool res
   return m;
 }
 
+// Glossy scenes: radiance records of one order sized by the occlusion Hessian of their irradiance
+// (W&H gradients, as the coefficients' own): does the Hessian metric help radiance records too?
+StudyMethod radiance_hessian(std::string id, std::string label, uint32_t order) {
+  StudyMethod m = hessian(std::move(id), std::move(label), IcHessian::Occlusion, IcGradient::WardHeckbert);
+  const auto base = m.configure;
+  m.configure = [=](RenderOptions& o) {
+    base(o);
+    o.ic.rc_order = order;
+  };
+  m.glossy_only = true;
+  m.budgets = false;  // its error ladder against rc-order-3's accuracies: the budget search re-traces radiance records
+  return m;
+}
+
 }  // namespace
 
 const std::vector<StudyMethod>& study_methods() {
@@ -74,6 +88,7 @@ const std::vector<StudyMethod>& study_methods() {
       radiance("rc-order-3", "IC split sphere + gradients, radiance records of order 3", 3),
       radiance("rc-order-6", "IC split sphere + gradients, radiance records of order 6", 6),
       radiance("rc-order-10", "IC split sphere + gradients, radiance records of order 10", 10),
+      radiance_hessian("rc-order-3-hessian", "IC occlusion Hessian + W&H gradients, radiance records of order 3", 3),
       pure_split_sphere(),
       hessian("ic-hessian-occlusion", "IC occlusion Hessian + triangle gradients", IcHessian::Occlusion,
               IcGradient::Triangles),
