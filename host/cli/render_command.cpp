@@ -44,10 +44,6 @@ constexpr double k_max_exposure = 64.0;
 
 const char* method_name(RenderMethod m) { return method_info(m).name; }
 
-// The irradiance cache's direct pass takes at most this many samples per pixel unless --spp says
-// otherwise: the scene's spp is sized for the path tracer, and the cache's point is its speed.
-constexpr uint32_t k_ic_default_direct_spp = 16;
-
 IcSettings ic_settings(const RenderCliOptions& cli) {
   if (cli.ic.error && cli.ic.target_records && cli.ic.metric == IcMetric::Hessian)
     std::fprintf(stderr, "icvk: --ic-records searches the error threshold itself; --ic-error is not used\n");
@@ -84,7 +80,7 @@ RenderOptions render_options(const Scene& scene, const RenderCliOptions& cli) {
   if (!cli.resolution.empty()) std::tie(o.width, o.height) = *parse_resolution(cli.resolution);
   o.pixel_centres = cli.pixel_centres;
   if (o.method == RenderMethod::IrradianceCache) {
-    if (!cli.spp) o.spp = std::min(o.spp, k_ic_default_direct_spp);
+    if (!cli.spp) o.spp = std::min(o.spp, ic_default_direct_spp(scene));
     o.ic = ic_settings(cli);
   }
   return o;

@@ -82,7 +82,7 @@ CLI::App* add_study_command(CLI::App& app, StudyCliOptions& s) {
       ->delimiter(',')
       ->check(CLI::Range(1e-9f, 1.0f));
   cmd->add_option("--budgets", s.budgets, "The caches' record budgets")->delimiter(',')->check(CLI::Range(10u, 1u << 22));
-  cmd->add_option("--cache-spp", s.cache_spp, "Samples per pixel of the caches' direct pass (default 16)")
+  cmd->add_option("--cache-spp", s.cache_spp, "Samples per pixel of the caches' direct pass (default: as icvk render, 16, or 64 on glossy scenes)")
       ->check(CLI::Range(1u, 1u << 16));
   cmd->add_flag("--no-plots", s.no_plots, "Skip the plots (no python3/matplotlib needed)");
   return cmd;

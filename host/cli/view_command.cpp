@@ -19,9 +19,6 @@
 namespace icvk::cli {
 namespace {
 
-// As `icvk render`: the cache's direct pass takes at most 16 spp unless --spp says otherwise.
-constexpr uint32_t k_ic_default_direct_spp = 16;
-
 view::ViewSettings view_settings(const GlobalOptions& global, const ViewCliOptions& cli) {
   view::ViewSettings s;
   s.scene = load_scene(resolve_scene_path(cli.scene));
@@ -35,7 +32,7 @@ view::ViewSettings view_settings(const GlobalOptions& global, const ViewCliOptio
   if (s.scene.camera_framed) s.scene.camera = framed_camera(s.scene, o.width, o.height);
   if (!cli.method.empty()) o.method = parse_method(cli.method, MethodSet::Preview);
   if (cli.spp) o.spp = *cli.spp;
-  else if (o.method == RenderMethod::IrradianceCache) o.spp = std::min(o.spp, k_ic_default_direct_spp);
+  else if (o.method == RenderMethod::IrradianceCache) o.spp = std::min(o.spp, ic_default_direct_spp(s.scene));
   if (cli.seed) o.seed = *cli.seed;
   if (cli.max_depth) o.max_depth = *cli.max_depth;
   o.ic = ic_settings_from(cli.ic);

@@ -236,6 +236,8 @@ StudyResults run_study(vk::Context& ctx, vk::PipelineLibrary& pipelines, const s
     out.width = base.width;
     out.height = base.height;
     const std::string slug = study_slug(spec.name);
+    // The caches' direct pass: --cache-spp, else the renderer's default for this scene.
+    const uint32_t cache_spp = ladders.cache_direct_spp ? ladders.cache_direct_spp : ic_default_direct_spp(scene);
 
     // A cheap render per method (of `family`), twice: the first compiles the method's pipelines at
     // their first dispatches, the second is warm; the difference is the cold start's cost. At the
@@ -249,7 +251,7 @@ StudyResults run_study(vk::Context& ctx, vk::PipelineLibrary& pipelines, const s
           continue;
         RenderOptions o = base;
         m.configure(o);
-        o.spp = m.family == StudyFamily::Cache ? ladders.cache_direct_spp : 1;
+        o.spp = m.family == StudyFamily::Cache ? cache_spp : 1;
         o.ic.accuracy = 1.0f;  // few records
         const double cold = render_gpu(ctx, pipelines, scene, o).wall_ms;
         const double warm = render_gpu(ctx, pipelines, scene, o).wall_ms;
@@ -301,7 +303,7 @@ StudyResults run_study(vk::Context& ctx, vk::PipelineLibrary& pipelines, const s
         o.spp = uint32_t(p.value);
         m = measure(ctx, pipelines, scene, o, *p.method, ref);
       } else {
-        o.spp = ladders.cache_direct_spp;
+        o.spp = cache_spp;
         if (p.knob == "accuracy" || p.knob == "error") {
           (p.knob == "error" ? o.ic.error : o.ic.accuracy) = float(p.value);
           m = measure(ctx, pipelines, scene, o, *p.method, ref);

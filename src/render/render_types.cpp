@@ -13,6 +13,8 @@ RenderOptions default_render_options(const Scene& scene) {
   return o;
 }
 
+uint32_t ic_default_direct_spp(const Scene& scene) { return scene_features(scene).has_glossy() ? 64u : 16u; }
+
 const PassTime* find_pass(const std::vector<PassTime>& passes, std::string_view name) {
   for (const PassTime& p : passes)
     if (p.name == name) return &p;

@@ -69,6 +69,13 @@ inline uint32_t effective_max_depth(const RenderOptions& o) {
 // Options from the scene's own render settings and camera resolution.
 RenderOptions default_render_options(const Scene& scene);
 
+// The cache's per-pixel direct pass takes at most this many samples unless asked otherwise: the
+// scene's spp is sized for the path tracer, and the cache's point is its speed. 16; on a scene
+// with glossy materials 64, since the direct light of glossy highlights is noisier: on the glossy
+// box at 96^2 64 spp cost 0.2 s more and cut the glossy surfaces' error from 17.8 % to 13.2 %
+// (docs/radiance-cache.md).
+uint32_t ic_default_direct_spp(const Scene& scene);
+
 // Per-pass GPU time (from timestamps), summed over the render.
 struct PassTime {
   std::string name;

@@ -34,7 +34,7 @@ struct StudyLadders {
   std::vector<float> accuracies;        // split-sphere caches
   std::vector<float> errors;            // Hessian caches (eps)
   std::vector<uint32_t> budgets;        // caches with `budgets`
-  uint32_t cache_direct_spp = 16;       // the cache's per-pixel direct pass
+  uint32_t cache_direct_spp = 0;        // the cache's per-pixel direct pass (0: ic_default_direct_spp, per scene)
 };
 
 // The full sweep and the --quick one (a few minutes on lavapipe at 256x256).
