@@ -195,7 +195,13 @@ double gpu_ms(const RenderResult& r) {
   return ms;
 }
 
-void print_ic_stats(const RenderOptions& options, const RenderResult& r) {
+// A material's name for the stats ("material 3" when it has none).
+std::string material_name(const Scene& scene, uint32_t m) {
+  return m < scene.materials.size() && !scene.materials[m].name.empty() ? scene.materials[m].name
+                                                                         : "material " + std::to_string(m);
+}
+
+void print_ic_stats(const Scene& scene, const RenderOptions& options, const RenderResult& r) {
   const IcSettings& s = options.ic;
   const IcStats& st = r.ic;
   if (s.metric == IcMetric::Hessian)
@@ -225,6 +231,16 @@ void print_ic_stats(const RenderOptions& options, const RenderResult& r) {
                 "seen at a grazing angle); %.2f MiB of coefficients, %.2f MiB of tables\n",
                 st.rc_pixels, st.rc_order, st.rc_fallback_pixels, st.rc_cut_pixels, st.rc_traced_pixels, st.rc_grazing_pixels,
                 double(st.rc_coefficient_bytes) / 1048576.0, double(st.rc_table_bytes) / 1048576.0);
+  // Per glossy material: what serves it. Lobes too glossy for order 10 (GGX roughness below about
+  // 0.25, docs/radiance-cache.md) and textured ones keep the path-traced rest.
+  for (const RcMaterialStats& m : r.rc_materials) {
+    const std::string name = material_name(scene, m.material);
+    if (m.order)
+      std::printf("  %-20s radiance records, order %u: %u pixels served, %u path-traced\n", name.c_str(), m.order,
+                  m.served_pixels, m.traced_pixels);
+    else
+      std::printf("  %-20s path-traced rest (%s): %u pixels\n", name.c_str(), m.why_not.c_str(), m.traced_pixels);
+  }
   for (const PassTime& p : r.host_passes) std::printf("  host %-17s %10.3f ms (%u times)\n", p.name.c_str(), p.ms, p.dispatches);
 }
 
@@ -251,7 +267,7 @@ void print_stats(const Scene& scene, const RenderOptions& options, const RenderR
       std::printf("  %-22s %10.3f %11u %12.4f\n", p.name.c_str(), p.ms, p.dispatches, per);
     }
   }
-  if (options.method == RenderMethod::IrradianceCache) print_ic_stats(options, r);
+  if (options.method == RenderMethod::IrradianceCache) print_ic_stats(scene, options, r);
   const double gpu = gpu_ms(r);
   std::printf("GPU time     %.3f ms\n", gpu);
   if (r.compile_ms > 0.0) std::printf("compile      %.3f ms (first dispatches)\n", r.compile_ms);
@@ -326,6 +342,11 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
     ic["host_passes"] = host;
     ic["wall_ms"] = r.ic_wall_ms;
     ic["gpu_ms"] = r.ic_gpu_ms;
+    nlohmann::json rc = nlohmann::json::array();
+    for (const RcMaterialStats& m : r.rc_materials)
+      rc.push_back({{"material", material_name(scene, m.material)}, {"order", m.order}, {"why_not", m.why_not},
+                    {"served_pixels", m.served_pixels}, {"traced_pixels", m.traced_pixels}});
+    ic["rc_materials"] = rc;
     if (r.ic.budget_tries) {
       ic["budget"] = options.ic.target_records;
       ic["budget_tries"] = r.ic.budget_tries;

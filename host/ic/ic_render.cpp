@@ -193,18 +193,29 @@ void IcSteps::count_radiance_pixels(const RenderAccumulators& acc, const std::ve
   const size_t pixels = size_t{options_.width} * options_.height;
   r.ic.rc_order = builder_.rc_order();
   r.ic.rc_pixels = r.ic.rc_fallback_pixels = r.ic.rc_cut_pixels = r.ic.rc_traced_pixels = r.ic.rc_grazing_pixels = 0;
+  std::vector<RcMaterialStats> per(plan_.material_order.size());
+  for (size_t m = 0; m < per.size(); ++m) per[m] = {uint32_t(m), plan_.material_order[m], plan_.why_not[m], 0u, 0u};
   for (size_t i = 0; i < pixels; ++i) {
     const uint32_t m = std::bit_cast<uint32_t>(acc.normal_material[i].w);
     if (m == gpu::k_no_hit || m >= plan_.material_order.size()) continue;
-    if (gpu::rc_result_served(rc[i].w)) {
+    // A served material's pixel whose tile holds no record at all gets neither records nor, when
+    // the direct pass traced no rest, the path-traced rest: a fallback of the records, counted so.
+    const bool no_record = rc[i].w == gpu::k_rc_not_served && plan_.material_order[m] > 0 &&
+                           (direct_flags() & gpu::k_sample_glossy_indirect) == 0u;
+    if (gpu::rc_result_served(rc[i].w) || no_record) {
       ++r.ic.rc_pixels;
+      ++per[m].served_pixels;
       if (gpu::rc_result_cut(rc[i].w)) ++r.ic.rc_cut_pixels;
       else if (!(rc[i].w > 0.0f)) ++r.ic.rc_fallback_pixels;
     } else if (plan_.glossy[m]) {
       ++r.ic.rc_traced_pixels;
+      ++per[m].traced_pixels;
       if (rc[i].w == gpu::k_rc_grazing) ++r.ic.rc_grazing_pixels;
     }
   }
+  r.rc_materials.clear();
+  for (size_t m = 0; m < per.size(); ++m)
+    if (plan_.glossy[m]) r.rc_materials.push_back(per[m]);
   r.ic.rc_coefficient_bytes = uint64_t{r.ic.records} * builder_.coefficient_bytes_per_record();
   r.ic.rc_table_bytes = radiance_ ? radiance_->table_bytes + radiance_->tilt_bytes : 0u;
 }

@@ -98,6 +98,16 @@ struct CompiledPipeline {
   double first_dispatch_ms = -1.0;
 };
 
+// Method ic on a glossy scene, per material with a glossy lobe: what serves its non-Lambertian
+// rest (radiance records of an order, or the path-traced rest and why), and its pixels on each side.
+struct RcMaterialStats {
+  uint32_t material = 0;      // the scene's material index
+  uint32_t order = 0;         // radiance records' order for it (0: path-traced rest)
+  std::string why_not;        // when order is 0: "textured", "too glossy for order 10", ...
+  uint32_t served_pixels = 0;  // pixels the records serve
+  uint32_t traced_pixels = 0;  // pixels whose rest is path-traced (all of them when order is 0)
+};
+
 // Images are width*height pixels, row-major from the top-left.
 struct RenderResult {
   uint32_t width = 0;
@@ -131,6 +141,7 @@ struct RenderResult {
   std::vector<float> ic_irradiance, ic_coverage, ic_overlay;
   std::vector<gpu::IcRecord> ic_records;
   std::vector<float> ic_coefficients;  // radiance records (order ic.rc_order): CacheRecords::coefficients
+  std::vector<RcMaterialStats> rc_materials;  // glossy scenes: per glossy material
   IcStats ic;
   std::vector<PassTime> host_passes;  // CPU-side steps of the cache build (ms of wall time)
   // Wall time of the cache (build, splat, resolve), and the GPU time of its passes in it: the

@@ -141,6 +141,18 @@ TEST_F(RadianceCache, GrazingViewsGetThePathTracedRest) {
   EXPECT_GT(grazing.ic.rc_grazing_pixels, 0u);
   EXPECT_EQ(grazing.ic.rc_traced_pixels, grazing.ic.rc_grazing_pixels);
   EXPECT_EQ(grazing.ic.rc_pixels + grazing.ic.rc_traced_pixels, all.ic.rc_pixels);
+  // Per glossy material (the stats' table): all four of the glossy box's served at order 2, their
+  // pixels adding up to the totals on each side.
+  ASSERT_EQ(grazing.rc_materials.size(), 4u);
+  uint32_t served = 0, traced = 0;
+  for (const RcMaterialStats& m : grazing.rc_materials) {
+    EXPECT_EQ(m.order, 2u) << m.material;
+    EXPECT_TRUE(m.why_not.empty()) << m.why_not;
+    served += m.served_pixels;
+    traced += m.traced_pixels;
+  }
+  EXPECT_EQ(served, grazing.ic.rc_pixels);
+  EXPECT_EQ(traced, grazing.ic.rc_traced_pixels);
   for (float v : grazing.color) ASSERT_TRUE(std::isfinite(v) && v >= 0.0f);
   // The grazing pixels' light differs (path-traced rest); the image as a whole stays close.
   double a = 0.0, b = 0.0;
