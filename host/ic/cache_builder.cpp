@@ -76,8 +76,13 @@ CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, con
       timings_(timings),
       scene_size_(2.0f * tables.scene_radius),
       pixels_(size_t{frame.width} * frame.height),
-      // A pixel is a site at most once, so the image bounds the record count.
-      capacity_(static_cast<uint32_t>(std::min<size_t>(settings.max_records, pixels_))),
+      // A pixel is a site at most once, so the image bounds the record count; radiance records
+      // also stop where their coefficients would outgrow a storage buffer (order 8 on lavapipe:
+      // about 35,000 records, where 256^2 pixels would need 240 MiB); the build then reports the
+      // record limit as reached.
+      capacity_(static_cast<uint32_t>(std::min<uint64_t>(
+          std::min<uint64_t>(settings.max_records, pixels_),
+          coefficient_floats_ ? ctx.info().max_storage_buffer_range / (coefficient_floats_ * sizeof(float)) : UINT32_MAX))),
       tiles_x_(div_up(frame.width, gpu::k_ic_tile_size)),
       tiles_y_(div_up(frame.height, gpu::k_ic_tile_size)),
       sites_(storage(ctx, size_t{capacity_} * sizeof(glm::uvec4), "ic sites")),
@@ -112,20 +117,17 @@ CacheBuilder::CacheBuilder(vk::Context& ctx, vk::PipelineLibrary& pipelines, con
                              ctx.info().name);
   if (settings.target_records > capacity_)
     throw std::invalid_argument("--ic-records " + std::to_string(settings.target_records) + " is more than this render can make (" +
-                                std::to_string(capacity_) + ": one record per pixel at most, and --ic-max-records)");
+                                std::to_string(capacity_) +
+                                ": one record per pixel at most, --ic-max-records, and for radiance records the "
+                                "coefficients a storage buffer holds)");
   // The budget search keeps Hessian records raw per site, a site traced once over its tries: at
   // most one raw record per pixel, as far as a storage buffer reaches. Radiance records trace
   // every try afresh, as split-sphere records do: a memo of their coefficients would take order^2
   // x 60 bytes per pixel (1 GiB at 512^2 and order 8).
   const bool use_memo = settings.target_records > 0 && kind_.needs_shape(push_) && !radiance_;
   if (radiance_) {
-    const uint64_t bytes = uint64_t{capacity_} * coefficient_floats_ * sizeof(float);
-    if (bytes > ctx.info().max_storage_buffer_range)
-      throw std::runtime_error("the radiance cache's " + std::to_string(capacity_) + " records of order " +
-                               std::to_string(rc_order_) + " need " + std::to_string(bytes >> 20) +
-                               " MiB of coefficients, more than a storage buffer may span on " + ctx.info().name +
-                               " (a lower --rc-order or --ic-max-records)");
-    coefficients_ = storage(ctx, bytes, "rc coefficients");
+    // Within a storage buffer's span: the capacity is bounded so.
+    coefficients_ = storage(ctx, uint64_t{capacity_} * coefficient_floats_ * sizeof(float), "rc coefficients");
     rc_result_ = image_buffer(ctx, pixels_, "rc result");
   }
   raw_capacity_ = use_memo ? static_cast<uint32_t>(std::min<uint64_t>(pixels_, ctx.info().max_storage_buffer_range / kind_.record_bytes))

@@ -72,6 +72,10 @@ class IcSteps final : public CacheSteps {
   }
 
   CacheRecords records() const override { return builder_.cache_records(); }
+  // Radiance records' coefficients (none for irradiance records), for a cache file.
+  std::vector<float> coefficients() const {
+    return builder_.coefficients(0, static_cast<uint32_t>(builder_.records().size()));
+  }
   gpu::IcPush push() const override { return builder_.push(); }
 
   bool splat(const std::function<bool()>& keep_going) override {
@@ -176,7 +180,6 @@ void IcSteps::resolve(const RenderAccumulators& acc, RenderResult& r) {
       }
   }
   r.ic_records = builder_.records();
-  r.ic_coefficients = builder_.coefficients(0, static_cast<uint32_t>(r.ic_records.size()));
   r.ic_overlay = record_overlay(r.color, frame_, builder_.push().accuracy, r.ic_records);
   r.rays += r.ic.gather_rays;
   if (glossy_) count_radiance_pixels(acc, rc, r);
@@ -195,13 +198,13 @@ void IcSteps::count_radiance_pixels(const RenderAccumulators& acc, const std::ve
   r.ic.rc_pixels = r.ic.rc_fallback_pixels = r.ic.rc_cut_pixels = r.ic.rc_traced_pixels = r.ic.rc_grazing_pixels = 0;
   std::vector<RcMaterialStats> per(plan_.material_order.size());
   for (size_t m = 0; m < per.size(); ++m) per[m] = {uint32_t(m), plan_.material_order[m], plan_.why_not[m], 0u, 0u};
+  // A served material's pixel whose tile holds no record at all gets neither records nor, when
+  // the direct pass traced no rest, the path-traced rest: a fallback of the records, counted so.
+  const bool rest_traced = (direct_flags() & gpu::k_sample_glossy_indirect) != 0u;
   for (size_t i = 0; i < pixels; ++i) {
     const uint32_t m = std::bit_cast<uint32_t>(acc.normal_material[i].w);
     if (m == gpu::k_no_hit || m >= plan_.material_order.size()) continue;
-    // A served material's pixel whose tile holds no record at all gets neither records nor, when
-    // the direct pass traced no rest, the path-traced rest: a fallback of the records, counted so.
-    const bool no_record = rc[i].w == gpu::k_rc_not_served && plan_.material_order[m] > 0 &&
-                           (direct_flags() & gpu::k_sample_glossy_indirect) == 0u;
+    const bool no_record = rc[i].w == gpu::k_rc_not_served && plan_.material_order[m] > 0 && !rest_traced;
     if (gpu::rc_result_served(rc[i].w) || no_record) {
       ++r.ic.rc_pixels;
       ++per[m].served_pixels;
@@ -252,6 +255,8 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
   if (!steps.build(r, cache_progress)) r.interrupted = true;
   steps.splat({});
   steps.resolve(acc, r);
+  // Once, here: the preview resolves every shown image and keeps its records as CacheRecords.
+  r.ic_coefficients = steps.coefficients();
   r.ic_wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cache_start).count();
   r.samples_done = samples;
 }

@@ -140,7 +140,9 @@ struct RenderResult {
   // overlay (RGB: the image with record centres and footprint circles drawn over it).
   std::vector<float> ic_irradiance, ic_coverage, ic_overlay;
   std::vector<gpu::IcRecord> ic_records;
-  std::vector<float> ic_coefficients;  // radiance records (order ic.rc_order): CacheRecords::coefficients
+  // Radiance records (order ic.rc_order): CacheRecords::coefficients. Headless renders only (for
+  // --cache-out); the preview keeps its records through CacheSteps::records().
+  std::vector<float> ic_coefficients;
   std::vector<RcMaterialStats> rc_materials;  // glossy scenes: per glossy material
   IcStats ic;
   std::vector<PassTime> host_passes;  // CPU-side steps of the cache build (ms of wall time)
