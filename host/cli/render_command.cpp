@@ -232,11 +232,15 @@ void print_ic_stats(const Scene& scene, const RenderOptions& options, const Rend
                 st.rc_pixels, st.rc_order, st.rc_fallback_pixels, st.rc_cut_pixels, st.rc_traced_pixels, st.rc_grazing_pixels,
                 double(st.rc_coefficient_bytes) / 1048576.0, double(st.rc_table_bytes) / 1048576.0);
   // Per glossy material: what serves it. Lobes too glossy for order 10 (GGX roughness below about
-  // 0.25, docs/radiance-cache.md) and textured ones keep the path-traced rest.
+  // 0.25, docs/radiance-cache.md), and a textured lobe's texels below that, keep the path-traced rest.
   for (const RcMaterialStats& m : r.rc_materials) {
     const std::string name = material_name(scene, m.material);
+    char span[96] = "";
+    if (m.textured)
+      std::snprintf(span, sizeof span, " (textured roughness %.3f-%.3f, served from %.3f)", double(m.roughness_lo),
+                    double(m.roughness_hi), double(std::max(m.min_roughness, m.roughness_lo)));
     if (m.order)
-      std::printf("  %-20s radiance records, order %u: %u pixels served, %u path-traced\n", name.c_str(), m.order,
+      std::printf("  %-20s radiance records, order %u%s: %u pixels served, %u path-traced\n", name.c_str(), m.order, span,
                   m.served_pixels, m.traced_pixels);
     else
       std::printf("  %-20s path-traced rest (%s): %u pixels\n", name.c_str(), m.why_not.c_str(), m.traced_pixels);
@@ -345,7 +349,8 @@ void write_stats_json(const fs::path& path, const Scene& scene, const RenderOpti
     nlohmann::json rc = nlohmann::json::array();
     for (const RcMaterialStats& m : r.rc_materials)
       rc.push_back({{"material", material_name(scene, m.material)}, {"order", m.order}, {"why_not", m.why_not},
-                    {"served_pixels", m.served_pixels}, {"traced_pixels", m.traced_pixels}});
+                    {"served_pixels", m.served_pixels}, {"traced_pixels", m.traced_pixels}, {"textured", m.textured},
+                    {"roughness", {m.roughness_lo, m.roughness_hi}}, {"min_roughness", m.min_roughness}});
     ic["rc_materials"] = rc;
     if (r.ic.budget_tries) {
       ic["budget"] = options.ic.target_records;

@@ -197,7 +197,9 @@ void IcSteps::count_radiance_pixels(const RenderAccumulators& acc, const std::ve
   r.ic.rc_order = builder_.rc_order();
   r.ic.rc_pixels = r.ic.rc_fallback_pixels = r.ic.rc_cut_pixels = r.ic.rc_traced_pixels = r.ic.rc_grazing_pixels = 0;
   std::vector<RcMaterialStats> per(plan_.material_order.size());
-  for (size_t m = 0; m < per.size(); ++m) per[m] = {uint32_t(m), plan_.material_order[m], plan_.why_not[m], 0u, 0u};
+  for (size_t m = 0; m < per.size(); ++m)
+    per[m] = {uint32_t(m), plan_.material_order[m], plan_.why_not[m], 0u, 0u, plan_.textured[m], plan_.roughness_lo[m],
+              plan_.roughness_hi[m], plan_.shapes[m].min_roughness};
   // A served material's pixel whose tile holds no record at all gets neither records nor, when
   // the direct pass traced no rest, the path-traced rest: a fallback of the records, counted so.
   const bool rest_traced = (direct_flags() & gpu::k_sample_glossy_indirect) != 0u;

@@ -7,7 +7,10 @@
 //                gradients, given the pixel's cosine by their rotational ones, brought into the
 //                pixel's frame and dotted with the material's BSDF table (shared/rc_rotate.h),
 // with w_i the irradiance record's weight (shared/ic_interpolate.h ic_weight: the same metric,
-// fix-ups and switches). A record tilted further than the tilt table reaches is skipped.
+// fix-ups and switches). A record tilted further than the tilt table reaches is skipped. With
+// textures, the pixel's lobe is its textured material's (shared/textures.h at the G-buffer's UV):
+// its roughness picks the table's slices, its albedo and metallic combine a table of corners, and
+// a roughness below the table's min_roughness leaves the pixel to the path-traced rest.
 // Output per pixel (ICVK_BINDING_RC_RESULT, encoded as shared/rc_layout.h says): xyz L_o / sum w,
 // w sum w (rc_cut_weight when lavapipe's loop budget left some records out); where no record has
 // weight, the nearest record's L_o read at its own position and w = 0; k_rc_grazing where the
@@ -29,6 +32,7 @@ layout(std140, binding = ICVK_BINDING_FRAME) uniform Frame { FrameUniforms frame
 layout(std430, binding = ICVK_BINDING_MATERIALS) readonly buffer Materials { GpuMaterial materials[]; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_POSITION) readonly buffer G0 { vec4 g_position[]; };
 layout(std430, binding = ICVK_BINDING_GBUFFER_NORMAL) readonly buffer G1 { vec4 g_normal[]; };
+layout(std430, binding = ICVK_BINDING_GBUFFER_SURFACE) readonly buffer G4 { vec4 g_surface[]; };
 layout(std430, binding = ICVK_BINDING_IC_RECORDS) readonly buffer Records { IcRecord records[]; };
 layout(std430, binding = ICVK_BINDING_IC_TILE_RANGES) readonly buffer Ranges { uint tile_offsets[]; };
 layout(std430, binding = ICVK_BINDING_IC_TILE_ENTRIES) readonly buffer Entries { uint tile_entries[]; };
@@ -58,6 +62,9 @@ vec3 rc_record_rot_x(uint record, uint index) { return rc_part(record, index, 3u
 vec3 rc_record_rot_y(uint record, uint index) { return rc_part(record, index, 4u); }
 float rc_tilt_entry(uint index) { return rc_tilts[index]; }
 
+#include "lib/scene_features.glsl"
+#include "lib/scene_data.glsl"
+#include "shared/textures.h"
 #include "shared/ic_interpolate.h"
 #include "shared/rc_rotate.h"
 #include "shared/bvh_layout.h"
@@ -104,7 +111,7 @@ RcGradientCap rc_record_gradient_cap(uint i, IcRecord r) {
 
 // Record i's reflected light at x (frame tq, bq, n; wo local), or -1 when it is tilted beyond the
 // tilt table; the offset is used only with the gradients on.
-float rc_record_light(uint i, RcBsdfTable t, float roughness, vec3 x, vec3 tq, vec3 bq, vec3 n, vec3 wo, bool offset,
+float rc_record_light(uint i, RcBsdfTable t, RcLobe lobe, vec3 x, vec3 tq, vec3 bq, vec3 n, vec3 wo, bool offset,
                       out vec3 light) {
   IcRecord r = ic_record(i);
   vec3 tr;
@@ -115,7 +122,7 @@ float rc_record_light(uint i, RcBsdfTable t, float roughness, vec3 x, vec3 tq, v
   if (e.beta > rc_tilt_header.max_tilt) return -1.0;
   vec3 d = x - r.position;
   vec2 o = offset ? vec2(dot(d, tr), dot(d, br)) : vec2(0.0);
-  light = max(rc_reflected_rotated(t, rc_tilt_header, roughness, wo, i, e, o, rc_record_gradient_cap(i, r)), vec3(0.0));
+  light = max(rc_reflected_rotated(t, rc_tilt_header, lobe, wo, i, e, o, rc_record_gradient_cap(i, r)), vec3(0.0));
   return 1.0;
 }
 
@@ -130,7 +137,13 @@ void main() {
     return;
   }
   RcBsdfTable t = rc_materials[material];
-  float roughness = materials[material].roughness;
+  GpuMaterial m = materials[material];
+  if (c_has_textures) m = textured_material(c_features, m, g_surface[i].xy);
+  if (!rc_serves_lobe(t, m.roughness)) {
+    rc_result[i] = k_rc_nothing;
+    return;
+  }
+  RcLobe lobe = rc_pixel_lobe(t, m.roughness, m.albedo, m.metallic, c_has_textures);
   vec3 x = g_position[i].xyz;
   vec3 n = gn.xyz;
   vec3 tq;
@@ -165,7 +178,7 @@ void main() {
     }
     budget -= per_record;
     vec3 light;
-    if (rc_record_light(ri, t, roughness, x, tq, bq, n, wo, gradients, light) < 0.0) continue;
+    if (rc_record_light(ri, t, lobe, x, tq, bq, n, wo, gradients, light) < 0.0) continue;
     sum += w * light;
     weights += w;
   }
@@ -175,7 +188,7 @@ void main() {
   }
   uint nearest = ic_nearest_record(x, n, tile);
   vec3 light;
-  if (nearest == k_ic_no_record || rc_record_light(nearest, t, roughness, x, tq, bq, n, wo, false, light) < 0.0) {
+  if (nearest == k_ic_no_record || rc_record_light(nearest, t, lobe, x, tq, bq, n, wo, false, light) < 0.0) {
     rc_result[i] = k_rc_nothing;
     return;
   }

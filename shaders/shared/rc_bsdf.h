@@ -14,8 +14,14 @@
 // interpolates between slices); turning by phi_o gives f_l^m(wo) = t_l^|m| cos(m phi_o) for m > 0
 // and t_l^|m| sin(|m| phi_o) for m < 0, which rc_reflected folds into its sum.
 //
-// The includer defines vec4 rc_bsdf_texel(uint index): entry (slice s, cos sample i, even index e)
-// of a table at `base` is texel base + (s cos_samples + i) rc_even_count(order) + e, rgb in xyz;
+// A textured lobe's albedo and metallic vary over the surface too. f is bilinear in them, per
+// channel (the Lambert base and Schlick's Fresnel of the metal are linear in the albedo, the two
+// layers mix by metallic), so such a table (parts 4) holds each entry at the four corners
+// albedo 0 / 1 by metallic 0 / 1, and a pixel combines them with its own albedo and metallic.
+//
+// The includer defines vec4 rc_bsdf_texel(uint index): part p of entry (slice s, cos sample i,
+// even index e) of a table at `base` is texel base + ((s cos_samples + i) rc_even_count(order) + e)
+// parts + p, rgb in xyz;
 // and vec3 rc_record_mu(uint record, uint index), coefficient `index` of a record's mu (read
 // from where the records lie: an array parameter instead made lavapipe's compile of a probe
 // kernel 6x slower, 5.9 s against 0.97 s).
@@ -35,16 +41,25 @@ INLINE vec3 rc_lerp_position(float x, uint count) {
   return vec3(i0, i1, p - i0);
 }
 
-INLINE vec3 rc_bsdf_entry(RcBsdfTable t, uint slice, uint cos_index, uint e) {
-  return vec3(rc_bsdf_texel(t.base + (slice * t.cos_samples + cos_index) * rc_even_count(t.order) + e));
+INLINE vec3 rc_bsdf_entry(RcBsdfTable t, uint slice, uint cos_index, uint e, uint part) {
+  return vec3(rc_bsdf_texel(t.base + ((slice * t.cos_samples + cos_index) * rc_even_count(t.order) + e) * t.parts + part));
 }
 
-// t_l^|m| at (roughness, cos theta_o), bilinear in the slice and the cosine.
-INLINE vec3 rc_bsdf_coefficient(RcBsdfTable t, vec3 slice_pos, vec3 cos_pos, uint e) {
+// One part of t_l^|m| at (roughness, cos theta_o), bilinear in the slice and the cosine.
+INLINE vec3 rc_bsdf_part(RcBsdfTable t, vec3 slice_pos, vec3 cos_pos, uint e, uint part) {
   uint s0 = uint(slice_pos.x), s1 = uint(slice_pos.y), c0 = uint(cos_pos.x), c1 = uint(cos_pos.y);
-  vec3 a = mix(rc_bsdf_entry(t, s0, c0, e), rc_bsdf_entry(t, s0, c1, e), cos_pos.z);
-  vec3 b = mix(rc_bsdf_entry(t, s1, c0, e), rc_bsdf_entry(t, s1, c1, e), cos_pos.z);
+  vec3 a = mix(rc_bsdf_entry(t, s0, c0, e, part), rc_bsdf_entry(t, s0, c1, e, part), cos_pos.z);
+  vec3 b = mix(rc_bsdf_entry(t, s1, c0, e, part), rc_bsdf_entry(t, s1, c1, e, part), cos_pos.z);
   return mix(a, b, slice_pos.z);
+}
+
+// t_l^|m| of the pixel's lobe: part 0, or the corners combined by its albedo and metallic.
+INLINE vec3 rc_bsdf_coefficient(RcBsdfTable t, vec3 slice_pos, vec3 cos_pos, uint e, RcLobe lobe) {
+  vec3 f00 = rc_bsdf_part(t, slice_pos, cos_pos, e, 0u);
+  if (!lobe.corners) return f00;
+  vec3 dielectric = mix(f00, rc_bsdf_part(t, slice_pos, cos_pos, e, 1u), lobe.albedo);
+  vec3 metal = mix(rc_bsdf_part(t, slice_pos, cos_pos, e, 2u), rc_bsdf_part(t, slice_pos, cos_pos, e, 3u), lobe.albedo);
+  return mix(dielectric, metal, lobe.metallic);
 }
 
 // Positions of a roughness and of cos theta_o among the table's samples.
@@ -58,9 +73,9 @@ INLINE vec3 rc_cos_position(RcBsdfTable t, float cos_o) {
 }
 
 // L_o(wo) from a record's coefficients mu (order t.order, in the frame wo is given in).
-INLINE vec3 rc_reflected(RcBsdfTable t, float roughness, vec3 wo, uint record) {
+INLINE vec3 rc_reflected(RcBsdfTable t, RcLobe lobe, vec3 wo, uint record) {
   if (wo.z <= 0.0f) return vec3(0.0f);
-  vec3 sp = rc_slice_position(t, roughness);
+  vec3 sp = rc_slice_position(t, lobe.roughness);
   vec3 cp = rc_cos_position(t, wo.z);
   vec2 e = hsh_azimuth(wo);
   int n = int(t.order);
@@ -69,7 +84,7 @@ INLINE vec3 rc_reflected(RcBsdfTable t, float roughness, vec3 wo, uint record) {
   for (int m = 0; m < n; ++m) {
     if (m > 0) em = hsh_turn(em, e);
     for (int l = m; l < n; ++l) {
-      vec3 f = rc_bsdf_coefficient(t, sp, cp, rc_even_index(l, m));
+      vec3 f = rc_bsdf_coefficient(t, sp, cp, rc_even_index(l, m), lobe);
       vec3 turned = m == 0 ? rc_record_mu(record, hsh_index(l, 0))
                            : rc_record_mu(record, hsh_index(l, m)) * em.x + rc_record_mu(record, hsh_index(l, -m)) * em.y;
       sum += f * turned;

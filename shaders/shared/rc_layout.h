@@ -7,6 +7,11 @@
 
 ICVK_BEGIN
 
+// A material's table (rc_bsdf.h). parts 1: each entry is the material's own f_l^m; parts 4 (a
+// textured lobe whose albedo or metallic vary over the surface): each entry is four, the
+// projections of the lobe at the corners albedo 0 or 1 by metallic 0 or 1, which the pixel's
+// albedo and metallic combine bilinearly (the BSDF is bilinear in them, per channel). A pixel whose
+// (textured) roughness is below min_roughness is not served: its lobe is too glossy for the order.
 struct RcBsdfTable {
   uint base;
   uint order;
@@ -14,7 +19,40 @@ struct RcBsdfTable {
   uint slices;
   float roughness_lo;
   float roughness_hi;
+  uint parts;
+  float min_roughness;
 };
+const uint k_rc_parts_plain = 1u;
+const uint k_rc_parts_corners = 4u;
+
+// The lobe at a pixel as its table reads it: the roughness, and for a table of corners its
+// albedo and metallic. `corners` false reads part 0 alone: a kernel without textures passes
+// false, so that the corner reads fold away.
+struct RcLobe {
+  float roughness;
+  vec3 albedo;
+  float metallic;
+  bool corners;
+};
+INLINE RcLobe rc_plain_lobe(float roughness) {
+  RcLobe l;
+  l.roughness = roughness;
+  l.albedo = vec3(0.0f);
+  l.metallic = 0.0f;
+  l.corners = false;
+  return l;
+}
+INLINE RcLobe rc_pixel_lobe(RcBsdfTable t, float roughness, vec3 albedo, float metallic, bool textured) {
+  RcLobe l = rc_plain_lobe(roughness);
+  l.albedo = albedo;
+  l.metallic = metallic;
+  l.corners = textured && t.parts == k_rc_parts_corners;
+  return l;
+}
+
+// Whether the records serve a pixel of this lobe: not where its textured roughness is glossier
+// than the order reaches (the direct pass path-traces its rest there).
+INLINE bool rc_serves_lobe(RcBsdfTable t, float roughness) { return roughness >= t.min_roughness; }
 
 // A table of tilt matrices (rc_rotate.h): `samples` tilts evenly spaced over [0, max_tilt].
 struct RcTiltTable {

@@ -71,11 +71,11 @@ INLINE vec3 rc_turned_mu(uint record, int l, int m, vec2 cs_m, vec3 n, vec2 offs
 
 // L_o at a query point (wo in the query's frame) from a record whose frame is e away and whose
 // position is `offset` away in its tangent plane (rc_cosine_mu, with its gradient cap).
-INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, vec3 wo, uint record, RcEuler e,
+INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, RcLobe lobe, vec3 wo, uint record, RcEuler e,
                                  vec2 offset, RcGradientCap cap) {
   if (wo.z <= 0.0f) return vec3(0.0f);
   int n = int(t.order);
-  vec3 sp = rc_slice_position(t, roughness);
+  vec3 sp = rc_slice_position(t, lobe.roughness);
   vec3 cp = rc_cos_position(t, wo.z);
   // The BSDF turned by phi_o + gamma.
   vec2 eo = hsh_azimuth(wo);
@@ -104,7 +104,7 @@ INLINE vec3 rc_reflected_rotated(RcBsdfTable t, RcTiltTable r, float roughness, 
   for (int mi = 0; mi < n; ++mi) {
     vec2 ci = hsh_multiple_angle(turn, mi);
     for (int li = mi; li < n; ++li) {
-      vec3 fb = rc_bsdf_coefficient(t, sp, cp, rc_even_index(li, mi));
+      vec3 fb = rc_bsdf_coefficient(t, sp, cp, rc_even_index(li, mi), lobe);
       // f's cos-type coefficient (li, mi) is fb cos(mi turn), its sin-type (li, -mi) fb sin.
       vec3 acc_even = vec3(0.0f);
       vec3 acc_odd = vec3(0.0f);

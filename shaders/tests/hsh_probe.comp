@@ -31,7 +31,9 @@ void main() {
   t.slices = uint(params.fparams.x);
   t.roughness_lo = params.fparams.y;
   t.roughness_hi = params.fparams.z;
-  vec3 lo = rc_reflected(t, params.fparams.w, w, 0u);
+  t.parts = k_rc_parts_plain;
+  t.min_roughness = 0.0f;
+  vec3 lo = rc_reflected(t, rc_plain_lobe(params.fparams.w), w, 0u);
   values[base + k_hsh_max_count] = lo.x;
   values[base + k_hsh_max_count + 1u] = lo.y;
   values[base + k_hsh_max_count + 2u] = lo.z;

@@ -35,6 +35,8 @@ void main() {
   t.slices = uint(params.fparams.x);
   t.roughness_lo = params.fparams.y;
   t.roughness_hi = params.fparams.z;
+  t.parts = k_rc_parts_plain;
+  t.min_roughness = 0.0f;
   RcTiltTable r;
   r.base = floatBitsToUint(header.y);
   r.order = params.param0;
@@ -42,5 +44,5 @@ void main() {
   r.max_tilt = header.w;
   RcEuler e = rc_euler(data[f].xyz, data[f + 1u].xyz, data[f + 2u].xyz, data[f + 3u].xyz, data[f + 4u].xyz,
                        data[f + 5u].xyz);
-  values[i] = vec4(rc_reflected_rotated(t, r, params.fparams.w, data[i].xyz, 0u, e, data[f + 7u].xy, rc_no_gradient_cap()), 0.0f);
+  values[i] = vec4(rc_reflected_rotated(t, r, rc_plain_lobe(params.fparams.w), data[i].xyz, 0u, e, data[f + 7u].xy, rc_no_gradient_cap()), 0.0f);
 }

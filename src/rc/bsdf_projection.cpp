@@ -60,26 +60,40 @@ glm::vec3 view_direction(float cos_o) {
 
 }  // namespace
 
-std::vector<glm::vec3> project_bsdf(const gpu::Bsdf& b, float cos_o, uint32_t order, uint32_t samples) {
-  std::vector<glm::dvec3> sum(gpu::rc_even_count(order), glm::dvec3(0.0));
+std::vector<std::vector<glm::vec3>> project_bsdfs(const std::vector<gpu::Bsdf>& parts, const gpu::Bsdf& sampler,
+                                                  float cos_o, uint32_t order, uint32_t samples) {
+  std::vector<std::vector<glm::dvec3>> sum(parts.size(), std::vector<glm::dvec3>(gpu::rc_even_count(order), glm::dvec3(0.0)));
   float h[gpu::k_hsh_max_count];
   glm::vec3 wo = view_direction(cos_o);
-  sample_hemisphere_mis(b, wo, samples, [&](glm::vec3 wi, double weight) {
-    glm::dvec3 f = glm::dvec3(gpu::bsdf_eval(b, wo, wi)) * weight;
+  sample_hemisphere_mis(sampler, wo, samples, [&](glm::vec3 wi, double weight) {
     gpu::hsh_eval(order, wi, h);
-    for (int l = 0; l < static_cast<int>(order); ++l) {
-      for (int m = 0; m <= l; ++m) sum[gpu::rc_even_index(l, m)] += f * double(h[gpu::hsh_index(l, m)]);
+    for (size_t p = 0; p < parts.size(); ++p) {
+      glm::dvec3 f = glm::dvec3(gpu::bsdf_eval(parts[p], wo, wi)) * weight;
+      for (int l = 0; l < static_cast<int>(order); ++l) {
+        for (int m = 0; m <= l; ++m) sum[p][gpu::rc_even_index(l, m)] += f * double(h[gpu::hsh_index(l, m)]);
+      }
     }
   });
-  std::vector<glm::vec3> out(sum.size());
-  for (size_t i = 0; i < sum.size(); ++i) out[i] = glm::vec3(sum[i]);
+  std::vector<std::vector<glm::vec3>> out(parts.size());
+  for (size_t p = 0; p < parts.size(); ++p) out[p].assign(sum[p].begin(), sum[p].end());
   return out;
+}
+
+std::vector<glm::vec3> project_bsdf(const gpu::Bsdf& b, float cos_o, uint32_t order, uint32_t samples) {
+  return project_bsdfs({b}, b, cos_o, order, samples).front();
 }
 
 gpu::Bsdf bsdf_with_roughness(const gpu::GpuMaterial& m, uint32_t features, float roughness) {
   gpu::GpuMaterial r = m;
   r.roughness = roughness;
   return gpu::material_bsdf(features, r);
+}
+
+gpu::Bsdf bsdf_corner(const gpu::GpuMaterial& m, uint32_t features, float roughness, uint32_t part) {
+  gpu::GpuMaterial c = m;
+  c.albedo = glm::vec3(float(part & 1u));
+  c.metallic = float(part >> 1u);
+  return bsdf_with_roughness(c, features, roughness);
 }
 
 BsdfTable tabulate_bsdf(const gpu::GpuMaterial& m, uint32_t features, const BsdfTableShape& shape) {
@@ -90,9 +104,12 @@ BsdfTable tabulate_bsdf(const gpu::GpuMaterial& m, uint32_t features, const Bsdf
   t.header.slices = std::max(shape.slices, 1u);
   t.header.roughness_lo = shape.roughness_lo;
   t.header.roughness_hi = t.header.slices > 1 ? shape.roughness_hi : shape.roughness_lo;
+  t.header.parts = shape.corners ? gpu::k_rc_parts_corners : gpu::k_rc_parts_plain;
+  t.header.min_roughness = shape.min_roughness;
   const uint32_t even = gpu::rc_even_count(t.header.order);
+  const uint32_t parts = t.header.parts;
   const uint32_t rows = t.header.slices * t.header.cos_samples;
-  t.texels.assign(size_t(rows) * even, glm::vec4(0.0f));
+  t.texels.assign(size_t(rows) * even * parts, glm::vec4(0.0f));
   // Rows (slice, cos theta_o) are independent: spread over the host's threads.
   std::atomic<uint32_t> next{0};
   const auto work = [&] {
@@ -100,10 +117,20 @@ BsdfTable tabulate_bsdf(const gpu::GpuMaterial& m, uint32_t features, const Bsdf
       const uint32_t s = row / t.header.cos_samples, i = row % t.header.cos_samples;
       const float f = t.header.slices > 1 ? float(s) / float(t.header.slices - 1) : 0.0f;
       const float roughness = t.header.roughness_lo + f * (t.header.roughness_hi - t.header.roughness_lo);
-      const gpu::Bsdf b = bsdf_with_roughness(m, features, roughness);
       const float cos_o = (float(i) + 0.5f) / float(t.header.cos_samples);
-      const std::vector<glm::vec3> c = project_bsdf(b, cos_o, t.header.order, shape.samples);
-      for (uint32_t e = 0; e < even; ++e) t.texels[size_t(row) * even + e] = glm::vec4(c[e], 0.0f);
+      // The corners from one point set, drawn for a lobe that has both of theirs (albedo 1,
+      // metallic 1/2): a quarter of the work of four, and errors that cancel in their mix.
+      std::vector<gpu::Bsdf> lobes;
+      for (uint32_t p = 0; p < parts; ++p)
+        lobes.push_back(shape.corners ? bsdf_corner(m, features, roughness, p) : bsdf_with_roughness(m, features, roughness));
+      gpu::Bsdf sampler = lobes.front();
+      if (shape.corners) {
+        sampler.albedo = glm::vec3(1.0f);
+        sampler.metallic = 0.5f;
+      }
+      const std::vector<std::vector<glm::vec3>> c = project_bsdfs(lobes, sampler, cos_o, t.header.order, shape.samples);
+      for (uint32_t p = 0; p < parts; ++p)
+        for (uint32_t e = 0; e < even; ++e) t.texels[(size_t(row) * even + e) * parts + p] = glm::vec4(c[p][e], 0.0f);
     }
   };
   std::vector<std::thread> pool;
@@ -128,8 +155,8 @@ std::vector<float> rc_reflection_errors(const gpu::Bsdf& b) {
       centres.emplace_back(std::sin(t) * std::cos(phi), std::sin(t) * std::sin(phi), std::cos(t));
     }
   }
-  std::vector<double> sum2(order, 0.0);
-  int count = 0;
+  std::vector<double> sum2(order, 0.0), uniform2(order, 0.0);
+  int count = 0, views = 0;
   float h[gpu::k_hsh_max_count];
   uint32_t n = gpu::hsh_count(order);
   for (int v = 0; v < k_views; ++v) {
@@ -139,12 +166,16 @@ std::vector<float> rc_reflection_errors(const gpu::Bsdf& b) {
     std::vector<double> f_lm(n, 0.0);
     std::vector<std::vector<double>> mu(centres.size(), std::vector<double>(n, 0.0));
     std::vector<double> exact(centres.size(), 0.0);
+    std::vector<double> mu_uniform(n, 0.0);
     double reflectance = 0.0;
     sample_hemisphere_mis(b, wo, k_samples, [&](glm::vec3 wi, double weight) {
       double f = double(gpu::luminance(gpu::bsdf_eval(b, wo, wi))) * weight;
       reflectance += f * double(wi.z);
       gpu::hsh_eval(order, wi, h);
-      for (uint32_t i = 0; i < n; ++i) f_lm[i] += f * double(h[i]);
+      for (uint32_t i = 0; i < n; ++i) {
+        f_lm[i] += f * double(h[i]);
+        mu_uniform[i] += double(wi.z) * weight * double(h[i]);
+      }
       for (size_t c = 0; c < centres.size(); ++c) {
         if (glm::dot(wi, centres[c]) < cap_cos) continue;
         exact[c] += f * double(wi.z);
@@ -152,6 +183,16 @@ std::vector<float> rc_reflection_errors(const gpu::Bsdf& b) {
       }
     });
     if (!(reflectance > 0.0)) continue;
+    // Uniform light (the furnace): L cos theta is no constant, so a low order misses whatever of
+    // the lobe weights grazing light apart from cos theta (a plastic's Fresnel-weighted base:
+    // -12 % at order 1, measured in an image).
+    double approx_uniform = 0.0;
+    for (uint32_t l = 0; l < order; ++l) {
+      for (uint32_t i = l * l; i < (l + 1) * (l + 1); ++i) approx_uniform += mu_uniform[i] * f_lm[i];
+      double e = (approx_uniform - reflectance) / reflectance;
+      uniform2[l] += e * e;
+    }
+    ++views;
     for (size_t c = 0; c < centres.size(); ++c) {
       // Orders 1, 2, ...: band l's terms added to order l's sum give order l + 1's.
       double approx = 0.0;
@@ -164,7 +205,8 @@ std::vector<float> rc_reflection_errors(const gpu::Bsdf& b) {
     }
   }
   std::vector<float> errors(order, 0.0f);
-  for (uint32_t l = 0; l < order && count > 0; ++l) errors[l] = float(std::sqrt(sum2[l] / count));
+  for (uint32_t l = 0; l < order && count > 0; ++l)
+    errors[l] = float(std::max(std::sqrt(sum2[l] / count), std::sqrt(uniform2[l] / views)));
   return errors;
 }
 

@@ -29,21 +29,21 @@ inline float rc_tilt_entry(uint index) { return (*icvk::t_reads.tilts)[index]; }
 
 namespace icvk {
 
-glm::vec3 table_reflected(const BsdfTable& table, float roughness, glm::vec3 wo,
+glm::vec3 table_reflected(const BsdfTable& table, const gpu::RcLobe& lobe, glm::vec3 wo,
                           const glm::vec3 (&mu)[gpu::k_hsh_max_count]) {
   t_reads = Reads{&table.texels, nullptr, nullptr, mu};
-  glm::vec3 l = gpu::rc_reflected(table.header, roughness, wo, 0u);
+  glm::vec3 l = gpu::rc_reflected(table.header, lobe, wo, 0u);
   t_reads = Reads{};
   return l;
 }
 
-glm::vec3 rotated_reflected(const BsdfTable& table, const TiltTable& tilts, float roughness, glm::vec3 wo,
+glm::vec3 rotated_reflected(const BsdfTable& table, const TiltTable& tilts, const gpu::RcLobe& lobe, glm::vec3 wo,
                             const RecordCoefficients& record, const glm::mat3& record_frame,
                             const glm::mat3& query_frame, glm::vec2 offset) {
   t_reads = Reads{&table.texels, &tilts.entries, &record, record.mu};
   gpu::RcEuler e = gpu::rc_euler(record_frame[0], record_frame[1], record_frame[2], query_frame[0], query_frame[1],
                                  query_frame[2]);
-  glm::vec3 l = gpu::rc_reflected_rotated(table.header, tilts.header, roughness, wo, 0u, e, offset, gpu::rc_no_gradient_cap());
+  glm::vec3 l = gpu::rc_reflected_rotated(table.header, tilts.header, lobe, wo, 0u, e, offset, gpu::rc_no_gradient_cap());
   t_reads = Reads{};
   return l;
 }

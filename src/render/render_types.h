@@ -103,9 +103,13 @@ struct CompiledPipeline {
 struct RcMaterialStats {
   uint32_t material = 0;      // the scene's material index
   uint32_t order = 0;         // radiance records' order for it (0: path-traced rest)
-  std::string why_not;        // when order is 0: "textured", "too glossy for order 10", ...
+  std::string why_not;        // when order is 0: "too glossy for order 10", "--no-radiance-cache", ...
   uint32_t served_pixels = 0;  // pixels the records serve
   uint32_t traced_pixels = 0;  // pixels whose rest is path-traced (all of them when order is 0)
+  bool textured = false;       // its lobe varies over the surface (a textured roughness, albedo or metallic)
+  float roughness_lo = 0.0f;   // the roughness over its surface
+  float roughness_hi = 0.0f;
+  float min_roughness = 0.0f;  // served: pixels below this roughness keep the path-traced rest
 };
 
 // Images are width*height pixels, row-major from the top-left.

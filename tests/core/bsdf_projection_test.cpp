@@ -6,6 +6,8 @@
 //  - light reflected from a non-constant L through the table against direct integration, with the
 //    error falling with the order;
 //  - textured roughness: a table of slices, read between them, matches a table made at that value;
+//  - textured albedo and metallic: a table of corners, combined by a pixel's albedo and metallic,
+//    matches a table made at that material, every glossy lobe;
 //  - the order mapping: truncation error falls with the order, and glossier lobes need more
 //    (the mapping is printed; docs/radiance-cache.md has it).
 #include <gtest/gtest.h>
@@ -218,6 +220,52 @@ TEST(BsdfProjection, TexturedRoughnessReadsBetweenSlices) {
   }
 }
 
+// A table of corners (albedo 0 / 1 by metallic 0 / 1), read with a pixel's albedo and metallic,
+// against a table made at that material: the BSDF is bilinear in them, so the two differ only by
+// their quadratures' noise (each corner is sampled by its own lobe's densities).
+TEST(BsdfProjection, TexturedAlbedoAndMetallicCombineCorners) {
+  const std::vector<GpuMaterial> textured = {
+      material(k_material_plastic, vec3(0.7f, 0.25f, 0.1f), vec3(0.04f), 0.45f, 0.35f),
+      material(k_material_plastic, vec3(0.2f, 0.5f, 0.9f), vec3(0.04f, 0.05f, 0.06f), 0.7f, 1.0f),
+      material(k_material_plastic, vec3(0.9f), vec3(0.04f), 0.35f, 0.0f),
+      material(k_material_phong, vec3(0.35f, 0.2f, 0.6f), vec3(0.4f), 0.0f, 0.0f, 25.0f)};
+  glm::vec3 axis = glm::normalize(glm::vec3(-0.4f, 0.1f, 0.8f));
+  glm::vec3 mu[k_hsh_max_count] = {};
+  float h[k_hsh_max_count];
+  for (const QuadratureNode& node : hemisphere_quadrature(24, 32)) {
+    hsh_eval(6, node.w, h);
+    double l = (0.3 + std::exp(4.0 * (double(glm::dot(node.w, axis)) - 1.0))) * double(node.w.z);
+    for (uint32_t i = 0; i < hsh_count(6); ++i) mu[i] += glm::vec3(float(l * node.weight * h[i]));
+  }
+  for (const GpuMaterial& m : textured) {
+    BsdfTableShape shape;
+    shape.order = 6;
+    shape.cos_samples = 16;
+    shape.samples = 8192;
+    shape.roughness_lo = shape.roughness_hi = m.roughness;
+    BsdfTable plain = tabulate_bsdf(m, k_features, shape);
+    // The corners are made at one albedo and metallic; the pixel brings its own.
+    GpuMaterial other = m;
+    other.albedo = vec3(0.5f);
+    other.metallic = 0.5f;
+    shape.corners = true;
+    BsdfTable corners = tabulate_bsdf(other, k_features, shape);
+    EXPECT_EQ(corners.header.parts, k_rc_parts_corners);
+    EXPECT_EQ(corners.bytes(), 4 * plain.bytes());
+    for (float cos_o : {0.25f, 0.6f, 0.95f}) {
+      glm::vec3 wo = view(cos_o, 0.7f);
+      RcLobe lobe = rc_pixel_lobe(corners.header, m.roughness, m.albedo, m.metallic, true);
+      ASSERT_TRUE(lobe.corners);
+      glm::vec3 a = table_reflected(corners, lobe, wo, mu);
+      glm::vec3 b = table_reflected(plain, m.roughness, wo, mu);
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k], b[k], 0.01f * std::max(b[k], 1e-3f)) << m.flags << " " << cos_o;
+      // A kernel without textures reads part 0 alone: the corner albedo 0, metallic 0.
+      RcLobe plain_read = rc_pixel_lobe(corners.header, m.roughness, m.albedo, m.metallic, false);
+      EXPECT_FALSE(plain_read.corners);
+    }
+  }
+}
+
 TEST(RcOrder, GlossierLobesNeedHigherOrders) {
   std::printf("reflection error by order (cap of 20 degrees; RMS over caps and views, of the lobe's reflectance):\n%-26s", "lobe");
   for (uint32_t n = 1; n <= k_hsh_max_order; ++n) std::printf(" %5u", n);
@@ -233,6 +281,8 @@ TEST(RcOrder, GlossierLobesNeedHigherOrders) {
     std::snprintf(name, sizeof(name), "Phong ks=0.5 n=%.0f", double(n));
     rows.emplace_back(name, material(k_material_phong, vec3(0.3f), vec3(0.5f), 0.0f, 0.0f, n));
   }
+  rows.emplace_back("plastic r=1.0 (glTF white)", material(k_material_plastic, vec3(0.8f), vec3(0.04f), 1.0f));
+  rows.emplace_back("plastic r=0.5", material(k_material_plastic, vec3(0.6f, 0.1f, 0.1f), vec3(0.04f), 0.5f));
   rows.emplace_back("Lambert", material(k_material_diffuse, vec3(0.7f), vec3(0.0f), 0.0f));
   std::vector<float> first, last;
   std::vector<uint32_t> chosen;
@@ -264,6 +314,10 @@ TEST(RcOrder, GlossierLobesNeedHigherOrders) {
   EXPECT_EQ(chosen[0], 0u);
   EXPECT_GE(chosen[1], 6u);
   EXPECT_LE(chosen[5], 3u);
+  // A rough white plastic's base is weighted by 1 - Fresnel at the light's end: under uniform light
+  // order 1 reflects 12 % too little (the ceiling of the glTF room was 10.7 % dark), so the
+  // furnace part of the measure asks for more.
+  EXPECT_GE(chosen[9], 2u) << rows[9].first;
   EXPECT_EQ(chosen.back(), 1u);
 }
 

@@ -509,9 +509,9 @@ TEST_F(Cache, CornellIndirectIsWithinTheBiasBoundAndGradientsHelp) {
 }
 
 // Glossy surfaces: radiance records serve the lobes they can (docs/radiance-cache.md; every lobe of
-// the glossy box, the glTF room's untextured ones, its metal sphere among them), and the direct
-// pass path-traces the rest of the others per pixel (the room's textured lobes), so the image is
-// the path tracer's up to the caches' own error.
+// the glossy box, the glTF room's, textured ones and its metal sphere among them), and the direct
+// pass path-traces the rest of the others per pixel (the striped box's smooth metal stripes), so
+// the image is the path tracer's up to the caches' own error.
 class GlossyCache : public Cache, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(GlossyCache, MatchesThePathTracer) {
@@ -556,6 +556,30 @@ TEST_P(GlossyCache, MatchesThePathTracer) {
   // +7.8 % (glossy box) and +4.2 % (glTF room) here, -0.9 % for the box with 512 spp against 2048;
   // with radiance records -1.4 % and -3.8 %.
   EXPECT_NEAR(got_metal, want_metal, 0.15 * want_metal);
+  // The glTF room's textured lobes are served through tables of their texture's roughness range
+  // (and, for the plastics, of albedo and metallic corners): the checker floor everywhere; the
+  // striped box's rough dielectric stripes (roughness 0.78), while its smooth metal stripes (0.235,
+  // too glossy for order 10) keep the path-traced rest, pixel by pixel.
+  uint32_t textured = 0;
+  for (const RcMaterialStats& m : r.rc_materials) {
+    if (!m.textured) continue;
+    ++textured;
+    const std::string name = scene.materials[m.material].name;
+    EXPECT_GT(m.order, 0u) << name;
+    EXPECT_GT(m.served_pixels, 0u) << name;
+    if (name == "striped box") {
+      EXPECT_NEAR(m.roughness_lo, 60.0f / 255.0f, 1e-4f);
+      EXPECT_NEAR(m.roughness_hi, 200.0f / 255.0f, 1e-4f);
+      EXPECT_GT(m.min_roughness, m.roughness_lo);
+      EXPECT_LT(m.min_roughness, m.roughness_hi);
+      EXPECT_GT(m.traced_pixels, 0u);
+    } else {
+      EXPECT_EQ(m.traced_pixels, 0u) << name;
+    }
+  }
+  if (std::string(GetParam()).find("gltf") != std::string::npos) {
+    EXPECT_EQ(textured, 2u);
+  }
 }
 
 // The glossy box, and the glTF room (textures: the G-buffer carries the UV the direct pass shades
