@@ -185,6 +185,17 @@ TEST(BsdfProjection, ReflectedLightMatchesDirectIntegrationAndImprovesWithOrder)
   }
 }
 
+// Order-6 coefficients of L cos for L = floor + exp(k (w . axis - 1)): a dim floor and a bright lobe.
+void lobe_light_mu(glm::vec3 axis, double floor, double k, glm::vec3 (&mu)[k_hsh_max_count]) {
+  axis = glm::normalize(axis);
+  float h[k_hsh_max_count];
+  for (const QuadratureNode& node : hemisphere_quadrature(24, 32)) {
+    hsh_eval(6, node.w, h);
+    double l = (floor + std::exp(k * (double(glm::dot(node.w, axis)) - 1.0))) * double(node.w.z);
+    for (uint32_t i = 0; i < hsh_count(6); ++i) mu[i] += glm::vec3(float(l * node.weight * h[i]));
+  }
+}
+
 TEST(BsdfProjection, TexturedRoughnessReadsBetweenSlices) {
   GpuMaterial m = material(k_material_conductor, vec3(0.0f), vec3(0.9f, 0.6f, 0.5f), 0.45f);
   BsdfTableShape sliced;
@@ -200,14 +211,8 @@ TEST(BsdfProjection, TexturedRoughnessReadsBetweenSlices) {
   single.slices = 1;
   single.roughness_lo = single.roughness_hi = 0.45f;  // halfway between slices 0.4 and 0.5
   BsdfTable exact = tabulate_bsdf(m, k_features, single);
-  glm::vec3 axis = glm::normalize(glm::vec3(0.3f, -0.2f, 0.9f));
   glm::vec3 mu[k_hsh_max_count] = {};
-  float h[k_hsh_max_count];
-  for (const QuadratureNode& node : hemisphere_quadrature(24, 32)) {
-    hsh_eval(6, node.w, h);
-    double l = (0.5 + std::exp(3.0 * (double(glm::dot(node.w, axis)) - 1.0))) * double(node.w.z);
-    for (uint32_t i = 0; i < hsh_count(6); ++i) mu[i] += glm::vec3(float(l * node.weight * h[i]));
-  }
+  lobe_light_mu(glm::vec3(0.3f, -0.2f, 0.9f), 0.5, 3.0, mu);
   for (float cos_o : {0.3f, 0.8f}) {
     glm::vec3 wo = view(cos_o, 1.0f);
     glm::vec3 a = table_reflected(t, 0.45f, wo, mu);
@@ -229,14 +234,8 @@ TEST(BsdfProjection, TexturedAlbedoAndMetallicCombineCorners) {
       material(k_material_plastic, vec3(0.2f, 0.5f, 0.9f), vec3(0.04f, 0.05f, 0.06f), 0.7f, 1.0f),
       material(k_material_plastic, vec3(0.9f), vec3(0.04f), 0.35f, 0.0f),
       material(k_material_phong, vec3(0.35f, 0.2f, 0.6f), vec3(0.4f), 0.0f, 0.0f, 25.0f)};
-  glm::vec3 axis = glm::normalize(glm::vec3(-0.4f, 0.1f, 0.8f));
   glm::vec3 mu[k_hsh_max_count] = {};
-  float h[k_hsh_max_count];
-  for (const QuadratureNode& node : hemisphere_quadrature(24, 32)) {
-    hsh_eval(6, node.w, h);
-    double l = (0.3 + std::exp(4.0 * (double(glm::dot(node.w, axis)) - 1.0))) * double(node.w.z);
-    for (uint32_t i = 0; i < hsh_count(6); ++i) mu[i] += glm::vec3(float(l * node.weight * h[i]));
-  }
+  lobe_light_mu(glm::vec3(-0.4f, 0.1f, 0.8f), 0.3, 4.0, mu);
   for (const GpuMaterial& m : textured) {
     BsdfTableShape shape;
     shape.order = 6;
