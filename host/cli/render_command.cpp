@@ -237,7 +237,7 @@ void print_ic_stats(const Scene& scene, const RenderOptions& options, const Rend
     const std::string name = material_name(scene, m.material);
     char span[96] = "";
     if (m.textured)
-      std::snprintf(span, sizeof span, " (textured roughness %.3f-%.3f, served from %.3f)", double(m.roughness_lo),
+      std::snprintf(span, sizeof span, " (textured: roughness %.3f-%.3f, served from %.3f)", double(m.roughness_lo),
                     double(m.roughness_hi), double(std::max(m.min_roughness, m.roughness_lo)));
     if (m.order)
       std::printf("  %-20s radiance records, order %u%s: %u pixels served, %u path-traced\n", name.c_str(), m.order, span,

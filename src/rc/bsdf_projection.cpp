@@ -155,11 +155,20 @@ std::vector<float> rc_reflection_errors(const gpu::Bsdf& b) {
       centres.emplace_back(std::sin(t) * std::cos(phi), std::sin(t) * std::sin(phi), std::cos(t));
     }
   }
-  std::vector<double> sum2(order, 0.0), uniform2(order, 0.0);
-  int count = 0, views = 0;
-  float h[gpu::k_hsh_max_count];
-  uint32_t n = gpu::hsh_count(order);
-  for (int v = 0; v < k_views; ++v) {
+  // Per view: the squared errors of each order, over its caps and under uniform light (views
+  // are independent: spread over the host's threads, summed in view order afterwards).
+  struct ViewErrors {
+    std::vector<double> caps2, uniform2;
+    int caps = 0;
+    bool used = false;
+  };
+  std::vector<ViewErrors> per_view(k_views);
+  const uint32_t n = gpu::hsh_count(order);
+  const auto view_errors = [&](int v) {
+    ViewErrors& out = per_view[size_t(v)];
+    out.caps2.assign(order, 0.0);
+    out.uniform2.assign(order, 0.0);
+    float h[gpu::k_hsh_max_count];
     glm::vec3 wo = view_direction((float(v) + 0.5f) / float(k_views));
     // From one point set: the lobe's coefficients (all m: the caps are not symmetric about the
     // view's plane), each cap's mu, and both L_o.
@@ -182,7 +191,8 @@ std::vector<float> rc_reflection_errors(const gpu::Bsdf& b) {
         for (uint32_t i = 0; i < n; ++i) mu[c][i] += double(wi.z) * weight * double(h[i]);
       }
     });
-    if (!(reflectance > 0.0)) continue;
+    if (!(reflectance > 0.0)) return;
+    out.used = true;
     // Uniform light (the furnace): L cos theta is no constant, so a low order misses whatever of
     // the lobe weights grazing light apart from cos theta (a plastic's Fresnel-weighted base:
     // -12 % at order 1, measured in an image).
@@ -190,19 +200,35 @@ std::vector<float> rc_reflection_errors(const gpu::Bsdf& b) {
     for (uint32_t l = 0; l < order; ++l) {
       for (uint32_t i = l * l; i < (l + 1) * (l + 1); ++i) approx_uniform += mu_uniform[i] * f_lm[i];
       double e = (approx_uniform - reflectance) / reflectance;
-      uniform2[l] += e * e;
+      out.uniform2[l] += e * e;
     }
-    ++views;
     for (size_t c = 0; c < centres.size(); ++c) {
       // Orders 1, 2, ...: band l's terms added to order l's sum give order l + 1's.
       double approx = 0.0;
       for (uint32_t l = 0; l < order; ++l) {
         for (uint32_t i = l * l; i < (l + 1) * (l + 1); ++i) approx += mu[c][i] * f_lm[i];
         double e = (approx - exact[c]) / reflectance;
-        sum2[l] += e * e;
+        out.caps2[l] += e * e;
       }
-      ++count;
+      ++out.caps;
     }
+  };
+  std::atomic<int> next{0};
+  const auto work = [&] {
+    for (int v; (v = next.fetch_add(1)) < k_views;) view_errors(v);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned w = 1; w < std::min(unsigned(k_views), std::max(1u, std::thread::hardware_concurrency())); ++w)
+    pool.emplace_back(work);
+  work();
+  for (std::thread& th : pool) th.join();
+  std::vector<double> sum2(order, 0.0), uniform2(order, 0.0);
+  int count = 0, views = 0;
+  for (const ViewErrors& e : per_view) {
+    if (!e.used) continue;
+    ++views;
+    count += e.caps;
+    for (uint32_t l = 0; l < order; ++l) sum2[l] += e.caps2[l], uniform2[l] += e.uniform2[l];
   }
   std::vector<float> errors(order, 0.0f);
   for (uint32_t l = 0; l < order && count > 0; ++l)
