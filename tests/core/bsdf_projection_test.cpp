@@ -227,7 +227,8 @@ TEST(BsdfProjection, TexturedRoughnessReadsBetweenSlices) {
 
 // A table of corners (albedo 0 / 1 by metallic 0 / 1), read with a pixel's albedo and metallic,
 // against a table made at that material: the BSDF is bilinear in them, so the two differ only by
-// their quadratures' noise (each corner is sampled by its own lobe's densities).
+// their quadratures' noise (the corners share one point set, drawn for a lobe that has both of
+// theirs, the plain table its own).
 TEST(BsdfProjection, TexturedAlbedoAndMetallicCombineCorners) {
   const std::vector<GpuMaterial> textured = {
       material(k_material_plastic, vec3(0.7f, 0.25f, 0.1f), vec3(0.04f), 0.45f, 0.35f),
