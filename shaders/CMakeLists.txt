@@ -14,6 +14,7 @@ set(ICVK_PASS_SHADERS
   passes/primary.comp
   passes/direct.comp
   passes/pathtrace.comp
+  passes/pathtrace_media.comp
   passes/cache_sample.comp
   passes/cache_splat.comp
   passes/cache_resolve.comp

@@ -12,7 +12,7 @@ add_library(icvk_core STATIC
   util/fault.cpp
   util/slice_budget.cpp
   scene/scene.cpp
-  scene/scene_loader.cpp scene/json_reader.cpp scene/obj_reader.cpp scene/triangulate.cpp scene/scene_geometry.cpp scene/scene_materials.cpp
+  scene/scene_loader.cpp scene/json_reader.cpp scene/media_reader.cpp scene/obj_reader.cpp scene/triangulate.cpp scene/scene_geometry.cpp scene/scene_materials.cpp
   scene/gltf_reader.cpp scene/gltf_accessors.cpp scene/gltf_materials.cpp scene/gltf_images.cpp scene/tangent_frames.cpp
   scene/tiny_gltf_impl.cpp
   io/image_io.cpp io/exr_io.cpp io/png_io.cpp io/atomic_file.cpp

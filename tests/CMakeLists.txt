@@ -51,6 +51,7 @@ add_executable(icvk_core_tests
   core/bsdf_projection_test.cpp
   core/rc_record_test.cpp
   core/rc_rotate_test.cpp
+  core/media_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main nlohmann_json::nlohmann_json)
@@ -91,7 +92,8 @@ add_executable(icvk_gpu_tests
   gpu/rc_cache_test.cpp
   gpu/reference_test.cpp
   gpu/hard_case_test.cpp
-  gpu/method_table_test.cpp)
+  gpu/method_table_test.cpp
+  gpu/media_render_test.cpp)
 target_include_directories(icvk_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_gpu_tests PRIVATE icvk_host icvk_test_shaders GTest::gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(icvk_gpu_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ICVK_BENCH_SCENE="${CMAKE_BINARY_DIR}/assets/bench-large.json")

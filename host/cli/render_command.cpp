@@ -149,8 +149,10 @@ void write_image(const fs::path& path, OutputFormat format, const Scene& scene, 
     const std::vector<float>* rgb = &r.color;
     if (png_layer == "records") rgb = &r.ic_overlay;
     if (png_layer == "indirect") rgb = &r.indirect;
+    if (png_layer == "volume") rgb = &r.volume;
     if (rgb->size() != size_t{3} * r.width * r.height)
-      throw std::runtime_error("--png-layer " + png_layer + ": this render has no such layer (records: --method ic)");
+      throw std::runtime_error("--png-layer " + png_layer +
+                               ": this render has no such layer (records: --method ic; volume: a scene with media)");
     write_png(path, r.width, r.height, *rgb, exposure);
     return;
   }
@@ -159,6 +161,7 @@ void write_image(const fs::path& path, OutputFormat format, const Scene& scene, 
   image.height = r.height;
   image.layers = {{"", 3, r.color},         {"albedo", 3, r.albedo}, {"normal", 3, r.normal},
                   {"depth", 1, r.depth},    {"direct", 3, r.direct}, {"indirect", 3, r.indirect}};
+  if (!r.volume.empty()) image.layers.push_back({"volume", 3, r.volume});
   if (options.method == RenderMethod::IrradianceCache) {
     image.layers.push_back({"irradiance", 3, r.ic_irradiance});
     image.layers.push_back({"coverage", 1, r.ic_coverage});
@@ -373,8 +376,8 @@ CLI::App* add_render_command(CLI::App& app, RenderCliOptions& r) {
   cmd->add_option("SCENE", r.scene, "Scene name (e.g. cornell-box) or a .json/.obj/.gltf/.glb file")->required();
   cmd->add_option("-o,--output", r.output, "Output .exr (float, AOV layers) or .png (tone-mapped sRGB); default: <scene name>.exr");
   cmd->add_option("--png-layer", r.png_layer,
-                  "With a .png output: write this layer instead of the image: indirect, or records (the record overlay, --method ic)")
-      ->check(CLI::IsMember({"image", "indirect", "records"}));
+                  "With a .png output: write this layer instead of the image: indirect, records (the record overlay, --method ic) or volume (light scattered in media)")
+      ->check(CLI::IsMember({"image", "indirect", "records", "volume"}));
   cmd->add_option("--method", r.method, method_list(MethodSet::All, true) + "; default: pt")
       ->check(CLI::IsMember(method_names()));
   cmd->add_option("--spp", r.spp, "Samples per pixel; default: the scene's")->check(CLI::Range(1u, 1000000u));

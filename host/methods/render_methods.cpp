@@ -4,16 +4,17 @@
 #include <stdexcept>
 
 #include "ic/ic_render.h"
+#include "shared/features.h"
 
 namespace icvk {
 namespace {
 
 // clang-format off
 const std::array<MethodInfo, 3> k_methods = {{
-    // method                         name      description              kernel              pass         cache render  cache steps    cpu    preview
-    {RenderMethod::PathTrace,       "pt",     "path tracer",           "passes/pathtrace", "pathtrace", nullptr,      nullptr,       true,  true},
-    {RenderMethod::Direct,          "direct", "direct lighting only",  "passes/direct",    "direct",    nullptr,      nullptr,       true,  false},
-    {RenderMethod::IrradianceCache, "ic",     "irradiance cache",      nullptr,            nullptr,     render_ic,    make_ic_steps, false, true},
+    // method                         name      description              kernel              pass         media kernel               cache render  cache steps    cpu    preview
+    {RenderMethod::PathTrace,       "pt",     "path tracer",           "passes/pathtrace", "pathtrace", "passes/pathtrace_media",  nullptr,      nullptr,       true,  true},
+    {RenderMethod::Direct,          "direct", "direct lighting only",  "passes/direct",    "direct",    nullptr,                   nullptr,      nullptr,       true,  false},
+    {RenderMethod::IrradianceCache, "ic",     "irradiance cache",      nullptr,            nullptr,     nullptr,                   render_ic,    make_ic_steps, false, true},
 }};
 // clang-format on
 
@@ -24,6 +25,21 @@ bool in_set(const MethodInfo& m, MethodSet set) {
 }  // namespace
 
 std::span<const MethodInfo> render_methods() { return k_methods; }
+
+void check_renders_media(const MethodInfo& m, uint32_t feature_mask, const std::string& scene_name) {
+  if ((feature_mask & gpu::k_feature_media) == 0u || m.media_kernel) return;
+  std::string able;
+  for (const MethodInfo& info : k_methods)
+    if (info.media_kernel) able += (able.empty() ? "" : ", ") + std::string("--method ") + info.name;
+  throw std::invalid_argument(scene_name + ": the scene has participating media, which --method " + m.name +
+                              " does not render yet (" + able + " does)");
+}
+
+SampleKernel sample_kernel(const MethodInfo& m, uint32_t feature_mask, const std::string& scene_name) {
+  check_renders_media(m, feature_mask, scene_name);
+  if ((feature_mask & gpu::k_feature_media) != 0u) return {m.media_kernel, &k_media_render_bindings};
+  return {m.kernel, &k_render_bindings};
+}
 
 const MethodInfo& method_info(RenderMethod m) {
   for (const MethodInfo& info : k_methods)

@@ -27,11 +27,25 @@ struct MethodInfo {
   // Per-pixel sample methods: the kernel (shaders/passes/) and the pass its dispatches are timed as.
   const char* kernel;  // "passes/pathtrace"; null for a cache method
   const char* pass;    // "pathtrace"
+  // The kernel for scenes with participating media ("passes/pathtrace_media", timed as the same
+  // pass); null: the method does not render media yet, and a scene with media is an error.
+  const char* media_kernel;
   CacheRender render_cache;  // cache methods: everything after the primary pass; null otherwise
   MakeCacheSteps cache_steps;  // cache methods: the same as steps, for the preview; null otherwise
   bool cpu_backend;          // `icvk render --backend cpu` renders it (src/render/cpu_renderer.h)
   bool preview;              // `icvk view` offers it
 };
+
+// Throws std::invalid_argument, naming `scene_name` and the method, when the scene has
+// participating media (k_feature_media in feature_mask) and method m does not render them yet.
+void check_renders_media(const MethodInfo& m, uint32_t feature_mask, const std::string& scene_name);
+// The kernel a sample method dispatches for a scene with these features (its media kernel in a
+// scene with media), and the descriptor types it binds. Calls check_renders_media.
+struct SampleKernel {
+  const char* kernel;
+  const std::vector<VkDescriptorType>* bindings;
+};
+SampleKernel sample_kernel(const MethodInfo& m, uint32_t feature_mask, const std::string& scene_name);
 
 // Every method, in the order --help lists them.
 std::span<const MethodInfo> render_methods();

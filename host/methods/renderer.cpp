@@ -17,6 +17,7 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
   const MethodInfo& method = method_info(options.method);
   fault_phase("bvh");
   const SceneTables tables = build_scene_tables(scene);
+  check_renders_media(method, tables.feature_mask, scene.source.filename().string());
   RenderResult r;
   if (progress && !progress(0, 0)) {  // a Ctrl-C while the BVH was built: no pass runs
     r.interrupted = true;
@@ -39,9 +40,10 @@ RenderResult render_gpu(vk::Context& ctx, vk::PipelineLibrary& pipelines, const 
     method.render_cache(ctx, pipelines, tables, frame, buffers, options, invocations, timings, acc, r, progress,
                         cache_progress);
   } else {
-    const vk::ComputePipeline& sampler = render_pipeline(pipelines, method.kernel, tables.feature_mask);
-    const uint32_t samples =
-        accumulate_samples(ctx, sampler, method.pass, buffers, bindings, options, invocations, timings, acc, r, progress);
+    const SampleKernel kernel = sample_kernel(method, tables.feature_mask, scene.source.filename().string());
+    const vk::ComputePipeline& sampler = render_pipeline(pipelines, kernel.kernel, tables.feature_mask, *kernel.bindings);
+    const uint32_t samples = accumulate_samples(ctx, sampler, method.pass, buffers, buffers.sample_bindings(), options,
+                                                invocations, timings, acc, r, progress);
     download_gbuffer(ctx, buffers, pixels, acc);
     finish_images(acc, w, h, samples, r);
     if (options.variance) finish_variance(acc, samples, r);

@@ -56,6 +56,13 @@ const std::vector<VkDescriptorType> k_render_bindings = {
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,       VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
 
+const std::vector<VkDescriptorType> k_media_render_bindings = [] {
+  std::vector<VkDescriptorType> b = k_render_bindings;
+  b.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);  // ICVK_BINDING_MEDIA
+  b.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);  // ICVK_BINDING_ACCUM_VOLUME
+  return b;
+}();
+
 vk::Buffer image_buffer(vk::Context& ctx, size_t pixels, const char* name) {
   return vk::Buffer(ctx, pixels * sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, name);
 }
@@ -73,8 +80,13 @@ RenderBuffers::RenderBuffers(vk::Context& ctx, const SceneTables& t, const gpu::
               image_buffer(ctx, pixels, "gbuffer geometry"), image_buffer(ctx, pixels, "gbuffer albedo"),
               image_buffer(ctx, (t.feature_mask & gpu::k_feature_textures) ? pixels : 1, "gbuffer surface")},
       accum_color(image_buffer(ctx, pixels, "accumulated colour")),
-      accum_direct(image_buffer(ctx, pixels, "accumulated direct")) {
+      accum_direct(image_buffer(ctx, pixels, "accumulated direct")),
+      has_media((t.feature_mask & gpu::k_feature_media) != 0u),
+      media(ctx, t.media.size() * sizeof(gpu::GpuMedium), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal,
+            "media"),
+      accum_volume(image_buffer(ctx, has_media ? pixels : 1, "accumulated volume")) {
   normals.buffer().upload(ctx, std::span<const glm::uvec4>(t.shading_normals));
+  media.upload(ctx, std::span<const gpu::GpuMedium>(t.media));
   materials.upload(ctx, std::span<const gpu::GpuMaterial>(t.materials));
   lights.upload(ctx, std::span<const gpu::GpuLight>(t.lights));
   frame.upload(ctx, &f, sizeof f);
@@ -94,6 +106,15 @@ std::vector<vk::Binding> RenderBuffers::bindings() const {
           vk::Binding::storage(gbuffer[4]),
           vk::Binding::storage(accum_color),
           vk::Binding::storage(accum_direct)};
+}
+
+std::vector<vk::Binding> RenderBuffers::sample_bindings() const {
+  std::vector<vk::Binding> b = bindings();
+  if (has_media) {
+    b.push_back(vk::Binding::storage(media));
+    b.push_back(vk::Binding::storage(accum_volume));
+  }
+  return b;
 }
 
 void check_image_fits(const vk::Context& ctx, uint32_t w, uint32_t h) {
@@ -181,6 +202,9 @@ uint32_t accumulate_samples(vk::Context& ctx, const vk::ComputePipeline& sampler
   const size_t pixels = size_t{options.width} * options.height;
   acc.color.assign(pixels, glm::dvec4(0.0));
   acc.direct.assign(pixels, glm::dvec4(0.0));
+  // The volume AOV: only the media kernel (which binds it) writes it.
+  const bool volume = bindings.size() == k_media_render_bindings.size() && buffers.has_media;
+  if (volume) acc.volume.assign(pixels, glm::dvec4(0.0));
   // Each batch sums at most k_max_samples_per_batch samples in float on the GPU; the host adds the
   // batch sums in double.
   const uint32_t per_batch = samples_per_batch(options, pixels);
@@ -198,6 +222,7 @@ uint32_t accumulate_samples(vk::Context& ctx, const vk::ComputePipeline& sampler
       vk::CommandBatch batch(ctx, "render samples", &timings);
       batch.fill_buffer(buffers.accum_color, 0u);
       batch.fill_buffer(buffers.accum_direct, 0u);
+      if (volume) batch.fill_buffer(buffers.accum_volume, 0u);
       batch.barrier();
       batch.begin_pass(pass);
       const vk::CommandBatch::GroupGrid grid = batch.groups_2d_for(sampler, invocations);
@@ -215,6 +240,7 @@ uint32_t accumulate_samples(vk::Context& ctx, const vk::ComputePipeline& sampler
     const std::vector<glm::vec4> direct_batch = buffers.accum_direct.download<glm::vec4>(ctx, pixels);
     add_sums(acc.color, color_batch);
     add_sums(acc.direct, direct_batch);
+    if (volume) add_sums(acc.volume, buffers.accum_volume.download<glm::vec4>(ctx, pixels));
     if (options.variance) add_batch_moments(acc, color_batch, direct_batch, count);
     if (batches == 0) r.compile_ms += std::max(0.0, ms_since(t0) - (timings.total_ms() - gpu_before));
     ++batches;

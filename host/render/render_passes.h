@@ -21,6 +21,9 @@ namespace icvk {
 // Every render kernel binds the same thirteen descriptors (shaders/shared/layout.h), whether it
 // reads them or not: one binding list serves the primary, path-tracing and direct passes.
 extern const std::vector<VkDescriptorType> k_render_bindings;
+// The media kernels (passes/pathtrace_media.comp) bind those and two more: the media and the
+// volume AOV's sums.
+extern const std::vector<VkDescriptorType> k_media_render_bindings;
 
 // The scene and per-render buffers on the GPU.
 struct RenderBuffers {
@@ -31,9 +34,14 @@ struct RenderBuffers {
   // buffer only in scenes with textures, else one texel that no kernel reads)
   vk::Buffer gbuffer[5];
   vk::Buffer accum_color, accum_direct;
+  // The media (GpuMedium[]) and the volume AOV's sums: pixel-sized only in a scene with media.
+  bool has_media = false;
+  vk::Buffer media, accum_volume;
 
   RenderBuffers(vk::Context& ctx, const SceneTables& t, const gpu::FrameUniforms& f, size_t pixels);
   std::vector<vk::Binding> bindings() const;
+  // What a sample kernel binds: bindings(), and in a scene with media the media kernels' two more.
+  std::vector<vk::Binding> sample_bindings() const;
 };
 
 // A pixel-sized vec4 storage buffer.

@@ -168,6 +168,7 @@ void ProgressiveRenderer::run_job(const ViewJob& job, uint64_t generation) {
   update_progress([&](ViewProgress& p) { p = ViewProgress{}; p.budget_ms = job.frame_budget_ms; p.spp = o.spp; });
 
   j.base.device = device_name_;
+  check_renders_media(method_info(o.method), st.tables.feature_mask, st.scene.source.filename().string());
   set_status("primary pass");
   j.base.compile_ms += run_primary_pass(st.ctx, st.pipelines, st.tables, st.buffers.bindings(),
                                         gpu::tiled_invocations(o.width, o.height), j.timings);
@@ -286,7 +287,8 @@ void ProgressiveRenderer::run_sample_job(JobContext& j) {
   const RenderOptions& o = j.job.options;
   const MethodInfo& method = method_info(o.method);
   const char* pass = method.pass;
-  const vk::ComputePipeline& sampler = render_pipeline(st.pipelines, method.kernel, st.tables.feature_mask);
+  const SampleKernel kernel = sample_kernel(method, st.tables.feature_mask, st.scene.source.filename().string());
+  const vk::ComputePipeline& sampler = render_pipeline(st.pipelines, kernel.kernel, st.tables.feature_mask, *kernel.bindings);
   SampleSlicer slicer(st.ctx, st.buffers, sampler, pass, 0u, o, j.timings, st.budget);
   const auto keep_going = [&] { return !superseded(j.generation); };
   while (!slicer.done()) {

@@ -43,7 +43,8 @@ SampleSlicer::SampleSlicer(vk::Context& ctx, RenderBuffers& buffers, const vk::C
 
 bool SampleSlicer::add_sample(const std::function<bool()>& keep_going) {
   if (done()) return true;
-  const std::vector<vk::Binding> bindings = buffers_.bindings();
+  // In a scene with media the one sample kernel is the media path tracer (the others refuse it).
+  const std::vector<vk::Binding> bindings = buffers_.sample_bindings();
   for (uint64_t first = 0; first < invocations_;) {
     if (first > 0 && keep_going && !keep_going()) return false;
     const uint64_t n = budget_.next(pass_, invocations_ - first, k_tile_invocations, k_first_slice);
@@ -52,6 +53,7 @@ bool SampleSlicer::add_sample(const std::function<bool()>& keep_going) {
     if (first == 0) {
       batch.fill_buffer(buffers_.accum_color, 0u);
       batch.fill_buffer(buffers_.accum_direct, 0u);
+      if (buffers_.has_media) batch.fill_buffer(buffers_.accum_volume, 0u);
       batch.barrier();
     }
     batch.begin_pass(pass_);

@@ -94,6 +94,7 @@ void write_exr_of(const std::filesystem::path& path, const Scene& scene, const V
   image.height = r.height;
   image.layers = {{"", 3, r.color},      {"albedo", 3, r.albedo}, {"normal", 3, r.normal},
                   {"depth", 1, r.depth}, {"direct", 3, r.direct}, {"indirect", 3, r.indirect}};
+  if (!r.volume.empty()) image.layers.push_back({"volume", 3, r.volume});
   if (!r.ic_coverage.empty()) {
     image.layers.push_back({"irradiance", 3, r.ic_irradiance});
     image.layers.push_back({"coverage", 1, r.ic_coverage});

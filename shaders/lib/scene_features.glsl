@@ -18,6 +18,10 @@ layout(constant_id = ICVK_SPEC_HAS_NORMAL_MAPS) const bool c_has_normal_maps = f
 const uint c_features = (c_has_sky ? k_feature_sky : 0u) | (c_has_lights ? k_feature_lights : 0u) |
                         (c_has_normals ? k_feature_normals : 0u) | (c_has_conductor ? k_feature_conductor : 0u) |
                         (c_has_plastic ? k_feature_plastic : 0u) | (c_has_phong ? k_feature_phong : 0u) |
-                        (c_has_textures ? k_feature_textures : 0u) | (c_has_normal_maps ? k_feature_normal_maps : 0u);
+                        (c_has_textures ? k_feature_textures : 0u) | (c_has_normal_maps ? k_feature_normal_maps : 0u)
+#ifdef ICVK_MEDIA
+                        | k_feature_media  // a media kernel runs only for a scene with media
+#endif
+                        ;
 
 #endif

@@ -15,5 +15,11 @@ const uint k_feature_phong = 32u;
 const uint k_feature_glossy = 56u;  // any of the three
 const uint k_feature_textures = 64u;      // some material samples a texture (UVs are read)
 const uint k_feature_normal_maps = 128u;  // some material has a normal map (tangents are read)
+// Participating media (shared/media.h). Declared only where it is read (the host, and kernels
+// built with ICVK_MEDIA): glslang keeps an unused global constant, and a scene without media must
+// run the SPIR-V it ran before.
+#if defined(__cplusplus) || defined(ICVK_MEDIA)
+const uint k_feature_media = 256u;
+#endif
 ICVK_END
 #endif

@@ -37,6 +37,10 @@
 #define ICVK_BINDING_GBUFFER_SURFACE (ICVK_BINDING_PASS0 + 4)
 #define ICVK_BINDING_ACCUM_COLOR (ICVK_BINDING_PASS0 + 5)
 #define ICVK_BINDING_ACCUM_DIRECT (ICVK_BINDING_PASS0 + 6)
+// Scenes with participating media (passes/pathtrace_media.comp): the media (GpuMedium[]) and the
+// volume AOV's running sums (vec4 per pixel).
+#define ICVK_BINDING_MEDIA (ICVK_BINDING_PASS0 + 7)
+#define ICVK_BINDING_ACCUM_VOLUME (ICVK_BINDING_PASS0 + 8)
 
 // The irradiance-cache kernels (cache_sample, cache_splat, cache_resolve) bind the render bindings
 // 0..10 (scene and G-buffer) and these; each reads or writes the ones it needs.

@@ -15,6 +15,9 @@
 #include "camera.h"
 #include "pixel_tiles.h"
 #include "shading.h"
+#ifdef ICVK_MEDIA
+#include "media_shading.h"
+#endif
 
 ICVK_BEGIN
 
@@ -24,6 +27,10 @@ struct PathSample {
   vec3 indirect;      // the rest (kept apart so the irradiance cache need not subtract)
   float first_hit_t;  // length of the path's first segment (k_ray_far when it escaped)
   uint rays;
+#ifdef ICVK_MEDIA
+  vec3 volume;        // the part of color whose first vertex scattered in a medium (the volume AOV)
+  bool first_in_medium;
+#endif
 };
 
 INLINE PathSample empty_path_sample() {
@@ -33,6 +40,10 @@ INLINE PathSample empty_path_sample() {
   ps.indirect = vec3(0.0f);
   ps.first_hit_t = k_ray_far;
   ps.rays = 0u;
+#ifdef ICVK_MEDIA
+  ps.volume = vec3(0.0f);
+  ps.first_in_medium = false;
+#endif
   return ps;
 }
 
@@ -52,12 +63,64 @@ INLINE void add_contribution(INOUT(PathSample) ps, vec3 c, uint bounces) {
 // sampled with (0 for a camera ray); `bounces` the diffuse bounces before it.
 INLINE void continue_path(FrameUniforms f, uint features, uint stream, uint sample_index, vec3 origin, vec3 dir,
                           vec3 throughput, float bsdf_pdf, uint first_bounce, INOUT(PathSample) ps) {
+#ifdef ICVK_MEDIA
+  bool from_medium = false;  // the current ray was sampled from a phase function
+  // Hero-channel MIS over the path's free flights (shared/media.h): every distance is sampled in
+  // channel `hero`, and channel_pdf holds prod_segments pdf_k / pdf_hero (rescaled to max 1), so
+  // that throughput stays f / mean_k(prod pdf_k), at most 3 times the path's albedo product.
+  uint hero = hero_channel(rng_unit_float(rng_hash(stream, 3u + 3u * first_bounce, sample_index, f.seed).z));
+  vec3 channel_pdf = vec3(1.0f);
+#endif
   for (uint depth = first_bounce;; ++depth) {
     RayHit hit;
     ps.rays += 1u;
     bool found = trace_closest(prepare_ray(origin, dir, 0.0f), k_ray_far, hit);
     if (depth == first_bounce && found) ps.first_hit_t = hit.t;
+#ifdef ICVK_MEDIA
+    if ((features & k_feature_media) != 0u) {
+      // The free flight to the surface: it may scatter first (shared/media.h). Uses the roulette
+      // word's free component w of this depth (z of the first depth chose the hero channel).
+      uvec4 h_flight = rng_hash(stream, 3u + 3u * depth, sample_index, f.seed);
+      MediumEvent ev = media_sample(origin, dir, found ? hit.t : k_ray_far, hero, rng_unit_float(h_flight.w));
+      float pdf_hero = channel_of(ev.pdf, hero);
+      float mean_before = channel_pdf.x + channel_pdf.y + channel_pdf.z;
+      channel_pdf *= ev.pdf / pdf_hero;
+      float mean_after = channel_pdf.x + channel_pdf.y + channel_pdf.z;
+      throughput *= mean_after > 0.0f ? ev.f * (mean_before / (pdf_hero * mean_after)) : vec3(0.0f);
+      channel_pdf /= max(channel_pdf.x, max(channel_pdf.y, channel_pdf.z));
+      if (ev.scattered) {
+        if (depth == 0u) ps.first_in_medium = true;
+        if (depth >= f.max_depth) break;
+        vec3 p = origin + ev.t * dir;
+        float g = scene_medium(ev.medium).g;
+        uvec4 h_light = rng_hash(stream, 1u + 3u * depth, sample_index, f.seed);
+        vec4 u_other = rng_vec4(rng_hash(stream, 2u + 3u * depth, sample_index, f.seed));
+        add_contribution(ps, throughput * medium_next_event(f, features, p, dir, g, h_light, vec2(u_other.x, u_other.y), ps.rays),
+                         depth + 1u);
+        // The phase function is sampled exactly: its weight is 1 (sigma_s is in ev.f).
+        vec3 wi = hg_sample(dir, g, vec2(u_other.z, u_other.w));
+        float phase_pdf = hg_phase(g, dot(dir, wi));
+        if (depth + 1u >= f.rr_start_depth) {
+          float q = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95f);
+          if (!(rng_unit_float(h_flight.x) < q)) break;
+          throughput /= q;
+        }
+        origin = p;
+        dir = wi;
+        bsdf_pdf = phase_pdf;
+        from_medium = true;
+        continue;
+      }
+    }
+#endif
     if (!found) {
+#ifdef ICVK_MEDIA
+      // After a scattering in a medium the sky competes with medium_next_event's sphere sample.
+      if (from_medium) {
+        add_contribution(ps, throughput * sky_found_from_medium(f, features, bsdf_pdf), depth);
+        break;
+      }
+#endif
       add_contribution(ps, throughput * sky_found(f, features, bsdf_pdf), depth);
       break;
     }
@@ -90,6 +153,9 @@ INLINE void continue_path(FrameUniforms f, uint features, uint stream, uint samp
     }
     origin = offset_ray_origin(s.position, s.ng);
     dir = wi;
+#ifdef ICVK_MEDIA
+    from_medium = false;
+#endif
   }
 }
 
@@ -102,6 +168,9 @@ INLINE PathSample path_trace_sample(FrameUniforms f, uint features, uint x, uint
   vec3 dir = camera_direction(f, float(x) + u.x, float(y) + u.y);
   PathSample ps = empty_path_sample();
   continue_path(f, features, stream, sample_index, f.cam_position, dir, vec3(1.0f), 0.0f, 0u, ps);
+#ifdef ICVK_MEDIA
+  if (ps.first_in_medium) ps.volume = ps.color;
+#endif
   return ps;
 }
 

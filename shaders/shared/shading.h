@@ -23,6 +23,9 @@
 #include "textures.h"
 #include "trig.h"
 #include "types.h"
+#ifdef ICVK_MEDIA
+#include "media.h"
+#endif
 
 ICVK_BEGIN
 
@@ -150,6 +153,9 @@ INLINE vec3 next_event(FrameUniforms f, uint features, Surface s, ShadingFrame f
         if (!trace_any(prepare_ray(origin, target - origin, 0.0f), 1.0f)) {
           float pdf_light = light_solid_angle_pdf(l.select_pdf, l.area, dist2, cos_l);
           float pdf_bsdf = bsdf_pdf(bsdf, wo, wi_local);
+#ifdef ICVK_MEDIA
+          if ((features & k_feature_media) != 0u) brdf *= media_transmittance(origin, wi, distance(origin, target));
+#endif
           sum += brdf * l.emission * (cos_s * power_heuristic(pdf_light, pdf_bsdf) / pdf_light);
         }
       }
@@ -165,6 +171,9 @@ INLINE vec3 next_event(FrameUniforms f, uint features, Surface s, ShadingFrame f
         rays += 1u;
         if (!trace_any(prepare_ray(origin, wi, 0.0f), k_ray_far)) {
           float pdf_bsdf = bsdf_pdf(bsdf, wo, local);
+#ifdef ICVK_MEDIA
+          if ((features & k_feature_media) != 0u) brdf *= media_transmittance(origin, wi, k_ray_far);
+#endif
           sum += brdf * f.sky_radiance * (cos_s * power_heuristic(k_sky_sample_pdf, pdf_bsdf) / k_sky_sample_pdf);
         }
       }

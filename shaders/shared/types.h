@@ -119,6 +119,20 @@ ICVK_STRUCT(GpuMaterial)
   F(float, area)
 ICVK_STRUCT(GpuLight)
 
+// A homogeneous participating medium (shared/media.h): scattering and absorption coefficients
+// per channel (1/m in scene units), the Henyey-Greenstein asymmetry g in (-1, 1), and where it is:
+// k_medium_box (the axis-aligned box box_min..box_max, table space) or k_medium_everywhere.
+#define ICVK_FIELDS_GpuMedium(F) \
+  F(vec3, sigma_s)               \
+  F(float, g)                    \
+  F(vec3, sigma_a)               \
+  F(uint, bounds)                \
+  F(vec3, box_min)               \
+  F(float, reserved0)            \
+  F(vec3, box_max)               \
+  F(float, reserved1)
+ICVK_STRUCT(GpuMedium)
+
 // Push constants of the sample passes: which sample of the progressive render this dispatch adds.
 // invocation_first: the first (tiled) invocation of a dispatch that covers part of the image, so
 // that the preview can cut a sample into slices that fit its frame budget; 0 for a whole image.
@@ -301,6 +315,7 @@ ICVK_END
   X(IcRecord, 10, 0)               \
   X(IcPush, 11, 0)                 \
   X(IcCounters, 12, 0)             \
-  X(IcStepPush, 13, 0)
+  X(IcStepPush, 13, 0)            \
+  X(GpuMedium, 14, 0)
 
 #endif

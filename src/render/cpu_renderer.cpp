@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -44,6 +45,12 @@ RenderResult render_cpu(const Scene& scene, const RenderOptions& options, const 
   RenderAccumulators acc;
   acc.color.assign(n, glm::dvec4(0.0));
   acc.direct.assign(n, glm::dvec4(0.0));
+  const bool media = (features & gpu::k_feature_media) != 0u;
+  if (media) acc.volume.assign(n, glm::dvec4(0.0));
+  if (media && options.method != RenderMethod::PathTrace) {
+    throw std::invalid_argument(scene.source.filename().string() +
+                                ": the scene has participating media, which only the path tracer (--method pt) renders yet");
+  }
   acc.position_depth.resize(n);
   acc.normal_material.resize(n);
   acc.geometry_cone.resize(n);
@@ -75,6 +82,7 @@ RenderResult render_cpu(const Scene& scene, const RenderOptions& options, const 
                                     : gpu::path_trace_sample(frame, features, x, y, samples);
       acc.color[i] += glm::dvec4(glm::dvec3(s.color), static_cast<double>(s.rays));
       acc.direct[i] += glm::dvec4(glm::dvec3(s.direct), 0.0);
+      if (media) acc.volume[i] += glm::dvec4(glm::dvec3(s.volume), 0.0);
       pass_rays.fetch_add(s.rays, std::memory_order_relaxed);
     });
     rays += pass_rays.load();

@@ -3,6 +3,7 @@
 #pragma once
 #include "accel/cpu_trace.h"
 #include "render/scene_tables.h"
+#include "shared/features.h"
 
 namespace icvk {
 
@@ -10,6 +11,8 @@ struct CpuShadingTexels {
   const gpu::GpuMaterial* materials = nullptr;
   const gpu::GpuLight* lights = nullptr;
   const glm::uvec4* normals = nullptr;
+  const gpu::GpuMedium* media = nullptr;
+  uint32_t media_count = 0;
 };
 
 inline thread_local CpuShadingTexels t_cpu_shading;
@@ -18,7 +21,8 @@ inline thread_local CpuShadingTexels t_cpu_shading;
 class CpuShadingBinding {
  public:
   explicit CpuShadingBinding(const SceneTables& tables) : bvh_(tables.bvh), saved_(t_cpu_shading) {
-    t_cpu_shading = {tables.materials.data(), tables.lights.data(), tables.shading_normals.data()};
+    t_cpu_shading = {tables.materials.data(), tables.lights.data(), tables.shading_normals.data(), tables.media.data(),
+                     (tables.feature_mask & gpu::k_feature_media) ? static_cast<uint32_t>(tables.media.size()) : 0u};
   }
   ~CpuShadingBinding() { t_cpu_shading = saved_; }
   CpuShadingBinding(const CpuShadingBinding&) = delete;
@@ -35,6 +39,12 @@ namespace icvk::gpu {
 inline GpuMaterial scene_material(glm::uint id) { return t_cpu_shading.materials[id]; }
 inline GpuLight scene_light(glm::uint index) { return t_cpu_shading.lights[index]; }
 inline glm::uvec4 scene_data_texel(glm::uint index) { return t_cpu_shading.normals[index]; }
+inline GpuMedium scene_medium(glm::uint i) { return t_cpu_shading.media[i]; }
+inline glm::uint scene_medium_count() { return t_cpu_shading.media_count; }
 }  // namespace icvk::gpu
+
+// The CPU twin always carries the media code (a run-time branch on the feature mask costs the CPU
+// nothing), and every C++ file sees the shared code the same way.
+#define ICVK_MEDIA 1
 
 #include "shared/path_tracer.h"

@@ -51,6 +51,11 @@ void finish_images(const RenderAccumulators& acc, uint32_t width, uint32_t heigh
     const float depth = acc.position_depth[i].w;
     if (depth < gpu::k_ray_far) r.depth[i] = depth;
   }
+  r.volume.clear();
+  if (acc.volume.size() == n) {
+    r.volume.assign(3 * n, 0.0f);
+    for (size_t i = 0; i < n; ++i) put3(r.volume, i, glm::vec3(glm::dvec3(acc.volume[i]) * scale));
+  }
   r.rays = rays_traced(acc.color);
 }
 

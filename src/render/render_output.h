@@ -14,6 +14,7 @@ struct RenderAccumulators {
   // of 10^5 samples would round each addition by a percent of a sample), and the G-buffer texels
   // of shaders/shared/path_tracer.h GBufferTexel.
   std::vector<glm::dvec4> color, direct;
+  std::vector<glm::dvec4> volume;  // the volume AOV's sums: scenes with media only, else empty
   std::vector<glm::vec4> position_depth, normal_material, geometry_cone, albedo_emission;
   std::vector<glm::vec4> surface;  // the G-buffer's UVs: filled by the CPU renderer only (no host pass reads them)
   // With RenderOptions::variance: per pixel, the sums over submissions of n_j m_j^2 (m_j: the

@@ -119,6 +119,9 @@ struct RenderResult {
   std::vector<float> color;     // RGB: the estimate of pixel radiance
   std::vector<float> direct;    // RGB: emission seen directly + light after one bounce
   std::vector<float> indirect;  // RGB: color - direct (two or more bounces)
+  // RGB, scenes with media only (else empty): the part of color whose first vertex from the
+  // camera scattered in a medium (the light the media scatter toward the camera).
+  std::vector<float> volume;
   std::vector<float> albedo;    // RGB of the surface seen through the pixel centre (0 on a miss)
   std::vector<float> normal;    // RGB: shading normal facing the camera (0 on a miss)
   std::vector<float> depth;     // 1 channel: distance along the camera ray (+inf on a miss)

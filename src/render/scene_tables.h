@@ -19,6 +19,7 @@ struct SceneTables {
   GpuBvh bvh;                                // triangle texel 2.w holds each triangle's light select pdf
   std::vector<gpu::GpuMaterial> materials;
   std::vector<gpu::GpuLight> lights;         // one dummy entry when the scene has none
+  std::vector<gpu::GpuMedium> media;         // the media that scatter or absorb; one dummy entry without
   // The shading data: 3 normals per BVH triangle (or one dummy texel without normals), then with
   // textures the surface attributes from surface_base on, the textures and the texture blocks.
   std::vector<glm::uvec4> shading_normals;

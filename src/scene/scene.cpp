@@ -42,7 +42,13 @@ uint64_t scene_content_hash(const Scene& scene) {
     h = hash_u32((t.repeat_s ? 1u : 0u) | (t.repeat_t ? 2u : 0u) | (t.nearest ? 4u : 0u), h);
     h = fnv1a(t.rgba.data(), t.rgba.size(), h);
   }
-  return hash_vec3(scene.sky_radiance, h);
+  h = hash_vec3(scene.sky_radiance, h);
+  // Media only when there are any (a scene without keeps its old hash).
+  for (const Medium& m : scene.media) {
+    h = hash_vec3(m.sigma_a, hash_vec3(m.sigma_s, hash_u32(4u, h)));
+    h = hash_vec3(m.box_max, hash_vec3(m.box_min, hash_vec3(glm::vec3(m.g), hash_u32(uint32_t(m.bounds), h))));
+  }
+  return h;
 }
 
 SceneFeatures scene_features(const Scene& scene) {
@@ -69,6 +75,7 @@ SceneFeatures scene_features(const Scene& scene) {
   f.has_textures = f.has_textures && !scene.uvs.empty();
   f.has_normal_maps = f.has_normal_maps && f.has_textures && !scene.tangents.empty();
   f.has_shading_normals = !scene.normals.empty();
+  for (const Medium& m : scene.media) f.media_count += any_positive(m.sigma_t()) ? 1u : 0u;
   return f;
 }
 
@@ -85,6 +92,7 @@ std::vector<std::string> feature_names(const SceneFeatures& features) {
   for (uint32_t t = 1; t < k_material_type_count; ++t) {
     if (features.has_lobe[t]) names.push_back(lobe_names[t]);
   }
+  if (features.has_media()) names.push_back("media (" + std::to_string(features.media_count) + ")");
   if (names.empty()) names.push_back("none");
   return names;
 }

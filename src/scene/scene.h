@@ -89,6 +89,21 @@ inline MaterialType effective_type(const Material& m) {
   return m.type;
 }
 
+// A homogeneous participating medium (docs/media.md; shaders/shared/media.h samples it): per-channel
+// scattering and absorption coefficients in 1/(scene unit), a Henyey-Greenstein phase function,
+// and where it is. Media do not overlap: the loader refuses that, so a point is in at most one.
+enum class MediumBounds : uint32_t { box = 0, everywhere = 1 };  // shared/media.h k_medium_*
+struct Medium {
+  std::string name;          // "fog", for messages and --stats
+  glm::vec3 sigma_s{0.0f};   // scattering coefficient, each channel >= 0
+  glm::vec3 sigma_a{0.0f};   // absorption coefficient, each channel >= 0
+  float g = 0.0f;            // Henyey-Greenstein asymmetry in (-1, 1); 0 is isotropic
+  MediumBounds bounds = MediumBounds::everywhere;
+  glm::vec3 box_min{0.0f}, box_max{0.0f};  // MediumBounds::box: the axis-aligned box, min < max
+  glm::vec3 sigma_t() const { return sigma_s + sigma_a; }
+};
+inline constexpr size_t k_max_scene_media = 8;  // shared/media.h k_max_media
+
 struct RenderSettings {
   uint32_t spp = 64;             // samples per pixel of the path tracer
   uint32_t max_depth = 8;        // path vertices after the camera ray
@@ -112,6 +127,7 @@ struct Scene {
   std::vector<Texture> textures;      // what materials' TextureRefs index
   std::vector<Camera> cameras;        // every camera the file defines (glTF); `camera` is the chosen one
   glm::vec3 sky_radiance{0.0f};       // uniform environment radiance seen by rays that escape
+  std::vector<Medium> media;          // participating media (none: a surface-only scene)
   bool camera_framed = false;         // the camera came from framed_camera(), not the file
   RenderSettings settings;
   size_t dropped_degenerate = 0;      // zero-area triangles dropped while loading
@@ -138,7 +154,8 @@ struct SceneFeatures {
   bool has_glossy() const { return has_lobe[1] || has_lobe[2] || has_lobe[3]; }
   bool has_textures = false;     // a material triangles use samples a texture (and there are UVs)
   bool has_normal_maps = false;  // ... has a normal map (and there are tangents)
-  // Later: has_media (volume records).
+  uint32_t media_count = 0;      // media that scatter or absorb (sigma_t > 0 in some channel)
+  bool has_media() const { return media_count > 0; }
 };
 
 // A hash of what light transport in the scene depends on: triangles (positions, shading normals,

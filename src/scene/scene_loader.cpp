@@ -10,6 +10,7 @@
 
 #include "scene/gltf_reader.h"
 #include "scene/json_reader.h"
+#include "scene/media_reader.h"
 #include "scene/obj_reader.h"
 #include "scene/scene_geometry.h"
 #include "scene/scene_materials.h"
@@ -309,7 +310,7 @@ void check_result(const Scene& scene, const std::string& display) {
 Scene load_json_scene(const fs::path& path, const std::string& display) {
   const nlohmann::json doc = parse_json_file(path, display);
   const JsonValue root(doc, "", display);
-  const JsonObject top = root.object({"description", "camera", "meshes", "materials", "sky", "render"});
+  const JsonObject top = root.object({"description", "camera", "meshes", "materials", "sky", "media", "render"});
   if (const auto d = top.find("description")) d->string();
 
   Scene scene;
@@ -322,6 +323,7 @@ Scene load_json_scene(const fs::path& path, const std::string& display) {
   if (const auto s = top.find("sky")) {
     scene.sky_radiance = s->object({"radiance"}).at("radiance").color(0.0f, k_infinity);
   }
+  if (const auto m = top.find("media")) scene.media = read_media(*m);
   if (const auto r = top.find("render")) scene.settings = read_render(*r);
   std::vector<PendingMesh> meshes;
   for (const JsonValue& m : top.at("meshes").array()) meshes.push_back(read_mesh(m, path.parent_path(), display));

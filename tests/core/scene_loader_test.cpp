@@ -638,6 +638,65 @@ TEST_F(SceneLoader, ReservedMaterialKeysAreNotSupportedYet) {
   EXPECT_EQ(scene_error(t), at_scene("materials.white.medium: not supported yet (reserved for a later issue)"));
 }
 
+TEST_F(SceneLoader, MediaLoadWithTheirBoundsAndJoinTheFeaturesAndTheHash) {
+  SceneText t;
+  const Scene plain = icvk::load_scene(write_scene(t));
+  t.extra = R"(, "media": [{"name": "fog", "sigma_s": [0.1, 0.2, 0.3], "sigma_a": 0.05, "g": -0.4,
+                            "box": {"min": [-1, 0, -1], "max": [1, 2, 1]}},
+                           {"sigma_a": 1, "box": {"min": [1, 0, -1], "max": [2, 1, 1]}}])";
+  const Scene s = icvk::load_scene(write_scene(t));
+  ASSERT_EQ(s.media.size(), 2u);
+  EXPECT_EQ(s.media[0].name, "fog");
+  EXPECT_TRUE(near(s.media[0].sigma_s, {0.1f, 0.2f, 0.3f}));
+  EXPECT_TRUE(near(s.media[0].sigma_a, glm::vec3(0.05f)));
+  EXPECT_FLOAT_EQ(s.media[0].g, -0.4f);
+  EXPECT_EQ(s.media[0].bounds, icvk::MediumBounds::box);
+  EXPECT_TRUE(near(s.media[0].box_max, {1, 2, 1}));
+  EXPECT_EQ(s.media[1].name, "media[1]");  // boxes that only touch do not overlap
+  EXPECT_EQ(s.media[1].g, 0.0f);
+  EXPECT_EQ(scene_features(s).media_count, 2u);
+  EXPECT_EQ(scene_features(plain).media_count, 0u);
+  EXPECT_NE(scene_content_hash(s), scene_content_hash(plain));
+  // A medium without a box fills the scene; one that neither scatters nor absorbs is no feature.
+  t.extra = R"(, "media": [{"sigma_s": 0}])";
+  const Scene empty = icvk::load_scene(write_scene(t));
+  EXPECT_EQ(empty.media.at(0).bounds, icvk::MediumBounds::everywhere);
+  EXPECT_FALSE(scene_features(empty).has_media());
+}
+
+TEST_F(SceneLoader, BadMediaNameTheFieldAndTheProblem) {
+  const auto media_error = [&](const std::string& media) {
+    SceneText t;
+    t.extra = ", \"media\": " + media;
+    return scene_error(t);
+  };
+  EXPECT_EQ(media_error(R"([{"sigma_s": -0.1}])"), at_scene("media[0].sigma_s: must be >= 0, got -0.1"));
+  EXPECT_EQ(media_error(R"([{"sigma_a": [0, 1e39, 0]}])"), at_scene("media[0].sigma_a[1]: must be within float range, got 1e+39"));
+  EXPECT_EQ(media_error(R"([{"sigma_s": 1, "g": 1}])"), at_scene("media[0].g: must be in (-1, 1), got 1"));
+  EXPECT_EQ(media_error(R"([{"sigma_s": 1, "g": -1.5}])"), at_scene("media[0].g: must be in (-1, 1), got -1.5"));
+  EXPECT_EQ(media_error(R"([{"g": 0.5}])"), at_scene("media[0]: a medium needs 'sigma_s' or 'sigma_a' (1 / scene unit)"));
+  EXPECT_EQ(media_error(R"([{"sigma_s": 1, "box": {"min": [0, 0, 0], "max": [1, 0, 1]}}])"),
+            at_scene("media[0].box.max: must exceed 'min' in every axis"));
+  EXPECT_EQ(media_error(R"([{"sigma_s": 1, "box": {"min": [0, 0, 0]}}])"), at_scene("media[0].box: missing required key 'max'"));
+  EXPECT_CONTAINS(media_error(R"([{"sigma_s": 1, "colour": 1}])"), at_scene("media[0].colour: unknown key"));
+  EXPECT_EQ(media_error(R"([{"sigma_s": 1, "box": {"min": [0, 0, 0], "max": [2, 2, 2]}},
+                            {"sigma_s": 1, "box": {"min": [1, 1, 1], "max": [3, 3, 3]}}])"),
+            at_scene("media[1]: overlaps 'media[0]' (media[0]); media must not overlap (a medium without a box fills "
+                     "the whole scene)"));
+  EXPECT_CONTAINS(media_error(R"([{"name": "air", "sigma_s": 1}, {"sigma_a": 1, "box": {"min": [0, 0, 0], "max": [1, 1, 1]}}])"),
+                  at_scene("media[1]: overlaps 'air' (media[0])"));
+  EXPECT_CONTAINS(media_error(R"([{"sigma_s": 1, "density": {"file": "cloud.vdb"}}])"),
+                  at_scene("media[0].density: not supported yet: heterogeneous media (density grids)"));
+  EXPECT_CONTAINS(media_error(R"([{"sigma_s": 1, "mesh": "ball.obj"}])"),
+                  at_scene("media[0].mesh: not supported yet: media bounded by a mesh"));
+  std::string nine = "[";
+  for (int i = 0; i < 9; ++i)
+    nine += (i ? ", " : "") + std::string(R"({"sigma_s": 1, "box": {"min": [)") + std::to_string(2 * i) +
+            R"(, 0, 0], "max": [)" + std::to_string(2 * i + 1) + ", 1, 1]}}";
+  EXPECT_EQ(media_error(nine + "]"), at_scene("media: has 9 media; at most 8 are supported"));
+  EXPECT_EQ(media_error("{}"), at_scene("media: must be an array, got an object"));
+}
+
 const Material* find_material(const Scene& s, const std::string& name) {
   for (const Material& m : s.materials)
     if (m.name == name) return &m;

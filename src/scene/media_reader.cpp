@@ -1,0 +1,72 @@
+#include "scene/media_reader.h"
+
+#include <limits>
+#include <string>
+
+namespace icvk {
+namespace {
+
+constexpr float k_infinity = std::numeric_limits<float>::infinity();
+
+// Two media share a region of positive volume (boxes that only touch do not).
+bool overlap(const Medium& a, const Medium& b) {
+  if (a.bounds == MediumBounds::everywhere || b.bounds == MediumBounds::everywhere) return true;
+  for (int k = 0; k < 3; ++k)
+    if (!(a.box_min[k] < b.box_max[k] && b.box_min[k] < a.box_max[k])) return false;
+  return true;
+}
+
+Medium read_medium(const JsonValue& value, size_t index) {
+  if (value.raw().is_object()) {
+    for (const char* later : {"density", "mesh"}) {
+      if (value.raw().contains(later)) {
+        JsonValue(value.raw()[later], json_child_path(value.path(), later), value.file())
+            .fail(std::string("not supported yet: ") +
+                  (later[0] == 'd' ? "heterogeneous media (density grids)" : "media bounded by a mesh") +
+                  "; give a homogeneous medium a \"box\", or none to fill the scene");
+      }
+    }
+  }
+  const JsonObject o = value.object({"name", "sigma_s", "sigma_a", "g", "box"});
+  Medium m;
+  m.name = "media[" + std::to_string(index) + "]";
+  if (const auto n = o.find("name")) m.name = n->string();
+  if (const auto v = o.find("sigma_s")) m.sigma_s = v->color(0.0f, k_infinity);
+  if (const auto v = o.find("sigma_a")) m.sigma_a = v->color(0.0f, k_infinity);
+  if (!o.find("sigma_s") && !o.find("sigma_a")) value.fail("a medium needs 'sigma_s' or 'sigma_a' (1 / scene unit)");
+  if (const auto v = o.find("g")) m.g = v->number_in(-1.0, 1.0, true, true);
+  if (const auto b = o.find("box")) {
+    const JsonObject box = b->object({"min", "max"});
+    m.bounds = MediumBounds::box;
+    m.box_min = box.at("min").vec3();
+    const JsonValue max_value = box.at("max");
+    m.box_max = max_value.vec3();
+    const glm::vec3 lo = m.box_min, hi = m.box_max;
+    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) max_value.fail("must exceed 'min' in every axis");
+  }
+  return m;
+}
+
+}  // namespace
+
+std::vector<Medium> read_media(const JsonValue& value) {
+  const std::vector<JsonValue> items = value.array();
+  if (items.size() > k_max_scene_media) {
+    value.fail("has " + std::to_string(items.size()) + " media; at most " + std::to_string(k_max_scene_media) +
+               " are supported");
+  }
+  std::vector<Medium> media;
+  for (size_t i = 0; i < items.size(); ++i) {
+    Medium m = read_medium(items[i], i);
+    for (size_t j = 0; j < media.size(); ++j) {
+      if (overlap(m, media[j])) {
+        items[i].fail("overlaps '" + media[j].name + "' (media[" + std::to_string(j) +
+                      "]); media must not overlap (a medium without a box fills the whole scene)");
+      }
+    }
+    media.push_back(std::move(m));
+  }
+  return media;
+}
+
+}  // namespace icvk

@@ -1,0 +1,192 @@
+// Participating media on the GPU (passes/pathtrace_media.comp): the kernel against the CPU twin
+// running the same shared code, a conservative-medium furnace, the hard cases (very thin and very
+// dense media, a medium around a lamp, the camera inside, an optically thick slab), and that only
+// a scene with media creates a media pipeline.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "methods/renderer.h"
+#include "render/cpu_renderer.h"
+#include "scene/scene_loader.h"
+#include "support/gpu_env.h"
+#include "support/image_stats.h"
+#include "util/asset_paths.h"
+
+namespace icvk::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+class MediaGpu : public GpuTest {
+ protected:
+  void SetUp() override {
+    GpuTest::SetUp();
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("icvk_media_gpu_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    fs::remove_all(dir_);
+    GpuTest::TearDown();
+  }
+  RenderResult render(const Scene& scene, const RenderOptions& o) { return render_gpu(ctx(), pipelines(), scene, o); }
+  Scene scene(const std::string& json) const {
+    const fs::path p = dir_ / "scene.json";
+    std::ofstream(p, std::ios::binary) << json;
+    return load_scene(p);
+  }
+  static RenderOptions small(const Scene& s, uint32_t size, uint32_t spp, uint32_t max_depth = 64) {
+    RenderOptions o = default_render_options(s);
+    o.width = o.height = size;
+    o.spp = spp;
+    o.max_depth = max_depth;
+    o.seed = 5;
+    return o;
+  }
+  // Black walls that emit 1 around the camera, filled with `medium` (a JSON object).
+  Scene enclosure(const std::string& medium) const {
+    return scene(R"({
+      "camera": {"position": [0, 0, 0.5], "direction": [0, 0, -1], "fov": 90},
+      "materials": {"glow": {"albedo": 0, "emission": 1}},
+      "meshes": [{"type": "box", "min": [-1, -1, -1], "max": [1, 1, 1], "inward": true, "material": "glow"}],
+      "media": [)" + medium + "]}");
+  }
+
+  fs::path dir_;
+};
+
+bool has_kernel(const RenderResult& r, const std::string& kernel) {
+  return std::any_of(r.compiled.begin(), r.compiled.end(), [&](const CompiledPipeline& c) { return c.kernel == kernel; });
+}
+
+void expect_finite_in(const std::vector<float>& rgb, float lo, float hi) {
+  for (float v : rgb) {
+    ASSERT_TRUE(std::isfinite(v));
+    ASSERT_GE(v, lo);
+    ASSERT_LE(v, hi);
+  }
+}
+
+TEST_F(MediaGpu, MatchesTheCpuTwinOnTheFogRoom) {
+  const Scene s = load_scene(resolve_scene_path("fog-room"));
+  const RenderOptions o = small(s, 24, 2, 16);
+  const RenderResult gpu = render(s, o);
+  const RenderResult cpu = render_cpu(s, o);
+  ASSERT_EQ(gpu.volume.size(), gpu.color.size());
+  ASSERT_EQ(cpu.volume.size(), cpu.color.size());
+  const auto differing = [](const std::vector<float>& a, const std::vector<float>& b) {
+    size_t count = 0;
+    for (size_t i = 0; i < a.size(); ++i) count += std::fabs(a[i] - b[i]) > 1e-3f * std::max(1.0f, std::fabs(b[i]));
+    return count;
+  };
+  // The same sample sequence: all but a few paths that float rounding sends another way agree.
+  const size_t allowed = gpu.color.size() / 50;
+  EXPECT_LE(differing(gpu.color, cpu.color), allowed);
+  EXPECT_LE(differing(gpu.direct, cpu.direct), allowed);
+  EXPECT_LE(differing(gpu.volume, cpu.volume), allowed);
+  EXPECT_GT(channel_mean(gpu.volume, 1).mean, 0.0);
+  EXPECT_TRUE(has_kernel(gpu, "passes/pathtrace_media"));
+  EXPECT_FALSE(has_kernel(gpu, "passes/pathtrace"));
+}
+
+// Albedo 1 inside walls that emit 1: the radiance is 1 everywhere (core/media_test.cpp derives it).
+TEST_F(MediaGpu, AConservativeMediumIsAFurnace) {
+  const Scene s = enclosure(R"({"sigma_s": [0.5, 1.0, 2.0], "g": 0.6})");
+  const RenderResult r = render(s, small(s, 32, 256));
+  for (int c = 0; c < 3; ++c) {
+    const MeanAndError m = channel_mean(r.color, c);
+    EXPECT_NEAR(m.mean, 1.0, 4.0 * m.error + 1e-4) << "channel " << c;
+    EXPECT_LT(m.error, 0.004) << "too noisy to test anything";
+  }
+  expect_finite_in(r.color, 0.0f, 1e4f);
+}
+
+// The hard cases: each image finite, and within what the transport equation allows. Walls that
+// emit 1 and reflect nothing, with albedo <= 1, bound the radiance by 1 (the mean; a pixel's
+// estimate may exceed it).
+TEST_F(MediaGpu, HardCasesStayFiniteAndWithinBounds) {
+  {
+    SCOPED_TRACE("very thin: radiance 1, the walls seen through it");
+    const Scene s = enclosure(R"({"sigma_s": 1e-4})");
+    const RenderResult r = render(s, small(s, 16, 16));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(channel_mean(r.color, c).mean, 1.0, 1e-3);
+    expect_finite_in(r.color, 0.0f, 1.01f);
+  }
+  {
+    SCOPED_TRACE("very dense (optical depth 110 across), albedo 0.91: finite and at most 1");
+    const Scene s = enclosure(R"({"sigma_s": 50, "sigma_a": 5})");
+    const RenderResult r = render(s, small(s, 16, 16));
+    expect_finite_in(r.color, 0.0f, 1e4f);
+    for (int c = 0; c < 3; ++c) {
+      const MeanAndError m = channel_mean(r.color, c);
+      EXPECT_LE(m.mean, 1.0 + 4.0 * m.error);
+      EXPECT_GT(m.mean, 0.0);
+    }
+  }
+  {
+    SCOPED_TRACE("a lamp inside the medium, the camera inside too");
+    const Scene s = scene(R"({
+      "camera": {"position": [0, 0, 1.5], "direction": [0, 0, -1], "fov": 60},
+      "materials": {"lamp": {"albedo": 0, "emission": 4}, "grey": {"albedo": 0.5}},
+      "meshes": [
+        {"type": "quad", "corners": [[-0.1, 0.5, -0.1], [0.1, 0.5, -0.1], [0.1, 0.5, 0.1], [-0.1, 0.5, 0.1]], "material": "lamp"},
+        {"type": "quad", "corners": [[-2, -1, -2], [-2, -1, 2], [2, -1, 2], [2, -1, -2]], "material": "grey"}],
+      "media": [{"sigma_s": 0.8, "sigma_a": 0.1, "g": -0.3, "box": {"min": [-2, -1, -2], "max": [2, 2, 2]}}]
+    })");
+    const RenderResult r = render(s, small(s, 16, 32));
+    expect_finite_in(r.color, 0.0f, 1e4f);
+    EXPECT_GT(channel_mean(r.volume, 0).mean, 0.0);
+    // Against the CPU twin: the same samples.
+    const RenderResult cpu = render_cpu(s, small(s, 16, 32));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(channel_mean(r.color, c).mean, channel_mean(cpu.color, c).mean,
+                                            1e-3 * channel_mean(cpu.color, c).mean);
+  }
+  {
+    SCOPED_TRACE("an optically thick absorbing slab (depth 30) before a lamp: black, not NaN");
+    const Scene s = scene(R"({
+      "camera": {"position": [0, 0, 3], "direction": [0, 0, -1], "fov": 40},
+      "materials": {"lamp": {"albedo": 0, "emission": 1}},
+      "meshes": [{"type": "quad", "corners": [[-5, -5, 0], [5, -5, 0], [5, 5, 0], [-5, 5, 0]], "material": "lamp"}],
+      "media": [{"sigma_s": 10, "sigma_a": 20, "box": {"min": [-9, -9, 1], "max": [9, 9, 2]}}]
+    })");
+    const RenderResult r = render(s, small(s, 16, 16));
+    expect_finite_in(r.color, 0.0f, 1e4f);
+    // Transmitted exp(-30) ~ 1e-13; scattered light leaves by the slab's sides or comes back.
+    for (int c = 0; c < 3; ++c) EXPECT_LT(channel_mean(r.color, c).mean, 0.02);
+  }
+}
+
+TEST_F(MediaGpu, ASceneWithoutMediaCreatesNoMediaPipeline) {
+  const Scene box = load_scene(resolve_scene_path("cornell-box"));
+  const RenderResult r = render(box, small(box, 16, 1, 8));
+  EXPECT_TRUE(has_kernel(r, "passes/pathtrace"));
+  EXPECT_FALSE(has_kernel(r, "passes/pathtrace_media"));
+  EXPECT_TRUE(r.volume.empty());
+}
+
+TEST_F(MediaGpu, MethodsThatDoNotRenderMediaSaySo) {
+  const Scene s = load_scene(resolve_scene_path("fog-room"));
+  for (RenderMethod m : {RenderMethod::Direct, RenderMethod::IrradianceCache}) {
+    RenderOptions o = small(s, 8, 1, 8);
+    o.method = m;
+    try {
+      render(s, o);
+      ADD_FAILURE() << "rendered a scene with media";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("fog-room.json: the scene has participating media"), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("--method pt"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(render_cpu(s, o), std::invalid_argument);
+  }
+}
+
+}  // namespace
+}  // namespace icvk::test
