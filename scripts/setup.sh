@@ -10,6 +10,7 @@ packages=(
   libglm-dev libglfw3-dev libimgui-dev libopenexr-dev xvfb xauth libxtst6
   libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libstb-dev
+  libopenvdb-dev  # heterogeneous media: density grids (src/scene/vdb_reader.cpp)
   python3 python3-matplotlib
   clang-14 libfuzzer-14-dev libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer, ASan, UBSan
 )

@@ -52,9 +52,10 @@ add_executable(icvk_core_tests
   core/rc_record_test.cpp
   core/rc_rotate_test.cpp
   core/media_test.cpp
+  core/vdb_reader_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main nlohmann_json::nlohmann_json icvk_openvdb)
 target_compile_definitions(icvk_core_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ICVK_BENCH_SCENE="${CMAKE_BINARY_DIR}/assets/bench-large.json")
 add_dependencies(icvk_core_tests icvk_bench_scene)
 icvk_warnings(icvk_core_tests)
@@ -97,7 +98,7 @@ add_executable(icvk_gpu_tests
 target_include_directories(icvk_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icvk_gpu_tests PRIVATE icvk_host icvk_test_shaders GTest::gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(icvk_gpu_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ICVK_BENCH_SCENE="${CMAKE_BINARY_DIR}/assets/bench-large.json")
-add_dependencies(icvk_gpu_tests icvk_bench_scene)
+add_dependencies(icvk_gpu_tests icvk_bench_scene icvk_cloud_asset)
 icvk_warnings(icvk_gpu_tests)
 set(icvk_gpu_test_env ${ICVK_TEST_ENV})
 if(ICVK_SANITIZE)  # no leak checking where the driver is loaded: see the end of this file

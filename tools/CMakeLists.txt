@@ -16,3 +16,15 @@ add_custom_command(
 add_custom_target(icvk_bench_scene ALL
   DEPENDS ${ICVK_BENCH_SCENE_DIR}/bench-large.obj ${ICVK_BENCH_SCENE_DIR}/bench-large.mtl
           ${ICVK_BENCH_SCENE_DIR}/bench-large.json)
+
+# make_cloud writes the heterogeneous-medium asset cloud.{vdb,json} (docs/media.md).
+add_executable(icvk_make_cloud make_cloud.cpp)
+target_link_libraries(icvk_make_cloud PRIVATE icvk_openvdb)
+icvk_warnings(icvk_make_cloud)
+add_custom_command(
+  OUTPUT ${ICVK_BENCH_SCENE_DIR}/cloud.vdb ${ICVK_BENCH_SCENE_DIR}/cloud.json
+  COMMAND icvk_make_cloud ${ICVK_BENCH_SCENE_DIR}
+  DEPENDS icvk_make_cloud
+  COMMENT "Generating the cloud asset assets/cloud.{vdb,json}"
+  VERBATIM)
+add_custom_target(icvk_cloud_asset ALL DEPENDS ${ICVK_BENCH_SCENE_DIR}/cloud.vdb ${ICVK_BENCH_SCENE_DIR}/cloud.json)

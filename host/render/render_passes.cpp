@@ -36,7 +36,8 @@ std::vector<vk::SpecConstant> switch_constants(const KernelSwitches& s) {
                                 std::pair{ICVK_SPEC_HAS_PLASTIC, gpu::k_feature_plastic},
                                 std::pair{ICVK_SPEC_HAS_PHONG, gpu::k_feature_phong},
                                 std::pair{ICVK_SPEC_HAS_TEXTURES, gpu::k_feature_textures},
-                                std::pair{ICVK_SPEC_HAS_NORMAL_MAPS, gpu::k_feature_normal_maps}}) {
+                                std::pair{ICVK_SPEC_HAS_NORMAL_MAPS, gpu::k_feature_normal_maps},
+                                std::pair{ICVK_SPEC_HAS_MEDIA_GRID, gpu::k_feature_media_grid}}) {
     if ((s.features & bit) != 0u) c.push_back({static_cast<uint32_t>(id), 1u});
   }
   // The cache switches the kernel branches on (lib/ic_switches.glsl).
@@ -60,6 +61,7 @@ const std::vector<VkDescriptorType> k_media_render_bindings = [] {
   std::vector<VkDescriptorType> b = k_render_bindings;
   b.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);  // ICVK_BINDING_MEDIA
   b.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);  // ICVK_BINDING_ACCUM_VOLUME
+  b.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);  // ICVK_BINDING_MEDIA_DATA
   return b;
 }();
 
@@ -84,9 +86,12 @@ RenderBuffers::RenderBuffers(vk::Context& ctx, const SceneTables& t, const gpu::
       has_media((t.feature_mask & gpu::k_feature_media) != 0u),
       media(ctx, t.media.size() * sizeof(gpu::GpuMedium), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal,
             "media"),
-      accum_volume(image_buffer(ctx, has_media ? pixels : 1, "accumulated volume")) {
+      accum_volume(image_buffer(ctx, has_media ? pixels : 1, "accumulated volume")),
+      media_data(ctx, t.media_data.size() * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal,
+                 "media data") {
   normals.buffer().upload(ctx, std::span<const glm::uvec4>(t.shading_normals));
   media.upload(ctx, std::span<const gpu::GpuMedium>(t.media));
+  media_data.upload(ctx, std::span<const float>(t.media_data));
   materials.upload(ctx, std::span<const gpu::GpuMaterial>(t.materials));
   lights.upload(ctx, std::span<const gpu::GpuLight>(t.lights));
   frame.upload(ctx, &f, sizeof f);
@@ -113,6 +118,7 @@ std::vector<vk::Binding> RenderBuffers::sample_bindings() const {
   if (has_media) {
     b.push_back(vk::Binding::storage(media));
     b.push_back(vk::Binding::storage(accum_volume));
+    b.push_back(vk::Binding::storage(media_data));
   }
   return b;
 }

@@ -21,8 +21,8 @@ namespace icvk {
 // Every render kernel binds the same thirteen descriptors (shaders/shared/layout.h), whether it
 // reads them or not: one binding list serves the primary, path-tracing and direct passes.
 extern const std::vector<VkDescriptorType> k_render_bindings;
-// The media kernels (passes/pathtrace_media.comp) bind those and two more: the media and the
-// volume AOV's sums.
+// The media kernels (passes/pathtrace_media.comp) bind those and three more: the media, the
+// volume AOV's sums and the media data (density grids).
 extern const std::vector<VkDescriptorType> k_media_render_bindings;
 
 // The scene and per-render buffers on the GPU.
@@ -36,7 +36,7 @@ struct RenderBuffers {
   vk::Buffer accum_color, accum_direct;
   // The media (GpuMedium[]) and the volume AOV's sums: pixel-sized only in a scene with media.
   bool has_media = false;
-  vk::Buffer media, accum_volume;
+  vk::Buffer media, accum_volume, media_data;
 
   RenderBuffers(vk::Context& ctx, const SceneTables& t, const gpu::FrameUniforms& f, size_t pixels);
   std::vector<vk::Binding> bindings() const;

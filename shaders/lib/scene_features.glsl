@@ -14,6 +14,9 @@ layout(constant_id = ICVK_SPEC_HAS_PLASTIC) const bool c_has_plastic = false;
 layout(constant_id = ICVK_SPEC_HAS_PHONG) const bool c_has_phong = false;
 layout(constant_id = ICVK_SPEC_HAS_TEXTURES) const bool c_has_textures = false;
 layout(constant_id = ICVK_SPEC_HAS_NORMAL_MAPS) const bool c_has_normal_maps = false;
+#ifdef ICVK_MEDIA
+layout(constant_id = ICVK_SPEC_HAS_MEDIA_GRID) const bool c_has_media_grid = false;
+#endif
 // The feature mask the shared code takes (k_feature_* in shared/features.h).
 const uint c_features = (c_has_sky ? k_feature_sky : 0u) | (c_has_lights ? k_feature_lights : 0u) |
                         (c_has_normals ? k_feature_normals : 0u) | (c_has_conductor ? k_feature_conductor : 0u) |
@@ -21,6 +24,7 @@ const uint c_features = (c_has_sky ? k_feature_sky : 0u) | (c_has_lights ? k_fea
                         (c_has_textures ? k_feature_textures : 0u) | (c_has_normal_maps ? k_feature_normal_maps : 0u)
 #ifdef ICVK_MEDIA
                         | k_feature_media  // a media kernel runs only for a scene with media
+                        | (c_has_media_grid ? k_feature_media_grid : 0u)
 #endif
                         ;
 

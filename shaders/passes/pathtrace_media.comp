@@ -1,15 +1,18 @@
 #version 460
 // pathtrace_media: pathtrace.comp for scenes with participating media (shared/media.h): the same
 // path tracer compiled with ICVK_MEDIA, which also sums the volume AOV. Only a scene with media
-// creates this pipeline; every other scene keeps pathtrace.comp's SPIR-V.
+// creates this pipeline; every other scene keeps pathtrace.comp's SPIR-V. The density-grid code
+// compiles in only with the spec constant c_has_media_grid (lib/scene_features.glsl).
 #extension GL_GOOGLE_include_directive : require
 #define ICVK_MEDIA 1
 #include "shared/layout.h"
 #include "shared/types.h"
 
 layout(std430, binding = ICVK_BINDING_MEDIA) readonly buffer Media { GpuMedium media[]; };
+layout(std430, binding = ICVK_BINDING_MEDIA_DATA) readonly buffer MediaData { float media_data[]; };
 GpuMedium scene_medium(uint i) { return media[i]; }
 uint scene_medium_count() { return uint(media.length()); }
+float scene_media_data(uint i) { return media_data[i]; }
 
 #include "lib/scene_shading.glsl"
 

@@ -20,6 +20,7 @@ const uint k_feature_normal_maps = 128u;  // some material has a normal map (tan
 // run the SPIR-V it ran before.
 #if defined(__cplusplus) || defined(ICVK_MEDIA)
 const uint k_feature_media = 256u;
+const uint k_feature_media_grid = 512u;  // some medium has a density grid (heterogeneous)
 #endif
 ICVK_END
 #endif

@@ -41,6 +41,7 @@
 // volume AOV's running sums (vec4 per pixel).
 #define ICVK_BINDING_MEDIA (ICVK_BINDING_PASS0 + 7)
 #define ICVK_BINDING_ACCUM_VOLUME (ICVK_BINDING_PASS0 + 8)
+#define ICVK_BINDING_MEDIA_DATA (ICVK_BINDING_PASS0 + 9)  // float[]: density grids and brick majorants
 
 // The irradiance-cache kernels (cache_sample, cache_splat, cache_resolve) bind the render bindings
 // 0..10 (scene and G-buffer) and these; each reads or writes the ones it needs.
@@ -99,6 +100,8 @@
 #define ICVK_SPEC_RC_ORDER 16
 // rc_splat: --rc-min-view-cos, the float's bits (shared/rc_layout.h rc_serves_view)
 #define ICVK_SPEC_RC_MIN_VIEW_COS 17
+// Media kernels: some medium has a density grid (else the grid lookups fold away).
+#define ICVK_SPEC_HAS_MEDIA_GRID 18
 
 // Default 1D workgroup size the host specializes kernels with.
 #define ICVK_DEFAULT_LOCAL_SIZE_X 64

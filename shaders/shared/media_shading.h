@@ -40,7 +40,7 @@ INLINE vec3 medium_next_event(FrameUniforms f, uint features, vec3 p, vec3 dir, 
       if (!trace_any(prepare_ray(p, to, 0.0f), 1.0f)) {
         float phase = hg_phase(g, dot(dir, wi));
         float pdf_light = light_solid_angle_pdf(l.select_pdf, l.area, dist2, cos_l);
-        vec3 tr = media_transmittance(p, wi, sqrt(dist2));
+        vec3 tr = media_transmittance(features, p, wi, sqrt(dist2), media_seed(h_light.x, h_light.w));
         sum += tr * l.emission * (phase * power_heuristic(pdf_light, phase) / pdf_light);
       }
     }
@@ -50,7 +50,7 @@ INLINE vec3 medium_next_event(FrameUniforms f, uint features, vec3 p, vec3 dir, 
     rays += 1u;
     if (!trace_any(prepare_ray(p, wi, 0.0f), k_ray_far)) {
       float phase = hg_phase(g, dot(dir, wi));
-      vec3 tr = media_transmittance(p, wi, k_ray_far);
+      vec3 tr = media_transmittance(features, p, wi, k_ray_far, media_seed(h_light.y, h_light.z));
       sum += tr * f.sky_radiance * (phase * power_heuristic(k_sky_sphere_pdf, phase) / k_sky_sphere_pdf);
     }
   }

@@ -78,10 +78,11 @@ INLINE void continue_path(FrameUniforms f, uint features, uint stream, uint samp
     if (depth == first_bounce && found) ps.first_hit_t = hit.t;
 #ifdef ICVK_MEDIA
     if ((features & k_feature_media) != 0u) {
-      // The free flight to the surface: it may scatter first (shared/media.h). Uses the roulette
-      // word's free component w of this depth (z of the first depth chose the hero channel).
+      // The free flight to the surface: it may scatter first (shared/media.h). Its numbers come
+      // from the roulette word's free component w of this depth (z of the first depth chose the
+      // hero channel).
       uvec4 h_flight = rng_hash(stream, 3u + 3u * depth, sample_index, f.seed);
-      MediumEvent ev = media_sample(origin, dir, found ? hit.t : k_ray_far, hero, rng_unit_float(h_flight.w));
+      MediumEvent ev = media_sample(features, origin, dir, found ? hit.t : k_ray_far, hero, h_flight.w);
       float pdf_hero = channel_of(ev.pdf, hero);
       float mean_before = channel_pdf.x + channel_pdf.y + channel_pdf.z;
       channel_pdf *= ev.pdf / pdf_hero;

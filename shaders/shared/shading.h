@@ -154,7 +154,8 @@ INLINE vec3 next_event(FrameUniforms f, uint features, Surface s, ShadingFrame f
           float pdf_light = light_solid_angle_pdf(l.select_pdf, l.area, dist2, cos_l);
           float pdf_bsdf = bsdf_pdf(bsdf, wo, wi_local);
 #ifdef ICVK_MEDIA
-          if ((features & k_feature_media) != 0u) brdf *= media_transmittance(origin, wi, distance(origin, target));
+          if ((features & k_feature_media) != 0u)
+            brdf *= media_transmittance(features, origin, wi, distance(origin, target), media_seed(h_light.x, h_light.w));
 #endif
           sum += brdf * l.emission * (cos_s * power_heuristic(pdf_light, pdf_bsdf) / pdf_light);
         }
@@ -172,7 +173,8 @@ INLINE vec3 next_event(FrameUniforms f, uint features, Surface s, ShadingFrame f
         if (!trace_any(prepare_ray(origin, wi, 0.0f), k_ray_far)) {
           float pdf_bsdf = bsdf_pdf(bsdf, wo, local);
 #ifdef ICVK_MEDIA
-          if ((features & k_feature_media) != 0u) brdf *= media_transmittance(origin, wi, k_ray_far);
+          if ((features & k_feature_media) != 0u)
+            brdf *= media_transmittance(features, origin, wi, k_ray_far, media_seed(h_light.y, h_light.z));
 #endif
           sum += brdf * f.sky_radiance * (cos_s * power_heuristic(k_sky_sample_pdf, pdf_bsdf) / k_sky_sample_pdf);
         }

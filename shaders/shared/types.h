@@ -119,18 +119,23 @@ ICVK_STRUCT(GpuMaterial)
   F(float, area)
 ICVK_STRUCT(GpuLight)
 
-// A homogeneous participating medium (shared/media.h): scattering and absorption coefficients
-// per channel (1/m in scene units), the Henyey-Greenstein asymmetry g in (-1, 1), and where it is:
-// k_medium_box (the axis-aligned box box_min..box_max, table space) or k_medium_everywhere.
+// A participating medium (shared/media.h): scattering and absorption coefficients per channel
+// (per scene unit), the Henyey-Greenstein asymmetry g in (-1, 1), and where it is: k_medium_box
+// (the axis-aligned box box_min..box_max, table space) or k_medium_everywhere. A heterogeneous
+// medium scales them by a density grid that fills its box: grid_offset is the grid's first float
+// in the media data (k_no_grid: homogeneous), grid_dims.xyz its voxels and .w the voxels per
+// brick side, brick_dims.xyz its bricks and .w the offset of their majorant densities.
 #define ICVK_FIELDS_GpuMedium(F) \
   F(vec3, sigma_s)               \
   F(float, g)                    \
   F(vec3, sigma_a)               \
   F(uint, bounds)                \
   F(vec3, box_min)               \
-  F(float, reserved0)            \
+  F(uint, grid_offset)           \
   F(vec3, box_max)               \
-  F(float, reserved1)
+  F(uint, reserved0)             \
+  F(uvec4, grid_dims)            \
+  F(uvec4, brick_dims)
 ICVK_STRUCT(GpuMedium)
 
 // Push constants of the sample passes: which sample of the progressive render this dispatch adds.

@@ -13,6 +13,7 @@ struct CpuShadingTexels {
   const glm::uvec4* normals = nullptr;
   const gpu::GpuMedium* media = nullptr;
   uint32_t media_count = 0;
+  const float* media_data = nullptr;
 };
 
 inline thread_local CpuShadingTexels t_cpu_shading;
@@ -22,7 +23,8 @@ class CpuShadingBinding {
  public:
   explicit CpuShadingBinding(const SceneTables& tables) : bvh_(tables.bvh), saved_(t_cpu_shading) {
     t_cpu_shading = {tables.materials.data(), tables.lights.data(), tables.shading_normals.data(), tables.media.data(),
-                     (tables.feature_mask & gpu::k_feature_media) ? static_cast<uint32_t>(tables.media.size()) : 0u};
+                     (tables.feature_mask & gpu::k_feature_media) ? static_cast<uint32_t>(tables.media.size()) : 0u,
+                     tables.media_data.data()};
   }
   ~CpuShadingBinding() { t_cpu_shading = saved_; }
   CpuShadingBinding(const CpuShadingBinding&) = delete;
@@ -41,6 +43,7 @@ inline GpuLight scene_light(glm::uint index) { return t_cpu_shading.lights[index
 inline glm::uvec4 scene_data_texel(glm::uint index) { return t_cpu_shading.normals[index]; }
 inline GpuMedium scene_medium(glm::uint i) { return t_cpu_shading.media[i]; }
 inline glm::uint scene_medium_count() { return t_cpu_shading.media_count; }
+inline float scene_media_data(glm::uint i) { return t_cpu_shading.media_data[i]; }
 }  // namespace icvk::gpu
 
 // The CPU twin always carries the media code (a run-time branch on the feature mask costs the CPU

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "accel/aabb.h"
+#include "render/media_tables.h"
 #include "shared/bvh_layout.h"
 #include "shared/lights.h"
 #include "shared/features.h"
@@ -189,21 +190,13 @@ SceneTables build_scene_tables(const Scene& scene) {
   }
 
   // Media that scatter or absorb, in table space (shared/media.h); one dummy entry without.
-  for (const Medium& m : scene.media) {
-    if (!(glm::max(m.sigma_t().x, glm::max(m.sigma_t().y, m.sigma_t().z)) > 0.0f)) continue;
-    gpu::GpuMedium g{};
-    g.sigma_s = m.sigma_s;
-    g.sigma_a = m.sigma_a;
-    g.g = m.g;
-    g.bounds = static_cast<uint32_t>(m.bounds);
-    g.box_min = glm::vec3(glm::dvec3(m.box_min) - t.origin);
-    g.box_max = glm::vec3(glm::dvec3(m.box_max) - t.origin);
-    t.media.push_back(g);
-  }
+  append_media_tables(scene, t.origin, t.media, t.media_data);
   if (t.media.empty()) t.media.push_back(gpu::GpuMedium{});  // never read: no kernel is built with media
+  if (t.media_data.empty()) t.media_data.push_back(0.0f);
 
   t.feature_mask = (t.features.has_sky ? gpu::k_feature_sky : 0u) |
                    (t.features.has_media() ? gpu::k_feature_media : 0u) |
+                   (t.features.media_grid_count > 0 ? gpu::k_feature_media_grid : 0u) |
                    (light_triangle.empty() && !unlisted_emitters ? 0u : gpu::k_feature_lights) |
                    (scene.normals.empty() ? 0u : gpu::k_feature_normals) |
                    (t.features.has_lobe[uint32_t(MaterialType::conductor)] ? gpu::k_feature_conductor : 0u) |

@@ -20,6 +20,9 @@ struct SceneTables {
   std::vector<gpu::GpuMaterial> materials;
   std::vector<gpu::GpuLight> lights;         // one dummy entry when the scene has none
   std::vector<gpu::GpuMedium> media;         // the media that scatter or absorb; one dummy entry without
+  // Density grids (x fastest) and their bricks' majorant densities, where GpuMedium's offsets
+  // point; one dummy float without.
+  std::vector<float> media_data;
   // The shading data: 3 normals per BVH triangle (or one dummy texel without normals), then with
   // textures the surface attributes from surface_base on, the textures and the texture blocks.
   std::vector<glm::uvec4> shading_normals;

@@ -3,6 +3,9 @@
 #include <limits>
 #include <string>
 
+#include "scene/vdb_reader.h"
+#include "util/paths.h"
+
 namespace icvk {
 namespace {
 
@@ -16,18 +19,32 @@ bool overlap(const Medium& a, const Medium& b) {
   return true;
 }
 
-Medium read_medium(const JsonValue& value, size_t index) {
-  if (value.raw().is_object()) {
-    for (const char* later : {"density", "mesh"}) {
-      if (value.raw().contains(later)) {
-        JsonValue(value.raw()[later], json_child_path(value.path(), later), value.file())
-            .fail(std::string("not supported yet: ") +
-                  (later[0] == 'd' ? "heterogeneous media (density grids)" : "media bounded by a mesh") +
-                  "; give a homogeneous medium a \"box\", or none to fill the scene");
-      }
-    }
+// "density": {"file": "cloud.vdb", "grid": "density", "scale": 1}.
+DensityGrid read_density(const JsonValue& value, const std::filesystem::path& json_dir, glm::vec3& world_min,
+                         glm::vec3& world_max) {
+  const JsonObject d = value.object({"file", "grid", "scale"});
+  const JsonValue file = d.at("file");
+  const std::string name = file.string();
+  if (name.empty()) file.fail("empty file name");
+  const std::filesystem::path resolved = json_dir / name;
+  if (!is_file(resolved)) {
+    file.fail("cannot open '" + name + "' (resolved to " +
+              std::filesystem::absolute(resolved).lexically_normal().string() + ")");
   }
-  const JsonObject o = value.object({"name", "sigma_s", "sigma_a", "g", "box"});
+  const std::string grid = d.find("grid") ? d.at("grid").string() : std::string("density");
+  const float scale = d.find("scale") ? d.at("scale").number_in(0.0, 1e12, true) : 1.0f;
+  VdbDensity v = read_vdb_density(resolved, file.file() + ": " + file.path() + ": " + name, grid, scale);
+  world_min = v.world_min;
+  world_max = v.world_max;
+  return std::move(v.grid);
+}
+
+Medium read_medium(const JsonValue& value, size_t index, const std::filesystem::path& json_dir) {
+  if (value.raw().is_object() && value.raw().contains("mesh")) {
+    JsonValue(value.raw()["mesh"], json_child_path(value.path(), "mesh"), value.file())
+        .fail("not supported yet: media bounded by a mesh; give the medium a \"box\", or none to fill the scene");
+  }
+  const JsonObject o = value.object({"name", "sigma_s", "sigma_a", "g", "box", "density"});
   Medium m;
   m.name = "media[" + std::to_string(index) + "]";
   if (const auto n = o.find("name")) m.name = n->string();
@@ -44,12 +61,22 @@ Medium read_medium(const JsonValue& value, size_t index) {
     const glm::vec3 lo = m.box_min, hi = m.box_max;
     if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) max_value.fail("must exceed 'min' in every axis");
   }
+  // A grid fills its medium's box: the one given, else the grid's own extent.
+  if (const auto d = o.find("density")) {
+    glm::vec3 lo, hi;
+    m.density = read_density(*d, json_dir, lo, hi);
+    if (m.bounds != MediumBounds::box) {
+      m.bounds = MediumBounds::box;
+      m.box_min = lo;
+      m.box_max = hi;
+    }
+  }
   return m;
 }
 
 }  // namespace
 
-std::vector<Medium> read_media(const JsonValue& value) {
+std::vector<Medium> read_media(const JsonValue& value, const std::filesystem::path& json_dir) {
   const std::vector<JsonValue> items = value.array();
   if (items.size() > k_max_scene_media) {
     value.fail("has " + std::to_string(items.size()) + " media; at most " + std::to_string(k_max_scene_media) +
@@ -57,7 +84,7 @@ std::vector<Medium> read_media(const JsonValue& value) {
   }
   std::vector<Medium> media;
   for (size_t i = 0; i < items.size(); ++i) {
-    Medium m = read_medium(items[i], i);
+    Medium m = read_medium(items[i], i, json_dir);
     for (size_t j = 0; j < media.size(); ++j) {
       if (overlap(m, media[j])) {
         items[i].fail("overlaps '" + media[j].name + "' (media[" + std::to_string(j) +

@@ -47,6 +47,10 @@ uint64_t scene_content_hash(const Scene& scene) {
   for (const Medium& m : scene.media) {
     h = hash_vec3(m.sigma_a, hash_vec3(m.sigma_s, hash_u32(4u, h)));
     h = hash_vec3(m.box_max, hash_vec3(m.box_min, hash_vec3(glm::vec3(m.g), hash_u32(uint32_t(m.bounds), h))));
+    if (m.heterogeneous()) {
+      h = hash_vec3(glm::vec3(m.density.dims), hash_u32(5u, h));
+      h = fnv1a(m.density.values.data(), m.density.values.size() * sizeof(float), h);
+    }
   }
   return h;
 }
@@ -75,7 +79,11 @@ SceneFeatures scene_features(const Scene& scene) {
   f.has_textures = f.has_textures && !scene.uvs.empty();
   f.has_normal_maps = f.has_normal_maps && f.has_textures && !scene.tangents.empty();
   f.has_shading_normals = !scene.normals.empty();
-  for (const Medium& m : scene.media) f.media_count += any_positive(m.sigma_t()) ? 1u : 0u;
+  for (const Medium& m : scene.media) {
+    if (!any_positive(m.sigma_t()) || (m.heterogeneous() && !(m.density.max_value > 0.0f))) continue;
+    ++f.media_count;
+    if (m.heterogeneous()) ++f.media_grid_count;
+  }
   return f;
 }
 
@@ -92,7 +100,10 @@ std::vector<std::string> feature_names(const SceneFeatures& features) {
   for (uint32_t t = 1; t < k_material_type_count; ++t) {
     if (features.has_lobe[t]) names.push_back(lobe_names[t]);
   }
-  if (features.has_media()) names.push_back("media (" + std::to_string(features.media_count) + ")");
+  if (features.has_media()) {
+    names.push_back("media (" + std::to_string(features.media_count) +
+                    (features.media_grid_count ? ", " + std::to_string(features.media_grid_count) + " with a density grid" : "") + ")");
+  }
   if (names.empty()) names.push_back("none");
   return names;
 }

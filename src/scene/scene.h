@@ -93,6 +93,18 @@ inline MaterialType effective_type(const Material& m) {
 // scattering and absorption coefficients in 1/(scene unit), a Henyey-Greenstein phase function,
 // and where it is. Media do not overlap: the loader refuses that, so a point is in at most one.
 enum class MediumBounds : uint32_t { box = 0, everywhere = 1 };  // shared/media.h k_medium_*
+// A heterogeneous medium's density: a dense grid of voxels that fills the medium's box, voxel
+// (i, j, k) holding the density at its centre (trilinear between centres, 0 outside). The
+// coefficients are density times sigma_s and sigma_a.
+struct DensityGrid {
+  std::string source;          // "cloud.vdb#density", for messages and --stats
+  glm::uvec3 dims{0u};         // voxels per axis
+  std::vector<float> values;   // dims.x * dims.y * dims.z, x fastest; each finite and >= 0
+  float max_value = 0.0f;
+  bool empty() const { return values.empty(); }
+};
+inline constexpr uint64_t k_max_grid_voxels = uint64_t{1} << 24;  // 64 MiB of floats
+
 struct Medium {
   std::string name;          // "fog", for messages and --stats
   glm::vec3 sigma_s{0.0f};   // scattering coefficient, each channel >= 0
@@ -100,7 +112,9 @@ struct Medium {
   float g = 0.0f;            // Henyey-Greenstein asymmetry in (-1, 1); 0 is isotropic
   MediumBounds bounds = MediumBounds::everywhere;
   glm::vec3 box_min{0.0f}, box_max{0.0f};  // MediumBounds::box: the axis-aligned box, min < max
+  DensityGrid density;                      // empty: homogeneous (always with MediumBounds::box)
   glm::vec3 sigma_t() const { return sigma_s + sigma_a; }
+  bool heterogeneous() const { return !density.empty(); }
 };
 inline constexpr size_t k_max_scene_media = 8;  // shared/media.h k_max_media
 
@@ -155,6 +169,7 @@ struct SceneFeatures {
   bool has_textures = false;     // a material triangles use samples a texture (and there are UVs)
   bool has_normal_maps = false;  // ... has a normal map (and there are tangents)
   uint32_t media_count = 0;      // media that scatter or absorb (sigma_t > 0 in some channel)
+  uint32_t media_grid_count = 0;  // ... of them with a density grid (heterogeneous)
   bool has_media() const { return media_count > 0; }
 };
 

@@ -323,7 +323,7 @@ Scene load_json_scene(const fs::path& path, const std::string& display) {
   if (const auto s = top.find("sky")) {
     scene.sky_radiance = s->object({"radiance"}).at("radiance").color(0.0f, k_infinity);
   }
-  if (const auto m = top.find("media")) scene.media = read_media(*m);
+  if (const auto m = top.find("media")) scene.media = read_media(*m, path.parent_path());
   if (const auto r = top.find("render")) scene.settings = read_render(*r);
   std::vector<PendingMesh> meshes;
   for (const JsonValue& m : top.at("meshes").array()) meshes.push_back(read_mesh(m, path.parent_path(), display));

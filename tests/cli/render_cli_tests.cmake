@@ -263,3 +263,13 @@ add_test(NAME cli.render.ic_interrupt_writes_partial_cache
          COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/interrupt_ic_render.sh $<TARGET_FILE:icvk>
                  ${icvk_render_dir}/cli.render.ic_interrupt_writes_partial_cache)
 set_tests_properties(cli.render.ic_interrupt_writes_partial_cache PROPERTIES LABELS gpu ENVIRONMENT "${ICVK_TEST_ENV}")
+
+# Participating media (docs/media.md): the volume layer, and the methods that do not render media yet.
+icvk_render_test(cli.render.media_volume_png ARGS fog-room ${icvk_tiny} -o fog.png --png-layer volume --stats
+                 STDOUT_REGEX "features +emissive-triangles \\(2\\), media \\(1\\).*passes/pathtrace_media" FILES fog.png)
+icvk_render_test(cli.render.media_grid_stats ARGS cloud ${icvk_tiny} -o cloud.exr --stats
+                 STDOUT_REGEX "media \\(1, 1 with a density grid\\)" FILES cloud.exr)
+icvk_render_test(cli.render.volume_layer_needs_media RC 1 ARGS cornell-box ${icvk_tiny} -o box.png --png-layer volume
+                 REGEX "--png-layer volume: this render has no such layer")
+icvk_render_test(cli.render.media_refused_by_ic RC 1 ARGS fog-room ${icvk_tiny} --method ic -o fog.exr
+                 REGEX "fog-room.json: the scene has participating media, which --method ic does not render yet \\(--method pt does\\)")

@@ -16,6 +16,7 @@
 
 #include "render/cpu_renderer.h"
 #include "render/cpu_shading.h"
+#include "render/media_tables.h"
 #include "scene/scene_loader.h"
 #include "support/chi2.h"
 #include "util/gauss_legendre.h"
@@ -25,12 +26,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Binds media for the shared code's scene_medium() on this thread while alive.
+// Binds media (and their grids' data) for the shared code's scene_medium() on this thread while
+// alive.
 class MediaBinding {
  public:
-  explicit MediaBinding(std::vector<gpu::GpuMedium> media) : media_(std::move(media)), saved_(t_cpu_shading) {
+  explicit MediaBinding(std::vector<gpu::GpuMedium> media, std::vector<float> data = {0.0f})
+      : media_(std::move(media)), data_(std::move(data)), saved_(t_cpu_shading) {
     t_cpu_shading.media = media_.data();
     t_cpu_shading.media_count = static_cast<uint32_t>(media_.size());
+    t_cpu_shading.media_data = data_.data();
   }
   ~MediaBinding() { t_cpu_shading = saved_; }
   MediaBinding(const MediaBinding&) = delete;
@@ -38,6 +42,7 @@ class MediaBinding {
 
  private:
   std::vector<gpu::GpuMedium> media_;
+  std::vector<float> data_;
   CpuShadingTexels saved_;
 };
 
@@ -49,6 +54,7 @@ gpu::GpuMedium box_medium(glm::vec3 lo, glm::vec3 hi, glm::vec3 sigma_s, glm::ve
   m.bounds = gpu::k_medium_box;
   m.box_min = lo;
   m.box_max = hi;
+  m.grid_offset = gpu::k_no_grid;
   return m;
 }
 
@@ -57,6 +63,9 @@ gpu::GpuMedium everywhere(glm::vec3 sigma_s, glm::vec3 sigma_a, float g = 0.0f) 
   m.bounds = gpu::k_medium_everywhere;
   return m;
 }
+
+constexpr uint32_t k_media = gpu::k_feature_media;
+std::uniform_int_distribution<uint32_t> seed;  // a hash word: the tracking loops' numbers
 
 glm::dvec3 dexp(glm::dvec3 v) { return {std::exp(v.x), std::exp(v.y), std::exp(v.z)}; }
 
@@ -69,26 +78,26 @@ TEST(MediaTransmittance, IsBeerLambertOverThePartsOfTheRayInsideEachMedium) {
   MediaBinding bind({box_medium({-9, -9, 2}, {9, 9, 3}, ss, sa), box_medium({-9, -9, -1}, {9, 9, 0.75f}, sb, glm::vec3(0))});
   const glm::vec3 o(0.0f, 0.0f, 5.0f), d(0.0f, 0.0f, -1.0f);
   const glm::dvec3 tau = glm::dvec3(sa + ss) * 1.0 + glm::dvec3(sb) * 0.5;
-  const glm::vec3 t = gpu::media_transmittance(o, d, 4.75f);
+  const glm::vec3 t = gpu::media_transmittance(k_media, o, d, 4.75f, 0u);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(t[c], std::exp(-tau[c]), 1e-6) << c;
   // A segment that ends inside the first slab, and one that starts inside it (the camera inside).
-  EXPECT_NEAR(gpu::media_transmittance(o, d, 2.5f).x, std::exp(-0.5 * (sa.x + ss.x)), 1e-6);
-  EXPECT_NEAR(gpu::media_transmittance({0, 0, 2.5f}, {0, 0, 1}, 10.0f).y, std::exp(-0.5 * (sa.y + ss.y)), 1e-6);
+  EXPECT_NEAR(gpu::media_transmittance(k_media, o, d, 2.5f, 0u).x, std::exp(-0.5 * (sa.x + ss.x)), 1e-6);
+  EXPECT_NEAR(gpu::media_transmittance(k_media, {0, 0, 2.5f}, {0, 0, 1}, 10.0f, 0u).y, std::exp(-0.5 * (sa.y + ss.y)), 1e-6);
   // Oblique: the path length in a slab is thickness / |cos|.
   const glm::vec3 oblique = glm::normalize(glm::vec3(0.6f, 0.0f, -0.8f));
-  EXPECT_NEAR(gpu::media_transmittance(o, oblique, 3.0f / 0.8f).z, std::exp(-(sa.z + ss.z) / 0.8), 1e-5);
+  EXPECT_NEAR(gpu::media_transmittance(k_media, o, oblique, 3.0f / 0.8f, 0u).z, std::exp(-(sa.z + ss.z) / 0.8), 1e-5);
   // A ray that misses both, and one that stops before the first.
-  EXPECT_EQ(gpu::media_transmittance(o, {1, 0, 0}, 100.0f), glm::vec3(1.0f));
-  EXPECT_EQ(gpu::media_transmittance(o, d, 2.0f), glm::vec3(1.0f));
+  EXPECT_EQ(gpu::media_transmittance(k_media, o, {1, 0, 0}, 100.0f, 0u), glm::vec3(1.0f));
+  EXPECT_EQ(gpu::media_transmittance(k_media, o, d, 2.0f, 0u), glm::vec3(1.0f));
 }
 
 TEST(MediaTransmittance, AMediumEverywhereAttenuatesEverySegmentAndEscapesToZero) {
   MediaBinding bind({everywhere(glm::vec3(0.25f), glm::vec3(0.5f, 0.0f, 1.0f))});
-  const glm::vec3 t = gpu::media_transmittance({3, -2, 1}, glm::normalize(glm::vec3(1, 2, 3)), 2.0f);
+  const glm::vec3 t = gpu::media_transmittance(k_media, {3, -2, 1}, glm::normalize(glm::vec3(1, 2, 3)), 2.0f, 0u);
   EXPECT_NEAR(t.x, std::exp(-1.5), 1e-6);
   EXPECT_NEAR(t.y, std::exp(-0.5), 1e-6);
   EXPECT_NEAR(t.z, std::exp(-2.5), 1e-6);
-  EXPECT_EQ(gpu::media_transmittance({0, 0, 0}, {0, 1, 0}, gpu::k_ray_far), glm::vec3(0.0f));
+  EXPECT_EQ(gpu::media_transmittance(k_media, {0, 0, 0}, {0, 1, 0}, gpu::k_ray_far, 0u), glm::vec3(0.0f));
 }
 
 // --- free-flight sampling ---------------------------------------------------------------------
@@ -114,7 +123,7 @@ TEST(MediaSampling, GreyDistancesFollowTheTransmittance) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   for (int i = 0; i < n; ++i) {
-    const gpu::MediumEvent ev = gpu::media_sample(o, d, t_max, gpu::hero_channel(u(rng)), u(rng));
+    const gpu::MediumEvent ev = gpu::media_sample(k_media, o, d, t_max, gpu::hero_channel(u(rng)), seed(rng));
     const glm::vec3 weight = gpu::media_segment_weight(ev);
     if (!ev.scattered) {
       observed[bins] += 1.0;
@@ -153,7 +162,7 @@ TEST(MediaSampling, ChromaticWeightsAreUnbiasedInEveryChannel) {
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   glm::dvec3 pass_sum(0.0), pass_sq(0.0), scatter_sum(0.0), scatter_sq(0.0);
   for (int i = 0; i < n; ++i) {
-    const gpu::MediumEvent ev = gpu::media_sample(o, d, t_max, gpu::hero_channel(u(rng)), u(rng));
+    const gpu::MediumEvent ev = gpu::media_sample(k_media, o, d, t_max, gpu::hero_channel(u(rng)), seed(rng));
     const glm::dvec3 w(gpu::media_segment_weight(ev));
     ASSERT_TRUE(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z));
     glm::dvec3& sum = ev.scattered ? scatter_sum : pass_sum;
@@ -171,15 +180,188 @@ TEST(MediaSampling, ChromaticWeightsAreUnbiasedInEveryChannel) {
 
 TEST(MediaSampling, ASegmentOutsideEveryMediumPassesWithWeightOne) {
   MediaBinding bind({box_medium({-1, -1, -1}, {1, 1, 1}, glm::vec3(1.0f), glm::vec3(1.0f))});
-  const gpu::MediumEvent ev = gpu::media_sample({5, 0, 0}, {0, 1, 0}, 10.0f, 0u, 0.999f);
+  const gpu::MediumEvent ev = gpu::media_sample(k_media, {5, 0, 0}, {0, 1, 0}, 10.0f, 0u, 0xfff00000u);
   EXPECT_FALSE(ev.scattered);
   EXPECT_EQ(gpu::media_segment_weight(ev), glm::vec3(1.0f));
   // A medium that only absorbs in one channel: a path sampled in another channel still passes.
   MediaBinding one({everywhere(glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 50.0f))});
-  const gpu::MediumEvent red = gpu::media_sample({0, 0, 0}, {0, 1, 0}, 1.0f, 0u, 0.99f);
+  const gpu::MediumEvent red = gpu::media_sample(k_media, {0, 0, 0}, {0, 1, 0}, 1.0f, 0u, 0xfd000000u);
   EXPECT_FALSE(red.scattered);
   EXPECT_NEAR(gpu::media_segment_weight(red).x, 1.5f, 1e-5f);  // T / mean T = 1 / (2/3)
   EXPECT_LT(gpu::media_segment_weight(red).z, 1e-20f);
+}
+
+// --- density grids -------------------------------------------------------------------------------
+
+constexpr uint32_t k_grid = gpu::k_feature_media | gpu::k_feature_media_grid;
+
+// A medium over the box [0, n] x [0, 1] x [0, 1] whose grid has n x 1 x 1 voxels of `values`, as
+// the media tables lay it out (bricks of k_media_brick_voxels).
+struct GridCase {
+  std::vector<gpu::GpuMedium> media;
+  std::vector<float> data;
+};
+GridCase ramp_medium(const std::vector<float>& values, glm::vec3 sigma_s, glm::vec3 sigma_a) {
+  Scene scene;
+  Medium m;
+  m.sigma_s = sigma_s;
+  m.sigma_a = sigma_a;
+  m.bounds = MediumBounds::box;
+  m.box_min = glm::vec3(0.0f);
+  m.box_max = glm::vec3(float(values.size()), 1.0f, 1.0f);
+  m.density.dims = glm::uvec3(uint32_t(values.size()), 1u, 1u);
+  m.density.values = values;
+  for (float v : values) m.density.max_value = std::max(m.density.max_value, v);
+  scene.media.push_back(m);
+  GridCase c;
+  append_media_tables(scene, glm::dvec3(0.0), c.media, c.data);
+  return c;
+}
+
+// The optical depth (density integral) along x from 0 to x of that grid on its voxels' centre line:
+// the trilinear density is piecewise linear in x, through v_i at i + 0.5 and v_0 / 2, v_n-1 / 2
+// at the ends (its outer neighbours are 0), so a trapezoid sum over those knots is exact.
+double ramp_depth(const std::vector<float>& v, double x) {
+  std::vector<std::pair<double, double>> knots = {{0.0, 0.5 * v.front()}};
+  for (size_t i = 0; i < v.size(); ++i) knots.push_back({i + 0.5, v[i]});
+  knots.push_back({double(v.size()), 0.5 * v.back()});
+  double sum = 0.0;
+  for (size_t k = 1; k < knots.size() && knots[k - 1].first < x; ++k) {
+    const auto [x0, y0] = knots[k - 1];
+    const auto [x1, y1] = knots[k];
+    const double xe = std::min(x, x1), ye = y0 + (y1 - y0) * (xe - x0) / (x1 - x0);
+    sum += 0.5 * (y0 + ye) * (xe - x0);
+  }
+  return sum;
+}
+
+const std::vector<float> k_ramp = {0.2f, 1.0f, 2.5f, 0.0f, 0.0f, 4.0f, 1.5f, 0.5f, 3.0f, 2.0f, 0.7f, 0.1f, 1.2f, 0.3f};
+
+TEST(GridMedia, DensityIsTrilinearBetweenVoxelCentresAndZeroOutside) {
+  const GridCase c = ramp_medium(k_ramp, glm::vec3(1.0f), glm::vec3(0.0f));
+  MediaBinding bind(c.media, c.data);
+  const gpu::GpuMedium m = c.media[0];
+  EXPECT_EQ(m.grid_dims, glm::uvec4(14, 1, 1, k_media_brick_voxels));
+  EXPECT_EQ(m.brick_dims.x, 2u);
+  EXPECT_FLOAT_EQ(gpu::medium_density(m, {2.5f, 0.5f, 0.5f}), 2.5f);
+  EXPECT_FLOAT_EQ(gpu::medium_density(m, {2.0f, 0.5f, 0.5f}), 1.75f);
+  EXPECT_FLOAT_EQ(gpu::medium_density(m, {0.25f, 0.5f, 0.5f}), 0.15f);   // towards the 0 outside
+  EXPECT_FLOAT_EQ(gpu::medium_density(m, {1.5f, 0.25f, 0.5f}), 0.75f);   // half way to y's 0 neighbour
+  EXPECT_EQ(gpu::medium_density(m, {-0.6f, 0.5f, 0.5f}), 0.0f);
+  EXPECT_EQ(gpu::medium_density(m, {16.0f, 0.5f, 0.5f}), 0.0f);
+}
+
+// Every brick's majorant bounds the interpolated density anywhere inside the brick.
+TEST(GridMedia, BrickMajorantsBoundTheDensityEverywhereInTheirBrick) {
+  DensityGrid grid;
+  grid.dims = {11, 6, 9};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (uint32_t i = 0; i < 11 * 6 * 9; ++i) grid.values.push_back(u(rng) < 0.3f ? 0.0f : 5.0f * u(rng) * u(rng));
+  glm::uvec3 bricks;
+  const uint32_t b = 4;
+  const std::vector<float> majorant = brick_majorants(grid, b, bricks);
+  EXPECT_EQ(bricks, glm::uvec3(3, 2, 3));
+  const auto voxel = [&](int x, int y, int z) {
+    if (x < 0 || y < 0 || z < 0 || x >= 11 || y >= 6 || z >= 9) return 0.0f;
+    return grid.values[(size_t(z) * 6 + size_t(y)) * 11 + size_t(x)];
+  };
+  for (int n = 0; n < 20000; ++n) {
+    const glm::vec3 c(11.0f * u(rng), 6.0f * u(rng), 9.0f * u(rng));  // cell coordinates
+    const glm::vec3 g = c - glm::vec3(0.5f);
+    const glm::ivec3 f(glm::floor(g));
+    const glm::vec3 w = g - glm::vec3(f);
+    float d = 0.0f;
+    for (int k = 0; k < 8; ++k)
+      d += ((k & 1) ? w.x : 1 - w.x) * ((k & 2) ? w.y : 1 - w.y) * ((k & 4) ? w.z : 1 - w.z) *
+           voxel(f.x + (k & 1), f.y + ((k >> 1) & 1), f.z + ((k >> 2) & 1));
+    const glm::uvec3 brick = glm::min(glm::uvec3(c) / b, bricks - 1u);
+    ASSERT_LE(d, majorant[(size_t(brick.z) * bricks.y + brick.y) * bricks.x + brick.x] * (1.0f + 1e-6f)) << n;
+  }
+}
+
+// Ratio tracking through the grid along its centre line, against exp(-sigma_t * integral), per
+// channel (a different sigma_t in each), from inside and across the whole grid.
+TEST(GridMedia, RatioTrackingIsUnbiasedAgainstTheExactIntegral) {
+  const glm::vec3 ss(0.3f, 0.8f, 0.1f), sa(0.1f, 0.0f, 0.9f);
+  const GridCase c = ramp_medium(k_ramp, ss, sa);
+  MediaBinding bind(c.media, c.data);
+  const glm::dvec3 st(ss + sa);
+  for (const auto& [x0, x1] : {std::pair{-1.0, 16.0}, std::pair{2.2, 9.7}}) {
+    const glm::vec3 o(float(x0), 0.5f, 0.5f), d(1.0f, 0.0f, 0.0f);
+    const double depth = ramp_depth(k_ramp, x1) - ramp_depth(k_ramp, std::max(x0, 0.0));
+    const int n = 40000;
+    std::mt19937 rng(9);
+    glm::dvec3 sum(0.0), sq(0.0);
+    for (int i = 0; i < n; ++i) {
+      const glm::dvec3 t(gpu::media_transmittance(k_grid, o, d, float(x1 - x0), seed(rng)));
+      sum += t;
+      sq += t * t;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const double mean = sum[k] / n, err = std::sqrt(std::max(1e-30, sq[k] / n - mean * mean) / n);
+      EXPECT_NEAR(mean, std::exp(-st[k] * depth), 4.0 * err + 1e-6) << "from " << x0 << ", channel " << k;
+    }
+  }
+}
+
+// Delta tracking in a grey grid: 40 distance bins plus passing against the exact probabilities.
+TEST(GridMedia, DeltaTrackingDistancesFollowTheTransmittance) {
+  const float sigma = 0.9f;
+  const GridCase c = ramp_medium(k_ramp, glm::vec3(sigma * 0.6f), glm::vec3(sigma * 0.4f));
+  MediaBinding bind(c.media, c.data);
+  const glm::vec3 o(-1.0f, 0.5f, 0.5f), d(1.0f, 0.0f, 0.0f);
+  const float t_max = 16.0f;
+  const int bins = 40, n = 200000;
+  std::vector<double> observed(bins + 1, 0.0), expected(bins + 1, 0.0);
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int i = 0; i < n; ++i) {
+    const gpu::MediumEvent ev = gpu::media_sample(k_grid, o, d, t_max, gpu::hero_channel(u(rng)), seed(rng));
+    const glm::vec3 w = gpu::media_segment_weight(ev);
+    if (!ev.scattered) {
+      observed[bins] += 1.0;
+      ASSERT_NEAR(w.x, 1.0f, 1e-4f);
+      continue;
+    }
+    ASSERT_NEAR(w.x, 0.6f, 1e-4f);  // grey: the albedo
+    observed[std::min(bins - 1, int(ev.t / t_max * bins))] += 1.0;
+  }
+  const auto cdf = [&](double t) { return 1.0 - std::exp(-sigma * ramp_depth(k_ramp, std::max(0.0, t - 1.0))); };
+  for (int b = 0; b < bins; ++b) expected[size_t(b)] = n * (cdf(t_max * (b + 1) / bins) - cdf(t_max * b / bins));
+  expected[bins] = n * (1.0 - cdf(t_max));
+  const test::Chi2Result r = test::chi2_test(observed, expected);
+  EXPECT_GT(r.p_value, 1e-3) << r.summary;
+}
+
+// Chromatic delta tracking weighted by media_segment_weight: E[weight; passed] = T and
+// E[weight; scattered] = integral of T sigma_s = sigma_s / sigma_t (1 - T), per channel.
+TEST(GridMedia, ChromaticDeltaTrackingIsUnbiasedInEveryChannel) {
+  // Optical depths about 1.8, 1.2 and 0.1 across the grid.
+  const glm::vec3 ss(0.09f, 0.02f, 0.005f), sa(0.01f, 0.05f, 0.0f);
+  const GridCase c = ramp_medium(k_ramp, ss, sa);
+  MediaBinding bind(c.media, c.data);
+  const glm::dvec3 st(ss + sa);
+  const glm::vec3 o(-1.0f, 0.5f, 0.5f), d(1.0f, 0.0f, 0.0f);
+  const double depth = ramp_depth(k_ramp, 14.0);
+  const glm::dvec3 t = dexp(-st * depth), scatter = glm::dvec3(ss) / st * (1.0 - t);
+  const int n = 400000;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  glm::dvec3 pass_sum(0.0), pass_sq(0.0), scatter_sum(0.0), scatter_sq(0.0);
+  for (int i = 0; i < n; ++i) {
+    const gpu::MediumEvent ev = gpu::media_sample(k_grid, o, d, 16.0f, gpu::hero_channel(u(rng)), seed(rng));
+    const glm::dvec3 w(gpu::media_segment_weight(ev));
+    ASSERT_TRUE(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z));
+    (ev.scattered ? scatter_sum : pass_sum) += w;
+    (ev.scattered ? scatter_sq : pass_sq) += w * w;
+  }
+  for (int k = 0; k < 3; ++k) {
+    const double mp = pass_sum[k] / n, ms = scatter_sum[k] / n;
+    const double ep = std::sqrt((pass_sq[k] / n - mp * mp) / n), es = std::sqrt((scatter_sq[k] / n - ms * ms) / n);
+    EXPECT_NEAR(mp, t[k], 4.0 * ep + 1e-9) << "pass, channel " << k;
+    EXPECT_NEAR(ms, scatter[k], 4.0 * es + 1e-9) << "scatter, channel " << k;
+  }
 }
 
 // --- Henyey-Greenstein --------------------------------------------------------------------------

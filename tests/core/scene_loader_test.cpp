@@ -686,7 +686,9 @@ TEST_F(SceneLoader, BadMediaNameTheFieldAndTheProblem) {
   EXPECT_CONTAINS(media_error(R"([{"name": "air", "sigma_s": 1}, {"sigma_a": 1, "box": {"min": [0, 0, 0], "max": [1, 1, 1]}}])"),
                   at_scene("media[1]: overlaps 'air' (media[0])"));
   EXPECT_CONTAINS(media_error(R"([{"sigma_s": 1, "density": {"file": "cloud.vdb"}}])"),
-                  at_scene("media[0].density: not supported yet: heterogeneous media (density grids)"));
+                  at_scene("media[0].density.file: cannot open 'cloud.vdb' (resolved to "));
+  EXPECT_EQ(media_error(R"([{"sigma_s": 1, "density": {"grid": "density"}}])"),
+            at_scene("media[0].density: missing required key 'file'"));
   EXPECT_CONTAINS(media_error(R"([{"sigma_s": 1, "mesh": "ball.obj"}])"),
                   at_scene("media[0].mesh: not supported yet: media bounded by a mesh"));
   std::string nine = "[";

@@ -96,6 +96,31 @@ TEST_F(MediaGpu, MatchesTheCpuTwinOnTheFogRoom) {
   EXPECT_FALSE(has_kernel(gpu, "passes/pathtrace"));
 }
 
+// The generated cloud (a density grid): delta and ratio tracking give the GPU and the CPU the same
+// samples, and only this scene's media pipeline compiles the grid code (spec constant 18).
+TEST_F(MediaGpu, MatchesTheCpuTwinOnTheCloud) {
+  const Scene s = load_scene(resolve_scene_path("cloud"));
+  ASSERT_EQ(scene_features(s).media_grid_count, 1u);
+  const RenderOptions o = small(s, 20, 2, 16);
+  const RenderResult gpu = render(s, o);
+  const RenderResult cpu = render_cpu(s, o);
+  size_t differing = 0;
+  for (size_t i = 0; i < gpu.color.size(); ++i)
+    differing += std::fabs(gpu.color[i] - cpu.color[i]) > 1e-3f * std::max(1.0f, std::fabs(cpu.color[i]));
+  EXPECT_LE(differing, gpu.color.size() / 50);
+  expect_finite_in(gpu.color, 0.0f, 1e4f);
+  EXPECT_GT(channel_mean(gpu.volume, 0).mean, 0.0);
+  ASSERT_FALSE(gpu.compiled.empty());
+  bool grid_kernel = false;
+  for (const CompiledPipeline& c : gpu.compiled)
+    grid_kernel = grid_kernel || (c.kernel == "passes/pathtrace_media" && c.constants.find("18=1") != std::string::npos);
+  EXPECT_TRUE(grid_kernel);
+  // The fog room's media are homogeneous: its media kernel is built without the grid code.
+  const Scene fog = load_scene(resolve_scene_path("fog-room"));
+  for (const CompiledPipeline& c : render(fog, small(fog, 8, 1, 4)).compiled)
+    EXPECT_EQ(c.constants.find("18="), std::string::npos) << c.kernel << " " << c.constants;
+}
+
 // Albedo 1 inside walls that emit 1: the radiance is 1 everywhere (core/media_test.cpp derives it).
 TEST_F(MediaGpu, AConservativeMediumIsAFurnace) {
   const Scene s = enclosure(R"({"sigma_s": [0.5, 1.0, 2.0], "g": 0.6})");
