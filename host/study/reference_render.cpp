@@ -21,6 +21,7 @@ ReferenceImage render_reference(vk::Context& ctx, vk::PipelineLibrary& pipelines
   ref.color = r.color;
   ref.direct = r.direct;
   ref.indirect = r.indirect;
+  ref.volume = r.volume;
   ref.color_variance = r.color_variance;
   ref.indirect_variance = r.indirect_variance;
   ref.spp = r.samples_done;

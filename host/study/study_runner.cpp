@@ -85,6 +85,11 @@ Measured measure(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& 
     const uint32_t n = static_cast<uint32_t>(glossy.size() / 3);
     run.glossy = compare_images({&glossy, n, 1, 3}, {&glossy_ref, n, 1, 3}, glossy_var.empty() ? nullptr : &glossy_var);
   }
+  // Scenes with media: the light they scatter to the camera (issue #18's target part).
+  if (!r.volume.empty() && r.volume.size() == ref.volume.size()) {
+    run.finite = run.finite && all_finite(r.volume);
+    run.volume = compare_images({&r.volume, r.width, r.height, 3}, {&ref.volume, ref.width, ref.height, 3}, nullptr);
+  }
   return m;
 }
 
@@ -137,11 +142,13 @@ struct PlannedRun {
   double value;
 };
 
-std::vector<PlannedRun> plan(const StudyLadders& ladders, bool hard, const std::vector<std::string>& only, bool glossy) {
+std::vector<PlannedRun> plan(const StudyLadders& ladders, bool hard, const std::vector<std::string>& only, bool glossy,
+                             bool media) {
   std::vector<PlannedRun> runs;
   for (const StudyMethod& m : study_methods()) {
     if (!only.empty() && std::find(only.begin(), only.end(), m.id) == only.end()) continue;
     if (m.glossy_only && !glossy) continue;  // on a diffuse scene the same runs as another method
+    if (media && m.family == StudyFamily::Cache) continue;  // no cache renders media yet (docs/media.md)
     if (hard && m.family == StudyFamily::Cache && !m.headline) continue;
     if (m.family == StudyFamily::PathTracer) {
       std::vector<uint32_t> spp = ladders.spp;
@@ -215,8 +222,10 @@ StudyResults run_study(vk::Context& ctx, vk::PipelineLibrary& pipelines, const s
   const uint32_t default_side = settings.quick ? 256 : 512;
 
   size_t total_runs = 0;
-  for (const StudySceneSpec& s : specs)
-    total_runs += plan(ladders, s.hard, settings.methods, scene_features(load_scene(s.file)).has_glossy()).size();
+  for (const StudySceneSpec& s : specs) {
+    const SceneFeatures f = scene_features(load_scene(s.file));
+    total_runs += plan(ladders, s.hard, settings.methods, f.has_glossy(), f.has_media()).size();
+  }
   Progress progress("study", std::max<size_t>(total_runs, 1), "runs", settings.quiet);
   size_t done_runs = 0;
   bool first_scene = true;
@@ -245,6 +254,7 @@ StudyResults run_study(vk::Context& ctx, vk::PipelineLibrary& pipelines, const s
     auto cold_start = [&](StudyFamily family) {
       for (const StudyMethod& m : study_methods()) {
         if (m.glossy_only && !scene_features(scene).has_glossy()) continue;
+        if (m.family == StudyFamily::Cache && scene_features(scene).has_media()) continue;
         if (m.family != family || (!settings.methods.empty() && std::find(settings.methods.begin(),
                                                                            settings.methods.end(), m.id) ==
                                                                      settings.methods.end()))
@@ -292,7 +302,8 @@ StudyResults run_study(vk::Context& ctx, vk::PipelineLibrary& pipelines, const s
     size_t headline_index = SIZE_MAX;
     std::vector<std::pair<float, uint64_t>> tried;  // (a, records) of the current method
     std::string tried_method;
-    for (const PlannedRun& p : plan(ladders, spec.hard, settings.methods, scene_features(scene).has_glossy())) {
+    for (const PlannedRun& p :
+         plan(ladders, spec.hard, settings.methods, scene_features(scene).has_glossy(), scene_features(scene).has_media())) {
       if (interrupt_requested()) break;
       RenderOptions o = base;
       o.seed = 1 + uint32_t(out.runs.size());

@@ -29,7 +29,9 @@ const uint k_no_medium = 0xffffffffu;
 const uint k_no_grid = 0xffffffffu;
 // Bounds on the tracking loops (lavapipe also caps a loop at 65535 iterations): tentative
 // collisions per brick, and bricks per ray. Majorants per brick keep the first near the brick's
-// optical thickness; reaching it would end the segment early (docs/media.md).
+// optical thickness; a walk that reaches it ends its path (delta tracking) or is opaque (ratio
+// tracking): a bias toward dark, never toward light (docs/media.md). The loader refuses grids a
+// ray could cross in more bricks than the second (scene/media_reader.cpp).
 const uint k_max_collisions_per_brick = 256u;
 const uint k_max_bricks_per_ray = 512u;
 const float k_inv_four_pi = 0.07957747154594767f;
@@ -113,7 +115,8 @@ INLINE BrickWalk brick_walk_start(GpuMedium m, vec3 origin, vec3 dir, float t0, 
   vec3 inv = vec3(1.0f / nonzero(qd.x), 1.0f / nonzero(qd.y), 1.0f / nonzero(qd.z));
   vec3 face = vec3(float(w.cell.x + (w.step.x > 0 ? 1 : 0)), float(w.cell.y + (w.step.y > 0 ? 1 : 0)),
                    float(w.cell.z + (w.step.z > 0 ? 1 : 0)));
-  w.t_next = vec3(t0) + (face - q) * inv;
+  // Never behind the start (rounding can put q just past the clamped cell).
+  w.t_next = max(vec3(t0) + (face - q) * inv, vec3(t0));
   w.t_delta = abs(inv);
   w.t = t0;
   w.t_end = t1;
@@ -158,11 +161,13 @@ INLINE vec3 grid_transmittance(GpuMedium m, vec3 origin, vec3 dir, float t0, flo
     float exit = brick_exit(w);
     float majorant = brick_majorant(m, w) * sigma_max;
     float t = w.t;
-    for (uint k = 0u; k < k_max_collisions_per_brick && majorant > 0.0f; ++k) {
-      t -= log(1.0f - media_random(state)) / majorant;
-      if (t >= exit) break;
-      tr *= max(vec3(0.0f), vec3(1.0f) - medium_density(m, origin + t * dir) * sigma_t / majorant);
+    bool left_brick = !(majorant > 0.0f);
+    for (uint k = 0u; k < k_max_collisions_per_brick && !left_brick; ++k) {
+      t += max(0.0f, -log(1.0f - media_random(state))) / majorant;
+      left_brick = t >= exit;
+      if (!left_brick) tr *= max(vec3(0.0f), vec3(1.0f) - medium_density(m, origin + t * dir) * sigma_t / majorant);
     }
+    if (!left_brick) return vec3(0.0f);  // the collision cap: opaque rather than an unfinished estimate
     if (!(max(tr.x, max(tr.y, tr.z)) > 0.0f) || !brick_walk_next(m, w)) break;
   }
   return tr;
@@ -214,13 +219,15 @@ INLINE void grid_flight(GpuMedium m, uint index, vec3 origin, vec3 dir, float t0
     vec3 majorant = brick_majorant(m, w) * sigma_t;
     float mh = channel_of(majorant, hero);
     float t = w.t;
-    for (uint k = 0u; k < k_max_collisions_per_brick; ++k) {
-      float step = mh > 0.0f ? -log(1.0f - media_random(state)) / mh : k_ray_far;
+    bool left_brick = false;
+    for (uint k = 0u; k < k_max_collisions_per_brick && !left_brick; ++k) {
+      float step = mh > 0.0f ? max(0.0f, -log(1.0f - media_random(state))) / mh : k_ray_far;
       if (t + step >= exit) {
         vec3 t_maj = exp3(-majorant * (exit - t));
         ev.f *= t_maj;
         ev.pdf *= t_maj;
-        break;
+        left_brick = true;
+        continue;
       }
       t += step;
       vec3 t_maj = exp3(-majorant * step);
@@ -243,6 +250,10 @@ INLINE void grid_flight(GpuMedium m, uint index, vec3 origin, vec3 dir, float t0
         ev.pdf /= ph;
       }
     }
+    if (!left_brick) {  // the collision cap: the path ends here rather than leave the brick unfinished
+      ev.f = vec3(0.0f);
+      return;
+    }
     if (!brick_walk_next(m, w)) return;
   }
 }
@@ -263,7 +274,8 @@ INLINE MediumEvent media_sample(uint features, vec3 origin, vec3 dir, float t_ma
   ev.f = vec3(1.0f);
   ev.pdf = vec3(1.0f);
   uint state = seed;
-  float target = -log(1.0f - rng_unit_float(seed));  // the hero's optical depth to scatter at
+  // The hero's optical depth to scatter at (>= 0: a GPU's log may err below 0 just under 1).
+  float target = max(0.0f, -log(1.0f - rng_unit_float(seed)));
   vec3 tau = vec3(0.0f);                              // through homogeneous media so far
   float cursor = 0.0f;
   uint count = scene_medium_count();
@@ -290,7 +302,7 @@ INLINE MediumEvent media_sample(uint features, vec3 origin, vec3 dir, float t_ma
     vec3 sigma_t = medium_sigma_t(m);
     float sh = channel_of(sigma_t, hero);
     float left = target - channel_of(tau, hero);
-    if (sh * (next_span.y - next_span.x) > left) {
+    if (sh > 0.0f && sh * (next_span.y - next_span.x) > left) {
       float t = next_span.x + left / sh;
       tau += sigma_t * (t - next_span.x);
       vec3 tr = exp3(-tau);
@@ -321,8 +333,14 @@ INLINE vec3 media_segment_weight(MediumEvent ev) {
 // The Henyey-Greenstein phase function (1/sr) for the cosine between the direction light travelled
 // and the direction it scatters into (g > 0: forward).
 INLINE float hg_phase(float g, float cos_theta) {
-  float denom = 1.0f + g * g - 2.0f * g * cos_theta;
-  return k_inv_four_pi * (1.0f - g * g) / (denom * sqrt(max(denom, 1e-30f)));
+  // Isotropic where hg_sample samples isotropically, so that sampling and evaluation agree.
+  if (abs(g) < 1e-3f) return k_inv_four_pi;
+  // 1 + g^2 - 2 g cos written as (1 - |g|)^2 + 2 |g| (1 -+ cos): a sum of non-negative terms, so
+  // no cancellation at the peak (cos = sign g), and at least (1 - |g|)^2 > 0 (the loader bounds
+  // |g| by 0.999).
+  float a = abs(g);
+  float denom = (1.0f - a) * (1.0f - a) + 2.0f * a * (1.0f - (g > 0.0f ? cos_theta : -cos_theta));
+  return k_inv_four_pi * (1.0f - g * g) / (denom * sqrt(denom));
 }
 
 // A direction drawn from hg_phase about the travel direction `dir` (unit); its density is

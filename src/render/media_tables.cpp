@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "render/cpu_shading.h"  // shared/media.h with its accessors
 
 namespace icvk {
 

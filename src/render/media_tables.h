@@ -8,12 +8,14 @@
 
 #include "scene/scene.h"
 #include "shared/types.h"
+#include "render/cpu_shading.h"  // shared/media.h
 
 namespace icvk {
 
 // Voxels per brick side of the majorant grid: delta tracking samples tentative collisions at a
 // brick's majorant, so a smaller brick follows the density more closely and walks more bricks.
-inline constexpr uint32_t k_media_brick_voxels = 8;
+inline constexpr uint32_t k_media_brick_voxels = k_grid_brick_voxels;
+static_assert(k_max_grid_bricks_per_ray == gpu::k_max_bricks_per_ray, "the loader's brick bound is the kernels' walk");
 
 // Appends the media of `scene` (table origin `origin`) to `media` and their grids to `data`.
 void append_media_tables(const Scene& scene, const glm::dvec3& origin, std::vector<gpu::GpuMedium>& media,

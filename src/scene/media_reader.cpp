@@ -1,5 +1,6 @@
 #include "scene/media_reader.h"
 
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -51,7 +52,8 @@ Medium read_medium(const JsonValue& value, size_t index, const std::filesystem::
   if (const auto v = o.find("sigma_s")) m.sigma_s = v->color(0.0f, k_infinity);
   if (const auto v = o.find("sigma_a")) m.sigma_a = v->color(0.0f, k_infinity);
   if (!o.find("sigma_s") && !o.find("sigma_a")) value.fail("a medium needs 'sigma_s' or 'sigma_a' (1 / scene unit)");
-  if (const auto v = o.find("g")) m.g = v->number_in(-1.0, 1.0, true, true);
+  // |g| up to 0.999: nearer 1 the lobe is a spike that float can neither evaluate nor sample.
+  if (const auto v = o.find("g")) m.g = v->number_in(-0.999, 0.999);
   if (const auto b = o.find("box")) {
     const JsonObject box = b->object({"min", "max"});
     m.bounds = MediumBounds::box;
@@ -66,10 +68,21 @@ Medium read_medium(const JsonValue& value, size_t index, const std::filesystem::
     glm::vec3 lo, hi;
     m.density = read_density(*d, json_dir, lo, hi);
     if (m.bounds != MediumBounds::box) {
+      if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) d->fail("the grid's extent is too small to represent in float");
       m.bounds = MediumBounds::box;
       m.box_min = lo;
       m.box_max = hi;
     }
+    // A ray crosses at most bx + by + bz bricks: the kernels' walk must never stop short.
+    const glm::uvec3 bricks = (m.density.dims + glm::uvec3(k_grid_brick_voxels - 1)) / k_grid_brick_voxels;
+    if (bricks.x + bricks.y + bricks.z > k_max_grid_bricks_per_ray) {
+      d->fail("the grid is " + std::to_string(m.density.dims.x) + "x" + std::to_string(m.density.dims.y) + "x" +
+              std::to_string(m.density.dims.z) + " voxels: a ray could cross " +
+              std::to_string(bricks.x + bricks.y + bricks.z) + " of its " + std::to_string(k_grid_brick_voxels) +
+              "^3-voxel bricks, more than the " + std::to_string(k_max_grid_bricks_per_ray) + " the kernels walk");
+    }
+    const float peak = m.density.max_value * std::max(m.sigma_t().x, std::max(m.sigma_t().y, m.sigma_t().z));
+    if (!(peak < 1e30f)) d->fail("the grid's largest density times sigma_s + sigma_a is not finite");
   }
   return m;
 }
@@ -83,8 +96,14 @@ std::vector<Medium> read_media(const JsonValue& value, const std::filesystem::pa
                " are supported");
   }
   std::vector<Medium> media;
+  uint64_t voxels = 0;
   for (size_t i = 0; i < items.size(); ++i) {
     Medium m = read_medium(items[i], i, json_dir);
+    voxels += m.density.values.size();
+    if (voxels > k_max_grid_voxels) {
+      items[i].fail("the density grids hold " + std::to_string(voxels) + " voxels so far, more than the " +
+                    std::to_string(k_max_grid_voxels) + " icvk holds densely in all");
+    }
     for (size_t j = 0; j < media.size(); ++j) {
       if (overlap(m, media[j])) {
         items[i].fail("overlaps '" + media[j].name + "' (media[" + std::to_string(j) +

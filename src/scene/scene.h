@@ -103,7 +103,11 @@ struct DensityGrid {
   float max_value = 0.0f;
   bool empty() const { return values.empty(); }
 };
-inline constexpr uint64_t k_max_grid_voxels = uint64_t{1} << 24;  // 64 MiB of floats
+inline constexpr uint64_t k_max_grid_voxels = uint64_t{1} << 24;  // 64 MiB of floats, over all grids
+// The kernels' majorant bricks (voxels a side) and the most bricks their walk takes along a ray
+// (shared/media.h k_max_bricks_per_ray; render/media_tables.h k_media_brick_voxels).
+inline constexpr uint32_t k_grid_brick_voxels = 8;
+inline constexpr uint32_t k_max_grid_bricks_per_ray = 512;
 
 struct Medium {
   std::string name;          // "fog", for messages and --stats

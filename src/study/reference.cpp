@@ -34,6 +34,7 @@ LayeredImage reference_to_exr(const ReferenceImage& ref) {
                {"indirect", 3, ref.indirect},
                {"variance", 3, ref.color_variance},
                {"indirect_variance", 3, ref.indirect_variance}};
+  if (!ref.volume.empty()) im.layers.push_back({"volume", 3, ref.volume});
   auto& a = im.attributes;
   a["icvk.version"] = version();
   a["icvk.reference.key"] = ref.key;
@@ -89,6 +90,7 @@ ReferenceImage reference_from_exr(const LayeredImage& im, const std::filesystem:
   r.indirect = layer(im, "indirect", path);
   r.color_variance = layer(im, "variance", path);
   r.indirect_variance = layer(im, "indirect_variance", path);
+  if (im.find("volume")) r.volume = layer(im, "volume", path);
   r.spp = number<uint32_t>(im, "icvk.reference.spp", path);
   r.seed = number<uint32_t>(im, "icvk.reference.seed", path);
   r.rel_std_error = number<double>(im, "icvk.reference.rel_std_error", path);

@@ -30,6 +30,7 @@ struct ReferenceSettings {
 struct ReferenceImage {
   uint32_t width = 0, height = 0;
   std::vector<float> color, direct, indirect;             // RGB means
+  std::vector<float> volume;                              // RGB mean of the light media scatter (scenes with media; else empty)
   std::vector<float> color_variance, indirect_variance;   // RGB, variance of the mean
   uint32_t spp = 0, seed = 0;
   double rel_std_error = 0.0;  // reached
@@ -40,7 +41,8 @@ struct ReferenceImage {
   bool pixel_centres = false;
 };
 
-// The EXR: layers "" (colour), "direct", "indirect", "variance", "indirect_variance"; header
+// The EXR: layers "" (colour), "direct", "indirect", "variance", "indirect_variance", and in a
+// scene with media "volume"; header
 // attributes icvk.reference.{key,spp,seed,rel_std_error,max_depth,rr_start_depth,scene,wall_ms,pixels}
 // (pixels: "centres" or "jittered"; the key covers it too).
 LayeredImage reference_to_exr(const ReferenceImage& ref);

@@ -62,7 +62,10 @@ double PathTracerCurve::error_at_time(double time_ms, bool& extrapolated) const 
 }
 
 double study_error(const StudyRun& run, ErrorPart part) {
-  const ImageMetrics& m = part == ErrorPart::Full ? run.full : part == ErrorPart::Indirect ? run.indirect : run.glossy;
+  const ImageMetrics& m = part == ErrorPart::Full       ? run.full
+                          : part == ErrorPart::Indirect ? run.indirect
+                          : part == ErrorPart::Glossy   ? run.glossy
+                                                        : run.volume;
   return m.has_variance ? m.nrmse_corrected : m.nrmse;
 }
 
@@ -90,7 +93,10 @@ std::string describe(const StudyRun& r) {
 }
 
 std::string part_name(ErrorPart part) {
-  return part == ErrorPart::Full ? "the image" : part == ErrorPart::Indirect ? "the indirect light" : "the light glossy surfaces reflect";
+  return part == ErrorPart::Full       ? "the image"
+         : part == ErrorPart::Indirect ? "the indirect light"
+         : part == ErrorPart::Glossy   ? "the light glossy surfaces reflect"
+                                       : "the light media scatter";
 }
 
 // "At 2.10 % relative RMSE of the image, IC ... (a = 0.40, 2589 records) takes 3.1 s; the path tracer
@@ -194,6 +200,21 @@ void analyse_study_scene(StudyScene& scene) {
     scene.findings.push_back("Best run of " + method + ": " +
                              equal_error_sentence(*b.second, ErrorPart::Indirect, indirect, s));
   }
+  // Scenes with media: what the path tracer's light scattered in media costs, the baseline of
+  // issue #18's target (a volume cache at a third of its error at equal time).
+  const StudyRun* fastest = nullptr;
+  const StudyRun* slowest = nullptr;
+  for (const StudyRun& r : scene.runs) {
+    if (r.family != "pt" || r.volume.values == 0) continue;
+    if (!fastest || r.wall_ms < fastest->wall_ms) fastest = &r;
+    if (!slowest || r.wall_ms > slowest->wall_ms) slowest = &r;
+  }
+  if (fastest && slowest != fastest)
+    scene.findings.push_back(
+        format("The light media scatter: the path tracer has %.2f %% relative RMSE at %.2f s (", 100 * study_error(*fastest, ErrorPart::Volume),
+               fastest->wall_ms / 1e3) +
+        describe(*fastest) + format(") and %.2f %% at %.2f s (", 100 * study_error(*slowest, ErrorPart::Volume), slowest->wall_ms / 1e3) +
+        describe(*slowest) + "); no cache renders media yet (docs/media.md).");
   if (const auto a = accuracy_for_time(scene, ErrorPart::Indirect, 8.0))
     scene.findings.push_back(
         format("Time buys accuracy: the fastest cache run (%.2f s) has %.2f %% relative RMSE of the indirect light; ",

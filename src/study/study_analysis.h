@@ -28,7 +28,7 @@ class PathTracerCurve {
 };
 
 // Glossy: the image on the glossy surfaces alone (the light they reflect; issue #17's measure).
-enum class ErrorPart { Full, Indirect, Glossy };
+enum class ErrorPart { Full, Indirect, Glossy, Volume };
 
 // The Pareto frontier of (time, error) points: by time, each point with a lower error than every
 // faster one (ties in time keep the lower error). What a method's knobs can buy: the best error at

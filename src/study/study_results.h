@@ -23,6 +23,7 @@ struct StudyRun {
   std::vector<PassTime> passes, host_passes;
   ImageMetrics full, indirect;  // against the reference's image and its indirect part
   ImageMetrics glossy;          // the image on glossy surfaces alone (pixels whose material is glossy; empty: none)
+  ImageMetrics volume;          // the light media scatter to the camera (the volume AOV; empty: no media)
   bool finite = true;           // every value of the image was finite
   bool headline = false;        // the run the headline sentence is about (default settings)
   std::string image, heatmap;   // PNG paths relative to the study directory (some runs only)

@@ -381,6 +381,19 @@ TEST(HenyeyGreenstein, IsNormalizedAndHasMeanCosineG) {
   }
 }
 
+// Near |g| = 0.999 (the loader's bound) the peak stays finite and positive, and below 1e-3 the
+// function is isotropic, as hg_sample samples it there.
+TEST(HenyeyGreenstein, StaysFiniteAtThePeakAndIsIsotropicForTinyG) {
+  for (float g : {0.999f, -0.999f, 0.99f}) {
+    const float peak = gpu::hg_phase(g, g > 0 ? 1.0f : -1.0f);
+    EXPECT_TRUE(std::isfinite(peak) && peak > 0.0f) << g;
+    // (1 + g) / (4 pi (1 - g)^2), relative to float's rounding of 1 - g.
+    EXPECT_NEAR(peak, (1.0 + std::abs(g)) / (4.0 * M_PI * (1.0 - std::abs(g)) * (1.0 - std::abs(g))), 1e-3 * peak) << g;
+  }
+  EXPECT_EQ(gpu::hg_phase(5e-4f, 0.9f), gpu::k_inv_four_pi);
+  EXPECT_EQ(gpu::hg_phase(-5e-4f, -0.9f), gpu::k_inv_four_pi);
+}
+
 // Samples about an arbitrary travel direction: the cosine's histogram against the phase function
 // integrated over each bin, and the azimuth uniform about the direction.
 TEST(HenyeyGreenstein, SamplesFollowThePhaseFunction) {

@@ -672,8 +672,8 @@ TEST_F(SceneLoader, BadMediaNameTheFieldAndTheProblem) {
   };
   EXPECT_EQ(media_error(R"([{"sigma_s": -0.1}])"), at_scene("media[0].sigma_s: must be >= 0, got -0.1"));
   EXPECT_EQ(media_error(R"([{"sigma_a": [0, 1e39, 0]}])"), at_scene("media[0].sigma_a[1]: must be within float range, got 1e+39"));
-  EXPECT_EQ(media_error(R"([{"sigma_s": 1, "g": 1}])"), at_scene("media[0].g: must be in (-1, 1), got 1"));
-  EXPECT_EQ(media_error(R"([{"sigma_s": 1, "g": -1.5}])"), at_scene("media[0].g: must be in (-1, 1), got -1.5"));
+  EXPECT_EQ(media_error(R"([{"sigma_s": 1, "g": 1}])"), at_scene("media[0].g: must be in [-0.999, 0.999], got 1"));
+  EXPECT_EQ(media_error(R"([{"sigma_s": 1, "g": -0.9999}])"), at_scene("media[0].g: must be in [-0.999, 0.999], got -0.9999"));
   EXPECT_EQ(media_error(R"([{"g": 0.5}])"), at_scene("media[0]: a medium needs 'sigma_s' or 'sigma_a' (1 / scene unit)"));
   EXPECT_EQ(media_error(R"([{"sigma_s": 1, "box": {"min": [0, 0, 0], "max": [1, 0, 1]}}])"),
             at_scene("media[0].box.max: must exceed 'min' in every axis"));

@@ -2,6 +2,8 @@
 // the record-budget search, the reference file and the study's output files.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -197,6 +199,31 @@ TEST(StudyAnalysis, SaysWhatEightTimesTheFastestCacheRunsTimeBuys) {
   EXPECT_FALSE(icvk::accuracy_for_time(scene, icvk::ErrorPart::Indirect, 8.0).has_value());
 }
 
+// A scene with media (path tracer runs only, for now): the finding gives the cost of the light
+// the media scatter at the fastest and the slowest run.
+TEST(StudyAnalysis, StatesThePathTracersErrorOfTheLightMediaScatter) {
+  StudyScene scene;
+  for (const auto& [spp, ms, error] : {std::tuple{4u, 100.0, 0.8}, std::tuple{64u, 1600.0, 0.2}, std::tuple{16u, 400.0, 0.4}}) {
+    StudyRun r;
+    r.method = r.label = "pt";
+    r.family = "pt";
+    r.knob = "spp";
+    r.spp = spp;
+    r.wall_ms = ms;
+    r.full.nrmse = r.indirect.nrmse = error / 2;
+    r.volume.nrmse = error;
+    r.volume.values = 300;
+    scene.runs.push_back(r);
+  }
+  analyse_study_scene(scene);
+  bool said = false;
+  for (const std::string& f : scene.findings)
+    said = said || f == "The light media scatter: the path tracer has 80.00 % relative RMSE at 0.10 s (4 spp) and 20.00 % at "
+                        "1.60 s (64 spp); no cache renders media yet (docs/media.md).";
+  EXPECT_TRUE(said) << (scene.findings.empty() ? "no findings" : scene.findings.back());
+  EXPECT_EQ(icvk::study_error(scene.runs[1], icvk::ErrorPart::Volume), 0.2);
+}
+
 TEST(RecordBudget, InterpolatesThePowerLawOfRecordsInAccuracy) {
   // records = 400 a^-1.5 exactly: a budget of 3200 needs a = 0.25.
   auto records = [](double a) { return uint64_t(std::llround(400.0 * std::pow(a, -1.5))); };
@@ -258,6 +285,10 @@ TEST(ReferenceFile, RoundTripsThroughExrAndChecksItsKey) {
   EXPECT_EQ(back.seed, 7u);
   EXPECT_DOUBLE_EQ(back.rel_std_error, 0.0123);
   EXPECT_TRUE(back.pixel_centres);
+  EXPECT_TRUE(back.volume.empty()) << "a scene without media has no volume layer";
+  ref.volume = {0.25f, 0.5f, 0.75f, 1, 1.25f, 1.5f};  // a scene with media
+  write_exr(file, reference_to_exr(ref));
+  EXPECT_EQ(reference_from_exr(read_exr(file), file).volume, ref.volume);
 
   ReferenceSettings s;
   s.rel_error = 0.02;

@@ -174,6 +174,17 @@ TEST_F(MediaGpu, HardCasesStayFiniteAndWithinBounds) {
                                             1e-3 * channel_mean(cpu.color, c).mean);
   }
   {
+    SCOPED_TRACE("a medium that only absorbs red (zero extinction in green and blue): no NaN from the hero channel");
+    const Scene s = enclosure(R"({"sigma_a": [0.5, 0, 0]})");
+    const RenderResult r = render(s, small(s, 16, 16));
+    // A sample's hero-channel MIS weight is at most 3 (docs/media.md); green's mean is 1 (the
+    // walls unattenuated), red's below it.
+    expect_finite_in(r.color, 0.0f, 3.0f);
+    const MeanAndError green = channel_mean(r.color, 1);
+    EXPECT_NEAR(green.mean, 1.0, 4.0 * green.error + 1e-4);
+    EXPECT_LT(channel_mean(r.color, 0).mean, 0.8);
+  }
+  {
     SCOPED_TRACE("an optically thick absorbing slab (depth 30) before a lamp: black, not NaN");
     const Scene s = scene(R"({
       "camera": {"position": [0, 0, 3], "direction": [0, 0, -1], "fov": 40},
