@@ -69,6 +69,30 @@ std::uniform_int_distribution<uint32_t> seed;  // a hash word: the tracking loop
 
 glm::dvec3 dexp(glm::dvec3 v) { return {std::exp(v.x), std::exp(v.y), std::exp(v.z)}; }
 
+// Samples n free flights along (o, d, t_max) in uniformly chosen hero channels and checks, per
+// channel, E[weight; passed] = `passed` and E[weight; scattered] = `scattered` within 4 standard
+// errors (media_segment_weight: one-sample MIS over the channels).
+void expect_unbiased_flights(uint32_t features, glm::vec3 o, glm::vec3 d, float t_max, glm::dvec3 passed,
+                             glm::dvec3 scattered, uint32_t rng_seed) {
+  const int n = 400000;
+  std::mt19937 rng(rng_seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  glm::dvec3 pass_sum(0.0), pass_sq(0.0), scatter_sum(0.0), scatter_sq(0.0);
+  for (int i = 0; i < n; ++i) {
+    const gpu::MediumEvent ev = gpu::media_sample(features, o, d, t_max, gpu::hero_channel(u(rng)), seed(rng));
+    const glm::dvec3 w(gpu::media_segment_weight(ev));
+    ASSERT_TRUE(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z));
+    (ev.scattered ? scatter_sum : pass_sum) += w;
+    (ev.scattered ? scatter_sq : pass_sq) += w * w;
+  }
+  for (int c = 0; c < 3; ++c) {
+    const double mp = pass_sum[c] / n, ms = scatter_sum[c] / n;
+    const double ep = std::sqrt((pass_sq[c] / n - mp * mp) / n), es = std::sqrt((scatter_sq[c] / n - ms * ms) / n);
+    EXPECT_NEAR(mp, passed[c], 4.0 * ep + 1e-9) << "passed, channel " << c;
+    EXPECT_NEAR(ms, scattered[c], 4.0 * es + 1e-9) << "scattered, channel " << c;
+  }
+}
+
 // --- transmittance ---------------------------------------------------------------------------
 
 TEST(MediaTransmittance, IsBeerLambertOverThePartsOfTheRayInsideEachMedium) {
@@ -157,25 +181,7 @@ TEST(MediaSampling, ChromaticWeightsAreUnbiasedInEveryChannel) {
   // Exact: through slab 1 (length 2), a gap, slab 2 (length 1).
   const glm::dvec3 t1 = dexp(-2.0 * st1), t12 = t1 * dexp(-st2);
   const glm::dvec3 scatter = glm::dvec3(ss1) / st1 * (1.0 - t1) + t1 * glm::dvec3(ss2) / st2 * (1.0 - dexp(-st2));
-  const int n = 400000;
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  glm::dvec3 pass_sum(0.0), pass_sq(0.0), scatter_sum(0.0), scatter_sq(0.0);
-  for (int i = 0; i < n; ++i) {
-    const gpu::MediumEvent ev = gpu::media_sample(k_media, o, d, t_max, gpu::hero_channel(u(rng)), seed(rng));
-    const glm::dvec3 w(gpu::media_segment_weight(ev));
-    ASSERT_TRUE(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z));
-    glm::dvec3& sum = ev.scattered ? scatter_sum : pass_sum;
-    glm::dvec3& sq = ev.scattered ? scatter_sq : pass_sq;
-    sum += w;
-    sq += w * w;
-  }
-  for (int c = 0; c < 3; ++c) {
-    const double mp = pass_sum[c] / n, ms = scatter_sum[c] / n;
-    const double ep = std::sqrt((pass_sq[c] / n - mp * mp) / n), es = std::sqrt((scatter_sq[c] / n - ms * ms) / n);
-    EXPECT_NEAR(mp, t12[c], 4.0 * ep + 1e-9) << "pass, channel " << c;
-    EXPECT_NEAR(ms, scatter[c], 4.0 * es + 1e-9) << "scatter, channel " << c;
-  }
+  expect_unbiased_flights(k_media, o, d, t_max, t12, scatter, 11);
 }
 
 TEST(MediaSampling, ASegmentOutsideEveryMediumPassesWithWeightOne) {
@@ -345,23 +351,7 @@ TEST(GridMedia, ChromaticDeltaTrackingIsUnbiasedInEveryChannel) {
   const glm::vec3 o(-1.0f, 0.5f, 0.5f), d(1.0f, 0.0f, 0.0f);
   const double depth = ramp_depth(k_ramp, 14.0);
   const glm::dvec3 t = dexp(-st * depth), scatter = glm::dvec3(ss) / st * (1.0 - t);
-  const int n = 400000;
-  std::mt19937 rng(17);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  glm::dvec3 pass_sum(0.0), pass_sq(0.0), scatter_sum(0.0), scatter_sq(0.0);
-  for (int i = 0; i < n; ++i) {
-    const gpu::MediumEvent ev = gpu::media_sample(k_grid, o, d, 16.0f, gpu::hero_channel(u(rng)), seed(rng));
-    const glm::dvec3 w(gpu::media_segment_weight(ev));
-    ASSERT_TRUE(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z));
-    (ev.scattered ? scatter_sum : pass_sum) += w;
-    (ev.scattered ? scatter_sq : pass_sq) += w * w;
-  }
-  for (int k = 0; k < 3; ++k) {
-    const double mp = pass_sum[k] / n, ms = scatter_sum[k] / n;
-    const double ep = std::sqrt((pass_sq[k] / n - mp * mp) / n), es = std::sqrt((scatter_sq[k] / n - ms * ms) / n);
-    EXPECT_NEAR(mp, t[k], 4.0 * ep + 1e-9) << "pass, channel " << k;
-    EXPECT_NEAR(ms, scatter[k], 4.0 * es + 1e-9) << "scatter, channel " << k;
-  }
+  expect_unbiased_flights(k_grid, o, d, 16.0f, t, scatter, 17);
 }
 
 // --- Henyey-Greenstein --------------------------------------------------------------------------
