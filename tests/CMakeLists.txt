@@ -55,6 +55,11 @@ add_executable(icvk_core_tests
   core/vdb_reader_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The VDB reader's test writes its grids with OpenVDB: optimizing its instrumented templates took
+# the sanitizer build 114 s of compiler time, 46 s without optimization (the test runs in 0.1 s).
+if(ICVK_SANITIZE AND NOT ICVK_FUZZ)
+  set_source_files_properties(core/vdb_reader_test.cpp PROPERTIES COMPILE_OPTIONS -O0)
+endif()
 target_link_libraries(icvk_core_tests PRIVATE icvk_core GTest::gtest_main nlohmann_json::nlohmann_json icvk_openvdb)
 target_compile_definitions(icvk_core_tests PRIVATE ICVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ICVK_BENCH_SCENE="${CMAKE_BINARY_DIR}/assets/bench-large.json")
 add_dependencies(icvk_core_tests icvk_bench_scene)

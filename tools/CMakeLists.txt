@@ -21,6 +21,12 @@ add_custom_target(icvk_bench_scene ALL
 add_executable(icvk_make_cloud make_cloud.cpp)
 target_link_libraries(icvk_make_cloud PRIVATE icvk_openvdb)
 icvk_warnings(icvk_make_cloud)
+# A generator, not code under test: unsanitized, since instrumenting OpenVDB's templates cost the
+# sanitizer build 69 s of compiler time for a program that only writes an asset.
+if(ICVK_SANITIZE AND NOT ICVK_FUZZ)
+  target_compile_options(icvk_make_cloud PRIVATE -fno-sanitize=all)
+  target_link_options(icvk_make_cloud PRIVATE -fno-sanitize=all)
+endif()
 add_custom_command(
   OUTPUT ${ICVK_BENCH_SCENE_DIR}/cloud.vdb ${ICVK_BENCH_SCENE_DIR}/cloud.json
   COMMAND icvk_make_cloud ${ICVK_BENCH_SCENE_DIR}
