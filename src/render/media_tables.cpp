@@ -41,8 +41,7 @@ std::vector<float> brick_majorants(const DensityGrid& grid, uint32_t brick_voxel
 void append_media_tables(const Scene& scene, const glm::dvec3& origin, std::vector<gpu::GpuMedium>& media,
                          std::vector<float>& data) {
   for (const Medium& m : scene.media) {
-    if (!(glm::max(m.sigma_t().x, glm::max(m.sigma_t().y, m.sigma_t().z)) > 0.0f)) continue;
-    if (m.heterogeneous() && !(m.density.max_value > 0.0f)) continue;
+    if (!m.participates()) continue;
     gpu::GpuMedium g{};
     g.sigma_s = m.sigma_s;
     g.sigma_a = m.sigma_a;

@@ -80,7 +80,7 @@ SceneFeatures scene_features(const Scene& scene) {
   f.has_normal_maps = f.has_normal_maps && f.has_textures && !scene.tangents.empty();
   f.has_shading_normals = !scene.normals.empty();
   for (const Medium& m : scene.media) {
-    if (!any_positive(m.sigma_t()) || (m.heterogeneous() && !(m.density.max_value > 0.0f))) continue;
+    if (!m.participates()) continue;
     ++f.media_count;
     if (m.heterogeneous()) ++f.media_grid_count;
   }

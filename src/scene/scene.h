@@ -119,6 +119,11 @@ struct Medium {
   DensityGrid density;                      // empty: homogeneous (always with MediumBounds::box)
   glm::vec3 sigma_t() const { return sigma_s + sigma_a; }
   bool heterogeneous() const { return !density.empty(); }
+  // It scatters or absorbs somewhere: a medium that does not is no feature and has no GPU entry.
+  bool participates() const {
+    const glm::vec3 t = sigma_t();
+    return glm::max(t.x, glm::max(t.y, t.z)) > 0.0f && (!heterogeneous() || density.max_value > 0.0f);
+  }
 };
 inline constexpr size_t k_max_scene_media = 8;  // shared/media.h k_max_media
 

@@ -19,6 +19,7 @@
 #include "render/media_tables.h"
 #include "scene/scene_loader.h"
 #include "support/chi2.h"
+#include "support/image_stats.h"
 #include "util/gauss_legendre.h"
 
 namespace icvk {
@@ -441,18 +442,6 @@ class MediaRender : public ::testing::Test {
     o.pixel_centres = centres;
     return render_cpu(s, o);
   }
-  // Mean of channel c over the image, and its standard error from the pixels' spread.
-  static std::pair<double, double> image_mean(const std::vector<float>& rgb, int c) {
-    const size_t n = rgb.size() / 3;
-    double sum = 0.0, sq = 0.0;
-    for (size_t i = 0; i < n; ++i) {
-      sum += rgb[3 * i + size_t(c)];
-      sq += double(rgb[3 * i + size_t(c)]) * rgb[3 * i + size_t(c)];
-    }
-    const double mean = sum / double(n);
-    return {mean, std::sqrt(std::max(0.0, sq / double(n) - mean * mean) / double(n))};
-  }
-
   fs::path dir_;
 };
 
@@ -468,12 +457,12 @@ TEST_F(MediaRender, AConservativeMediumInAnEmittingEnclosureIsAFurnace) {
     })");
     const RenderResult r = render(s, 12, 12, 128, 64, false);
     for (int c = 0; c < 3; ++c) {
-      const auto [mean, err] = image_mean(r.color, c);
+      const auto [mean, err] = test::channel_mean(r.color, c);
       EXPECT_NEAR(mean, 1.0, std::max(4.0 * err, 0.004)) << "g " << g << " channel " << c;
     }
     // The light that reaches the camera is mostly scattered: the volume AOV holds it.
     ASSERT_EQ(r.volume.size(), r.color.size());
-    EXPECT_GT(image_mean(r.volume, 2).first, 0.5) << g;
+    EXPECT_GT(test::channel_mean(r.volume, 2).mean, 0.5) << g;
   }
 }
 
@@ -503,7 +492,7 @@ TEST_F(MediaRender, AnAbsorbingSlabAttenuatesALampByBeerLambertPerChannel) {
     }
   }
   for (int c = 0; c < 3; ++c) {
-    const auto [mean, err] = image_mean(r.color, c);
+    const auto [mean, err] = test::channel_mean(r.color, c);
     double expected = 0.0;
     for (uint32_t y = 0; y < h; ++y)
       for (uint32_t x = 0; x < w; ++x) {
@@ -513,7 +502,7 @@ TEST_F(MediaRender, AnAbsorbingSlabAttenuatesALampByBeerLambertPerChannel) {
     EXPECT_NEAR(mean, expected, 4.0 * err + 1e-4) << c;
   }
   // Nothing scatters: the volume AOV is black.
-  EXPECT_EQ(image_mean(r.volume, 0).first, 0.0);
+  EXPECT_EQ(test::channel_mean(r.volume, 0).mean, 0.0);
 }
 
 // Single scattering (max_depth 1) of a square lamp above a slab of anisotropic medium, seen along
@@ -554,7 +543,7 @@ TEST_F(MediaRender, SingleScatteringMatchesQuadrature) {
     }
   }
   for (int c = 0; c < 3; ++c) {
-    const auto [mean, err] = image_mean(r.color, c);
+    const auto [mean, err] = test::channel_mean(r.color, c);
     EXPECT_NEAR(mean, expected[c], 4.0 * err + 0.002 * expected[c]) << c;
     EXPECT_LT(err, 0.01 * expected[c]) << c;  // the bound above is tight
   }
