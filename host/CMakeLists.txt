@@ -21,7 +21,7 @@ icvk_host_layer(icvk_render render/gpu_bvh_buffers.cpp render/ray_tracer.cpp ren
 target_link_libraries(icvk_render PUBLIC icvk_vk PRIVATE icvk_pass_shaders)
 
 # The irradiance cache's GPU build and render.
-icvk_host_layer(icvk_ic ic/cache_builder.cpp ic/ic_render.cpp ic/radiance_tables.cpp)
+icvk_host_layer(icvk_ic ic/cache_builder.cpp ic/ic_render.cpp ic/radiance_tables.cpp ic/volume_cache.cpp)
 target_link_libraries(icvk_ic PUBLIC icvk_render)
 
 # The method table and render_gpu: every method, per-pixel sample or cache.

@@ -25,7 +25,9 @@ set(ICVK_PASS_SHADERS
   passes/rc_select.comp
   passes/rc_sample.comp
   passes/rc_splat.comp
-  passes/rc_resolve.comp)
+  passes/rc_resolve.comp
+  passes/vc_gather.comp
+  passes/vc_march.comp)
 
 # Kernels used only by tests: embedded into the test binaries, never into icvk.
 set(ICVK_TEST_SHADERS

@@ -19,7 +19,7 @@ add_library(icvk_core STATIC
   accel/bvh_build.cpp
   accel/gpu_bvh.cpp
   accel/cpu_trace.cpp
-  render/frame_setup.cpp render/scene_tables.cpp render/media_tables.cpp render/texture_tables.cpp render/texture_ranges.cpp render/render_types.cpp render/render_output.cpp render/cpu_renderer.cpp
+  render/frame_setup.cpp render/scene_tables.cpp render/media_tables.cpp render/texture_tables.cpp render/texture_ranges.cpp render/volume_records.cpp render/render_types.cpp render/render_output.cpp render/cpu_renderer.cpp
   ic/ic_settings.cpp ic/cache_build_steps.cpp ic/cpu_cache.cpp ic/record_overlay.cpp
   ic/cache_file.cpp ic/cache_compat.cpp
   rc/bsdf_projection.cpp rc/hsh_rotation.cpp rc/record_reads.cpp

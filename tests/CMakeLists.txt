@@ -53,6 +53,7 @@ add_executable(icvk_core_tests
   core/rc_rotate_test.cpp
   core/media_test.cpp
   core/vdb_reader_test.cpp
+  core/volume_cache_test.cpp
   support/chi2.cpp)
 target_include_directories(icvk_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The VDB reader's test writes its grids with OpenVDB: optimizing its instrumented templates took

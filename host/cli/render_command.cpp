@@ -162,7 +162,8 @@ void write_image(const fs::path& path, OutputFormat format, const Scene& scene, 
   image.layers = {{"", 3, r.color},         {"albedo", 3, r.albedo}, {"normal", 3, r.normal},
                   {"depth", 1, r.depth},    {"direct", 3, r.direct}, {"indirect", 3, r.indirect}};
   if (!r.volume.empty()) image.layers.push_back({"volume", 3, r.volume});
-  if (options.method == RenderMethod::IrradianceCache) {
+  // (A scene with media under ic has volume records, and the path-traced surfaces no E.)
+  if (options.method == RenderMethod::IrradianceCache && !r.ic_irradiance.empty()) {
     image.layers.push_back({"irradiance", 3, r.ic_irradiance});
     image.layers.push_back({"coverage", 1, r.ic_coverage});
     image.layers.push_back({"records", 3, r.ic_overlay});
@@ -179,6 +180,7 @@ void write_image(const fs::path& path, OutputFormat format, const Scene& scene, 
   if (options.method == RenderMethod::IrradianceCache) {
     image.attributes.merge(ic_attributes(ic_reported_settings(options.ic, r.ic)));
     image.attributes["icvk.ic.records"] = std::to_string(r.ic.records);
+    if (r.ic.volume_records > 0) image.attributes["icvk.ic.volume_records"] = std::to_string(r.ic.volume_records);
   }
   write_exr(path, image);
 }
@@ -204,9 +206,29 @@ std::string material_name(const Scene& scene, uint32_t m) {
                                                                          : "material " + std::to_string(m);
 }
 
+// A scene with media under ic: volumetric radiance records (docs/media.md), surfaces path-traced.
+void print_volume_stats(const RenderOptions& options, const RenderResult& r) {
+  const IcStats& st = r.ic;
+  std::printf("cache        volumetric radiance records, a = %g, %u samples per record, gradients (with the interior "
+              "terms)\n", double(options.ic.accuracy), st.volume_samples);
+  std::printf("%-24s %12s %10s\n", "cache level", "spacing / S", "records");
+  for (size_t l = 0; l < st.levels.size(); ++l)
+    std::printf("  %-22zu %10.1f %% %10u\n", l, st.levels[l].spacing / 10.0, st.levels[l].records);
+  std::printf("records      %u volume records%s: %.1f KiB, and %.1f KiB of lookup grid\n", st.volume_records,
+              st.record_limit_reached ? " (record limit reached)" : "", double(st.volume_record_bytes) / 1024.0,
+              double(st.volume_lookup_bytes) / 1024.0);
+  std::printf("rays/record  %.1f\n", st.volume_records ? double(st.gather_rays) / st.volume_records : 0.0);
+  std::printf("march        %.3f %% of the march steps reached no record (they took the records' mean)\n",
+              100.0 * double(st.volume_missed));
+}
+
 void print_ic_stats(const Scene& scene, const RenderOptions& options, const RenderResult& r) {
   const IcSettings& s = options.ic;
   const IcStats& st = r.ic;
+  if (st.volume_records > 0 || !r.volume.empty()) {
+    print_volume_stats(options, r);
+    return;
+  }
   if (s.metric == IcMetric::Hessian)
     std::printf("cache        hessian metric (%s), eps = %g, aspect <= %g, %ux%u strata, %s%s%s, footprint %g..%g px\n",
                 hessian_name(s.hessian), double(st.budget_tries ? st.budget_knob : s.error), double(s.max_aspect),

@@ -9,6 +9,7 @@
 #include "ic/cache_builder.h"
 #include "ic/radiance_tables.h"
 #include "ic/record_overlay.h"
+#include "ic/volume_cache.h"
 #include "shared/rc_layout.h"
 #include "shared/bvh_layout.h"
 #include "shared/features.h"
@@ -230,6 +231,9 @@ void IcSteps::count_radiance_pixels(const RenderAccumulators& acc, const std::ve
 std::unique_ptr<CacheSteps> make_ic_steps(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTables& tables,
                                           const gpu::FrameUniforms& frame, RenderBuffers& buffers,
                                           const RenderOptions& options, vk::TimingTable& timings) {
+  if ((tables.feature_mask & gpu::k_feature_media) != 0u)
+    throw std::invalid_argument(
+        "the preview's irradiance cache does not render participating media yet (icvk render --method ic does)");
   return std::make_unique<IcSteps>(ctx, pipelines, tables, frame, buffers, options, timings);
 }
 
@@ -237,6 +241,11 @@ void render_ic(vk::Context& ctx, vk::PipelineLibrary& pipelines, const SceneTabl
                RenderBuffers& buffers, const RenderOptions& options, uint64_t invocations, vk::TimingTable& timings,
                RenderAccumulators& acc, RenderResult& r, const RenderProgress& progress,
                const CacheProgress& cache_progress) {
+  if ((tables.feature_mask & gpu::k_feature_media) != 0u) {
+    render_volume_ic(ctx, pipelines, tables, frame, buffers, options, invocations, timings, acc, r, progress,
+                     cache_progress);
+    return;
+  }
   const size_t pixels = size_t{options.width} * options.height;
   download_gbuffer(ctx, buffers, pixels, acc);
   IcSteps steps(ctx, pipelines, tables, frame, buffers, options, timings);

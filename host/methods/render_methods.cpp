@@ -14,7 +14,7 @@ const std::array<MethodInfo, 3> k_methods = {{
     // method                         name      description              kernel              pass         media kernel               cache render  cache steps    cpu    preview
     {RenderMethod::PathTrace,       "pt",     "path tracer",           "passes/pathtrace", "pathtrace", "passes/pathtrace_media",  nullptr,      nullptr,       true,  true},
     {RenderMethod::Direct,          "direct", "direct lighting only",  "passes/direct",    "direct",    nullptr,                   nullptr,      nullptr,       true,  false},
-    {RenderMethod::IrradianceCache, "ic",     "irradiance cache",      nullptr,            nullptr,     nullptr,                   render_ic,    make_ic_steps, false, true},
+    {RenderMethod::IrradianceCache, "ic",     "irradiance cache",      nullptr,            nullptr,     "passes/pathtrace_media",  render_ic,    make_ic_steps, false, true},
 }};
 // clang-format on
 
@@ -32,7 +32,7 @@ void check_renders_media(const MethodInfo& m, uint32_t feature_mask, const std::
   for (const MethodInfo& info : k_methods)
     if (info.media_kernel) able += (able.empty() ? "" : ", ") + std::string("--method ") + info.name;
   throw std::invalid_argument(scene_name + ": the scene has participating media, which --method " + m.name +
-                              " does not render yet (" + able + " does)");
+                              " does not render yet (" + able + (able.find(",") == std::string::npos ? " does)" : " do)"));
 }
 
 SampleKernel sample_kernel(const MethodInfo& m, uint32_t feature_mask, const std::string& scene_name) {

@@ -89,6 +89,12 @@ Measured measure(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& 
   if (!r.volume.empty() && r.volume.size() == ref.volume.size()) {
     run.finite = run.finite && all_finite(r.volume);
     run.volume = compare_images({&r.volume, r.width, r.height, 3}, {&ref.volume, ref.width, ref.height, 3}, nullptr);
+    // And at 8-pixel blocks: the means of 8 x 8 pixels (issue #18's second target).
+    const uint32_t bw = r.width / 8, bh = r.height / 8;
+    const std::vector<float> blocks = block_means(r.volume, r.width, r.height, 8), ref_blocks = block_means(ref.volume, ref.width, ref.height, 8);
+    if (bw > 0 && bh > 0) run.volume_blocks = compare_images({&blocks, bw, bh, 3}, {&ref_blocks, bw, bh, 3}, nullptr);
+    run.volume_records = r.ic.volume_records;
+    run.volume_bytes = r.ic.volume_record_bytes + r.ic.volume_lookup_bytes;
   }
   return m;
 }
@@ -148,8 +154,9 @@ std::vector<PlannedRun> plan(const StudyLadders& ladders, bool hard, const std::
   for (const StudyMethod& m : study_methods()) {
     if (!only.empty() && std::find(only.begin(), only.end(), m.id) == only.end()) continue;
     if (m.glossy_only && !glossy) continue;  // on a diffuse scene the same runs as another method
-    if (media && m.family == StudyFamily::Cache) continue;  // no cache renders media yet (docs/media.md)
-    if (hard && m.family == StudyFamily::Cache && !m.headline) continue;
+    // With media the volume records are the one cache method (docs/media.md); without, they are not.
+    if (m.family == StudyFamily::Cache && media != m.media_only) continue;
+    if (hard && m.family == StudyFamily::Cache && !m.headline && !m.media_only) continue;
     if (m.family == StudyFamily::PathTracer) {
       std::vector<uint32_t> spp = ladders.spp;
       if (hard && spp.size() > 3) spp.erase(spp.begin(), spp.end() - 3);
@@ -254,7 +261,7 @@ StudyResults run_study(vk::Context& ctx, vk::PipelineLibrary& pipelines, const s
     auto cold_start = [&](StudyFamily family) {
       for (const StudyMethod& m : study_methods()) {
         if (m.glossy_only && !scene_features(scene).has_glossy()) continue;
-        if (m.family == StudyFamily::Cache && scene_features(scene).has_media()) continue;
+        if (m.family == StudyFamily::Cache && scene_features(scene).has_media() != m.media_only) continue;
         if (m.family != family || (!settings.methods.empty() && std::find(settings.methods.begin(),
                                                                            settings.methods.end(), m.id) ==
                                                                      settings.methods.end()))

@@ -31,7 +31,7 @@ void main() {
   vec4 direct = accum_direct[i];
   vec4 volume = accum_volume[i];
   for (uint k = 0u; k < pc.samples_per_dispatch; ++k) {
-    PathSample s = path_trace_sample(frame, c_features, p.x, p.y, pc.sample_index + k);
+    PathSample s = media_path_sample(frame, c_features, pc.flags, p.x, p.y, pc.sample_index + k);
     color += vec4(s.color, float(s.rays));
     direct += vec4(s.direct, 0.0);
     volume += vec4(s.volume, 0.0);

@@ -42,6 +42,14 @@
 #define ICVK_BINDING_MEDIA (ICVK_BINDING_PASS0 + 7)
 #define ICVK_BINDING_ACCUM_VOLUME (ICVK_BINDING_PASS0 + 8)
 #define ICVK_BINDING_MEDIA_DATA (ICVK_BINDING_PASS0 + 9)  // float[]: density grids and brick majorants
+// The volumetric radiance cache's kernels (passes/vc_gather.comp, vc_march.comp) bind those and:
+#define ICVK_BINDING_VC_SITES (ICVK_BINDING_PASS0 + 10)    // vec4 per new record: position, medium (bits)
+#define ICVK_BINDING_VC_SUMS (ICVK_BINDING_PASS0 + 11)     // float: k_vc_sum_floats per gather invocation;
+                                                           // the march: uint rays per pixel
+#define ICVK_BINDING_VC_RECORDS (ICVK_BINDING_PASS0 + 12)  // float: k_vc_record_floats per record
+#define ICVK_BINDING_VC_CELLS (ICVK_BINDING_PASS0 + 13)    // uint per lookup cell + 1: CSR offsets
+#define ICVK_BINDING_VC_ENTRIES (ICVK_BINDING_PASS0 + 14)  // uint record indices
+#define ICVK_BINDING_VC_VOLUME (ICVK_BINDING_PASS0 + 15)   // vec4 per pixel: light scattered (xyz), missed steps (w)
 
 // The irradiance-cache kernels (cache_sample, cache_splat, cache_resolve) bind the render bindings
 // 0..10 (scene and G-buffer) and these; each reads or writes the ones it needs.

@@ -21,27 +21,52 @@ INLINE vec3 uniform_sphere(vec2 u) {
   return vec3(cs.x * r, cs.y * r, z);
 }
 
+// A point of an emissive triangle for next-event estimation from p: the light, its unit normal,
+// the target just off its surface, the segment to it (to, unit wi, squared length) and the
+// light's cosine towards p.
+struct LightPoint {
+  GpuLight light;
+  vec3 normal;
+  vec3 target;
+  vec3 to;
+  vec3 wi;
+  float dist2;
+  float cos_l;
+};
+// The same light point seen from another point p.
+INLINE LightPoint light_point_seen_from(LightPoint lp, vec3 p) {
+  lp.to = lp.target - p;
+  lp.dist2 = dot(lp.to, lp.to);
+  lp.wi = lp.to / sqrt(max(lp.dist2, 1e-30f));
+  lp.cos_l = -dot(lp.normal, lp.wi);
+  return lp;
+}
+INLINE LightPoint sample_light_point(FrameUniforms f, vec3 p, uvec4 h_light) {
+  LightPoint lp;
+  lp.light = scene_light(choose_light(f.light_count, h_light.x, h_light.y));
+  vec3 q = sample_triangle(lp.light.v0, lp.light.edge1, lp.light.edge2,
+                           vec2(rng_unit_float(h_light.z), rng_unit_float(h_light.w)));
+  lp.normal = normalize(cross(lp.light.edge1, lp.light.edge2));
+  lp.target = offset_ray_origin(q, lp.normal);
+  return light_point_seen_from(lp, p);
+}
+// The point can light p: not at it, a light that can be chosen, facing p.
+INLINE bool light_point_usable(LightPoint lp) { return lp.dist2 > 0.0f && lp.light.select_pdf > 0.0f && lp.cos_l > 0.0f; }
+
 // Light reaching point p (in a medium of asymmetry g) and scattered back along the path that
 // arrived travelling along `dir`: phase * T * L_e / pdf, MIS-weighted. Counts shadow rays.
 INLINE vec3 medium_next_event(FrameUniforms f, uint features, vec3 p, vec3 dir, float g, uvec4 h_light, vec2 u_sky,
                               INOUT(uint) rays) {
   vec3 sum = vec3(0.0f);
   if ((features & k_feature_lights) != 0u && f.light_count > 0u) {
-    GpuLight l = scene_light(choose_light(f.light_count, h_light.x, h_light.y));
-    vec3 q = sample_triangle(l.v0, l.edge1, l.edge2, vec2(rng_unit_float(h_light.z), rng_unit_float(h_light.w)));
-    vec3 nl = normalize(cross(l.edge1, l.edge2));
-    vec3 target = offset_ray_origin(q, nl);
-    vec3 to = target - p;
-    float dist2 = dot(to, to);
-    vec3 wi = to / sqrt(max(dist2, 1e-30f));
-    float cos_l = -dot(nl, wi);
-    if (dist2 > 0.0f && l.select_pdf > 0.0f && cos_l > 0.0f) {
+    LightPoint lp = sample_light_point(f, p, h_light);
+    if (light_point_usable(lp)) {
       rays += 1u;
-      if (!trace_any(prepare_ray(p, to, 0.0f), 1.0f)) {
-        float phase = hg_phase(g, dot(dir, wi));
-        float pdf_light = light_solid_angle_pdf(l.select_pdf, l.area, dist2, cos_l);
-        vec3 tr = media_transmittance(features, p, wi, sqrt(dist2), media_seed(h_light.x, h_light.w));
-        sum += tr * l.emission * (phase * power_heuristic(pdf_light, phase) / pdf_light);
+      if (!trace_any(prepare_ray(p, lp.to, 0.0f), 1.0f)) {
+        float phase = hg_phase(g, dot(dir, lp.wi));
+        float pdf_light = light_solid_angle_pdf(lp.light.select_pdf, lp.light.area, lp.dist2, lp.cos_l);
+        vec3 tr = media_transmittance(features, p, lp.wi, sqrt(lp.dist2), media_seed(h_light.x, h_light.w));
+        sum += tr * lp.light.emission * (phase * power_heuristic(pdf_light, phase) / pdf_light);
       }
     }
   }

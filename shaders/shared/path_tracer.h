@@ -29,7 +29,11 @@ struct PathSample {
   uint rays;
 #ifdef ICVK_MEDIA
   vec3 volume;        // the part of color whose first vertex scattered in a medium (the volume AOV)
-  bool first_in_medium;
+  bool first_in_medium;  // the path's first flight scattered in a medium
+  vec3 first_hit_ng;     // the unit normal (either side) of the first segment's surface (when it hit one)
+  // In: the first flight only attenuates (k_sample_transmit_first): the volumetric radiance cache
+  // serves the light scattered along it (shared/volume_cache.h), the path tracer the rest.
+  bool transmit_first;
 #endif
 };
 
@@ -43,9 +47,20 @@ INLINE PathSample empty_path_sample() {
 #ifdef ICVK_MEDIA
   ps.volume = vec3(0.0f);
   ps.first_in_medium = false;
+  ps.first_hit_ng = vec3(0.0f);
+  ps.transmit_first = false;
 #endif
   return ps;
 }
+
+#ifdef ICVK_MEDIA
+// The unit normal of the triangle a closest-hit query found (either side).
+INLINE vec3 hit_geometric_normal(RayHit h) {
+  uint base = k_bvh_triangle_texels * h.prim;
+  vec3 v0 = texel_vec3(bvh_triangle_texel(base));
+  return normalize(cross(texel_vec3(bvh_triangle_texel(base + 1u)) - v0, texel_vec3(bvh_triangle_texel(base + 2u)) - v0));
+}
+#endif
 
 INLINE vec4 rng_vec4(uvec4 h) {
   return vec4(rng_unit_float(h.x), rng_unit_float(h.y), rng_unit_float(h.z), rng_unit_float(h.w));
@@ -77,40 +92,45 @@ INLINE void continue_path(FrameUniforms f, uint features, uint stream, uint samp
     bool found = trace_closest(prepare_ray(origin, dir, 0.0f), k_ray_far, hit);
     if (depth == first_bounce && found) ps.first_hit_t = hit.t;
 #ifdef ICVK_MEDIA
+    if (depth == first_bounce && found) ps.first_hit_ng = hit_geometric_normal(hit);
     if ((features & k_feature_media) != 0u) {
       // The free flight to the surface: it may scatter first (shared/media.h). Its numbers come
       // from the roulette word's free component w of this depth (z of the first depth chose the
       // hero channel).
       uvec4 h_flight = rng_hash(stream, 3u + 3u * depth, sample_index, f.seed);
-      MediumEvent ev = media_sample(features, origin, dir, found ? hit.t : k_ray_far, hero, h_flight.w);
-      float pdf_hero = channel_of(ev.pdf, hero);
-      float mean_before = channel_pdf.x + channel_pdf.y + channel_pdf.z;
-      channel_pdf *= ev.pdf / pdf_hero;
-      float mean_after = channel_pdf.x + channel_pdf.y + channel_pdf.z;
-      throughput *= mean_after > 0.0f ? ev.f * (mean_before / (pdf_hero * mean_after)) : vec3(0.0f);
-      channel_pdf /= max(channel_pdf.x, max(channel_pdf.y, channel_pdf.z));
-      if (ev.scattered) {
-        if (depth == 0u) ps.first_in_medium = true;
-        if (depth >= f.max_depth) break;
-        vec3 p = origin + ev.t * dir;
-        float g = scene_medium(ev.medium).g;
-        uvec4 h_light = rng_hash(stream, 1u + 3u * depth, sample_index, f.seed);
-        vec4 u_other = rng_vec4(rng_hash(stream, 2u + 3u * depth, sample_index, f.seed));
-        add_contribution(ps, throughput * medium_next_event(f, features, p, dir, g, h_light, vec2(u_other.x, u_other.y), ps.rays),
-                         depth + 1u);
-        // The phase function is sampled exactly: its weight is 1 (sigma_s is in ev.f).
-        vec3 wi = hg_sample(dir, g, vec2(u_other.z, u_other.w));
-        float phase_pdf = hg_phase(g, dot(dir, wi));
-        if (depth + 1u >= f.rr_start_depth) {
-          float q = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95f);
-          if (!(rng_unit_float(h_flight.x) < q)) break;
-          throughput /= q;
+      if (depth == first_bounce && ps.transmit_first) {
+        throughput *= media_transmittance(features, origin, dir, found ? hit.t : k_ray_far, h_flight.w);
+      } else {
+        MediumEvent ev = media_sample(features, origin, dir, found ? hit.t : k_ray_far, hero, h_flight.w);
+        float pdf_hero = channel_of(ev.pdf, hero);
+        float mean_before = channel_pdf.x + channel_pdf.y + channel_pdf.z;
+        channel_pdf *= ev.pdf / pdf_hero;
+        float mean_after = channel_pdf.x + channel_pdf.y + channel_pdf.z;
+        throughput *= mean_after > 0.0f ? ev.f * (mean_before / (pdf_hero * mean_after)) : vec3(0.0f);
+        channel_pdf /= max(channel_pdf.x, max(channel_pdf.y, channel_pdf.z));
+        if (ev.scattered) {
+          if (depth == first_bounce) ps.first_in_medium = true;
+          if (depth >= f.max_depth) break;
+          vec3 p = origin + ev.t * dir;
+          float g = scene_medium(ev.medium).g;
+          uvec4 h_light = rng_hash(stream, 1u + 3u * depth, sample_index, f.seed);
+          vec4 u_other = rng_vec4(rng_hash(stream, 2u + 3u * depth, sample_index, f.seed));
+          add_contribution(ps, throughput * medium_next_event(f, features, p, dir, g, h_light, vec2(u_other.x, u_other.y), ps.rays),
+                           depth + 1u);
+          // The phase function is sampled exactly: its weight is 1 (sigma_s is in ev.f).
+          vec3 wi = hg_sample(dir, g, vec2(u_other.z, u_other.w));
+          float phase_pdf = hg_phase(g, dot(dir, wi));
+          if (depth + 1u >= f.rr_start_depth) {
+            float q = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95f);
+            if (!(rng_unit_float(h_flight.x) < q)) break;
+            throughput /= q;
+          }
+          origin = p;
+          dir = wi;
+          bsdf_pdf = phase_pdf;
+          from_medium = true;
+          continue;
         }
-        origin = p;
-        dir = wi;
-        bsdf_pdf = phase_pdf;
-        from_medium = true;
-        continue;
       }
     }
 #endif
@@ -162,19 +182,33 @@ INLINE void continue_path(FrameUniforms f, uint features, uint stream, uint samp
 
 // One path-traced sample of pixel (x, y): a camera ray jittered over the pixel (or through its
 // centre, the point the G-buffer and so the cache see, with f.pixel_centres), then continue_path.
+// With media, SamplePush flags too: k_sample_transmit_first leaves the light the camera ray's first
+// flight scatters to the volumetric radiance cache (ps.volume stays 0). Two definitions, so that a
+// kernel without media keeps its SPIR-V to the byte.
+#ifdef ICVK_MEDIA
+INLINE PathSample media_path_sample(FrameUniforms f, uint features, uint flags, uint x, uint y, uint sample_index) {
+#else
 INLINE PathSample path_trace_sample(FrameUniforms f, uint features, uint x, uint y, uint sample_index) {
+#endif
   uint stream = y * f.width + x;
   vec4 u = rng_vec4(rng_hash(stream, 0u, sample_index, f.seed));
   if (f.pixel_centres != 0u) u = vec4(0.5f, 0.5f, u.z, u.w);
   vec3 dir = camera_direction(f, float(x) + u.x, float(y) + u.y);
   PathSample ps = empty_path_sample();
+#ifdef ICVK_MEDIA
+  ps.transmit_first = (flags & k_sample_transmit_first) != 0u;
+#endif
   continue_path(f, features, stream, sample_index, f.cam_position, dir, vec3(1.0f), 0.0f, 0u, ps);
 #ifdef ICVK_MEDIA
   if (ps.first_in_medium) ps.volume = ps.color;
 #endif
   return ps;
 }
-
+#ifdef ICVK_MEDIA
+INLINE PathSample path_trace_sample(FrameUniforms f, uint features, uint x, uint y, uint sample_index) {
+  return media_path_sample(f, features, 0u, x, y, sample_index);
+}
+#endif
 
 // The G-buffer of pixel (x, y): the surface through the pixel centre.
 struct GBufferTexel {

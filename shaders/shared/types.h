@@ -151,6 +151,41 @@ ICVK_STRUCT(SamplePush)
 // non-Lambertian rest of the BSDF reflects, the part of a glossy surface the irradiance cache does
 // not serve (shared/bsdf.h bsdf_lambert_part).
 const uint k_sample_glossy_indirect = 1u;
+// SamplePush.flags of the media path tracer (passes/pathtrace_media.comp) under --method ic: the
+// camera ray's first flight only attenuates; the volumetric radiance cache adds the light it
+// scatters (shared/volume_cache.h).
+const uint k_sample_transmit_first = 2u;
+
+// Push constants of the volumetric radiance cache (shared/volume_cache.h). The gather
+// (passes/vc_gather.comp): invocation i gathers chunk i % chunks of site i / chunks, samples
+// [chunk * chunk_samples, + chunk_samples) of nz * nphi strata; fd_step the central differences'
+// step; stream_base the records' rng streams. The march (passes/vc_march.comp): the lookup grid
+// (origin, cell size, dims over the records' spheres), march_step the largest step along a camera
+// ray, subpixels^2 rays per pixel, fallback the in-scattered radiance where no record reaches.
+// flags: k_vc_*; single_samples: the march's light samples per ray for direct single scattering.
+#define ICVK_FIELDS_VcPush(F) \
+  F(vec3, grid_origin)        \
+  F(float, cell_size)         \
+  F(uvec3, grid_dims)         \
+  F(uint, record_count)       \
+  F(vec3, fallback)           \
+  F(float, march_step)        \
+  F(uint, chunks)             \
+  F(uint, chunk_samples)      \
+  F(uint, nz)                 \
+  F(uint, nphi)               \
+  F(float, fd_step)           \
+  F(uint, stream_base)        \
+  F(uint, subpixels)          \
+  F(uint, site_count)         \
+  F(uint, flags)              \
+  F(uint, single_samples)     \
+  F(uint, reserved0)          \
+  F(uint, reserved1)
+ICVK_STRUCT(VcPush)
+// VcPush.flags: the records hold single scattering from the emissive triangles too; without it
+// the march computes that part directly (single_samples equiangular light samples per ray).
+const uint k_vc_single_in_records = 1u;
 
 // An irradiance-cache record (Ward, Rubinstein, Clear 1988; gradients of Ward & Heckbert 1992):
 // written by shaders/passes/cache_sample.comp, read by the splat. E is the irradiance the
@@ -321,6 +356,7 @@ ICVK_END
   X(IcPush, 11, 0)                 \
   X(IcCounters, 12, 0)             \
   X(IcStepPush, 13, 0)            \
-  X(GpuMedium, 14, 0)
+  X(GpuMedium, 14, 0)              \
+  X(VcPush, 15, 0)
 
 #endif

@@ -89,7 +89,7 @@ float next_budget_knob(const IcSettings& s, const std::vector<std::pair<float, u
 std::vector<uint32_t> level_spacings(const IcSettings& s, uint32_t width, uint32_t height);
 
 struct IcLevelStats {
-  uint32_t spacing = 0;
+  uint32_t spacing = 0;     // pixels; volume records: per mille of the media's size S
   uint32_t candidates = 0;  // surface pixels on the level's grid
   uint32_t records = 0;     // new records made there
 };
@@ -112,7 +112,13 @@ struct IcLevelStats {
   F(uint32_t, rc_traced_pixels)    /* glossy pixels whose non-Lambertian rest is path-traced per pixel */              \
   F(uint32_t, rc_grazing_pixels)   /* ... of those, the records' material seen at a grazing angle (rc_serves_view) */  \
   F(uint64_t, rc_coefficient_bytes) /* the records' coefficients */                                                    \
-  F(uint64_t, rc_table_bytes)      /* the BSDF tables and the tilt matrices on the device */
+  F(uint64_t, rc_table_bytes)      /* the BSDF tables and the tilt matrices on the device */            \
+  /* volumetric radiance records (scenes with media, docs/media.md) */                                                 \
+  F(uint32_t, volume_records)                                                                                          \
+  F(uint32_t, volume_samples)       /* light and direction samples per record */                                       \
+  F(uint64_t, volume_record_bytes)  /* the records on the device */                                                    \
+  F(uint64_t, volume_lookup_bytes)  /* their world-space lookup grid */                                                \
+  F(float, volume_missed)           /* the mean fraction of a pixel's march steps no record reached */
 
 #define ICVK_IC_STATS_DECLARE(type, member) type member = 0;
 struct IcStats {

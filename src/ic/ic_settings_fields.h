@@ -120,6 +120,12 @@ inline constexpr unsigned k_ic_out_hessian = 4u;  // only with --ic-metric hessi
   F(uint32_t, max_records, 1u << 19, "--ic-max-records", "Stop adding records past this many; default 524288",         \
     1u << 24, 0, true)                                                                                                 \
   /* records hold total irradiance; no per-pixel direct pass */                                                        \
+  /* scenes with media: the march computes the emissive triangles' single scattering per pixel */                    \
+  /* (equiangular light samples) and the volume records hold multiple scattering only; off, the */                    \
+  /* records hold both, measured better at equal time (docs/media.md, "Single scattering") */                          \
+  F(bool, volume_direct_single, false, "--volume-direct-single",                                                      \
+    "Scenes with media: single scattering of the lamps per pixel, the volume records multiple scattering only", 0,    \
+    ::icvk::k_ic_out_attr | ::icvk::k_ic_out_json, true)                                                               \
   F(bool, cache_direct, false, "--ic-cache-direct", "Records hold direct light too (no per-pixel direct pass)", 0, 0,  \
     true)                                                                                                              \
   /* glossy surfaces: radiance records (hemispherical harmonics, docs/radiance-cache.md), or off: */                    \

@@ -147,4 +147,18 @@ std::vector<float> error_heatmap(const ImageRef& test, const ImageRef& ref, doub
   return out;
 }
 
+std::vector<float> block_means(const std::vector<float>& rgb, uint32_t width, uint32_t height, uint32_t block) {
+  const uint32_t bw = block ? width / block : 0, bh = block ? height / block : 0;
+  std::vector<float> out(size_t{3} * bw * bh, 0.0f);
+  for (uint32_t by = 0; by < bh; ++by)
+    for (uint32_t bx = 0; bx < bw; ++bx)
+      for (int c = 0; c < 3; ++c) {
+        double sum = 0.0;
+        for (uint32_t y = by * block; y < (by + 1) * block; ++y)
+          for (uint32_t x = bx * block; x < (bx + 1) * block; ++x) sum += double(rgb[3 * (size_t{y} * width + x) + size_t(c)]);
+        out[3 * (size_t{by} * bw + bx) + size_t(c)] = static_cast<float>(sum / (double(block) * block));
+      }
+  return out;
+}
+
 }  // namespace icvk

@@ -59,6 +59,10 @@ struct ImageMetrics {
 ImageMetrics compare_images(const ImageRef& test, const ImageRef& ref, const std::vector<float>* ref_variance,
                             const MetricOptions& options = {});
 
+// The means of `block` x `block` pixels of an RGB image (the partial blocks at the right and
+// bottom edges left out): (width / block) x (height / block) pixels.
+std::vector<float> block_means(const std::vector<float>& rgb, uint32_t width, uint32_t height, uint32_t block);
+
 // A false-colour image (RGB) of the per-pixel relative error |a - r| / (|r| + eps), averaged over
 // the channels, mapped from 0 (dark blue) through green and yellow to `max_relative` and above
 // (white); NaN or infinite pixels are magenta. The values are linear, ready for write_png.

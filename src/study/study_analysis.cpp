@@ -65,7 +65,8 @@ double study_error(const StudyRun& run, ErrorPart part) {
   const ImageMetrics& m = part == ErrorPart::Full       ? run.full
                           : part == ErrorPart::Indirect ? run.indirect
                           : part == ErrorPart::Glossy   ? run.glossy
-                                                        : run.volume;
+                          : part == ErrorPart::Volume   ? run.volume
+                                                        : run.volume_blocks;
   return m.has_variance ? m.nrmse_corrected : m.nrmse;
 }
 
@@ -96,7 +97,8 @@ std::string part_name(ErrorPart part) {
   return part == ErrorPart::Full       ? "the image"
          : part == ErrorPart::Indirect ? "the indirect light"
          : part == ErrorPart::Glossy   ? "the light glossy surfaces reflect"
-                                       : "the light media scatter";
+         : part == ErrorPart::Volume   ? "the light media scatter"
+                                       : "the light media scatter at 8-pixel blocks";
 }
 
 // "At 2.10 % relative RMSE of the image, IC ... (a = 0.40, 2589 records) takes 3.1 s; the path tracer
@@ -165,8 +167,10 @@ void analyse_study_scene(StudyScene& scene) {
   const PathTracerCurve indirect = path_tracer_curve(scene, ErrorPart::Indirect);
   // Per cache method: its run with the largest equal-error speed-up on the indirect light.
   std::map<std::string, std::pair<double, const StudyRun*>> best;
+  // (Volume records: their light is the volume's, stated below; their "indirect" is mostly the
+  // path-traced surfaces'.)
   for (const StudyRun& r : scene.runs) {
-    if (r.family == "pt") continue;
+    if (r.family == "pt" || r.volume.values > 0) continue;
     double s = 0;
     equal_error_sentence(r, ErrorPart::Indirect, indirect, s);
     auto& b = best[r.method];
@@ -214,8 +218,23 @@ void analyse_study_scene(StudyScene& scene) {
         format("The light media scatter: the path tracer has %.2f %% relative RMSE at %.2f s (", 100 * study_error(*fastest, ErrorPart::Volume),
                fastest->wall_ms / 1e3) +
         describe(*fastest) + format(") and %.2f %% at %.2f s (", 100 * study_error(*slowest, ErrorPart::Volume), slowest->wall_ms / 1e3) +
-        describe(*slowest) + "); no cache renders media yet (docs/media.md).");
-  if (const auto a = accuracy_for_time(scene, ErrorPart::Indirect, 8.0))
+        describe(*slowest) + ").");
+  // The volumetric radiance records against it at equal time, per pixel and at 8-pixel blocks
+  // (the target: at most a third of the path tracer's error), with what they cost.
+  const PathTracerCurve volume = path_tracer_curve(scene, ErrorPart::Volume);
+  const PathTracerCurve volume_blocks = path_tracer_curve(scene, ErrorPart::VolumeBlocks);
+  for (const StudyRun& r : scene.runs) {
+    if (r.family != "cache" || r.volume.values == 0) continue;
+    std::string sentence = r.label + " at " + describe(r) +
+                           format(": %.0f KiB with the lookup grid, %.2f s in all. ", double(r.volume_bytes) / 1024.0,
+                                  r.wall_ms / 1e3);
+    for (const std::string& part : {equal_time_sentence(r, ErrorPart::Volume, volume),
+                                    equal_time_sentence(r, ErrorPart::VolumeBlocks, volume_blocks)})
+      sentence += part.empty() ? "" : part + " ";
+    scene.findings.push_back(sentence.substr(0, sentence.find_last_not_of(' ') + 1));
+  }
+  const bool media = std::any_of(scene.runs.begin(), scene.runs.end(), [](const StudyRun& r) { return r.volume.values > 0; });
+  if (const auto a = media ? std::nullopt : accuracy_for_time(scene, ErrorPart::Indirect, 8.0))
     scene.findings.push_back(
         format("Time buys accuracy: the fastest cache run (%.2f s) has %.2f %% relative RMSE of the indirect light; ",
                a->fastest.time_ms / 1e3, 100 * a->fastest.error) +

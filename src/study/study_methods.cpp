@@ -77,6 +77,15 @@ StudyMethod radiance_hessian(std::string id, std::string label, uint32_t order) 
   return m;
 }
 
+// Scenes with media: --method ic, volumetric radiance records for the light the media scatter (the
+// surfaces path-traced), swept over a.
+StudyMethod volume_records() {
+  StudyMethod m = cache("ic-volume", "IC volumetric radiance records (surfaces path-traced)", IcMetric::Ward, true, false,
+                        false);
+  m.media_only = true;
+  return m;
+}
+
 }  // namespace
 
 const std::vector<StudyMethod>& study_methods() {
@@ -108,6 +117,7 @@ const std::vector<StudyMethod>& study_methods() {
             true, true, false),
       cache("ic-tl-nc", "IC Tabellion-Lamorlette + neighbour clamp, no gradients", IcMetric::TabellionLamorlette,
             false, true, false),
+      volume_records(),
   };
   return methods;
 }

@@ -23,6 +23,9 @@ struct StudyMethod {
   bool headline = false;                          // the method the report's headline speaks of
   bool hessian = false;  // swept over the error threshold eps (StudyLadders::errors), not a
   bool glossy_only = false;  // differs from another method only on glossy scenes: run only there
+  // The cache method of scenes with participating media (volumetric radiance records), run only
+  // there; no other cache method renders media (docs/media.md).
+  bool media_only = false;
 };
 
 // Every method, the path tracer first.

@@ -24,6 +24,8 @@ struct StudyRun {
   ImageMetrics full, indirect;  // against the reference's image and its indirect part
   ImageMetrics glossy;          // the image on glossy surfaces alone (pixels whose material is glossy; empty: none)
   ImageMetrics volume;          // the light media scatter to the camera (the volume AOV; empty: no media)
+  ImageMetrics volume_blocks;   // ... its means over 8 x 8 pixel blocks
+  uint64_t volume_records = 0, volume_bytes = 0;  // volumetric radiance records, and their memory with the lookup grid
   bool finite = true;           // every value of the image was finite
   bool headline = false;        // the run the headline sentence is about (default settings)
   std::string image, heatmap;   // PNG paths relative to the study directory (some runs only)

@@ -271,5 +271,9 @@ icvk_render_test(cli.render.media_grid_stats ARGS cloud ${icvk_tiny} -o cloud.ex
                  STDOUT_REGEX "media \\(1, 1 with a density grid\\)" FILES cloud.exr)
 icvk_render_test(cli.render.volume_layer_needs_media RC 1 ARGS cornell-box ${icvk_tiny} -o box.png --png-layer volume
                  REGEX "--png-layer volume: this render has no such layer")
-icvk_render_test(cli.render.media_refused_by_ic RC 1 ARGS fog-room ${icvk_tiny} --method ic -o fog.exr
-                 REGEX "fog-room.json: the scene has participating media, which --method ic does not render yet \\(--method pt does\\)")
+icvk_render_test(cli.render.media_refused_by_direct RC 1 ARGS fog-room ${icvk_tiny} --method direct -o fog.exr
+                 REGEX "fog-room.json: the scene has participating media, which --method direct does not render yet \\(--method pt, --method ic do\\)")
+# --method ic on a scene with media: volumetric radiance records, and what they cost in the stats.
+icvk_render_test(cli.render.media_ic_volume_records ARGS fog-room ${icvk_tiny} --method ic --ic-rays 32 -o fog.exr --stats
+                 STDOUT_REGEX "volumetric radiance records, a = 0.4, 32 samples per record.*records +[1-9][0-9]* volume records: [0-9.]+ KiB.*passes/vc_gather.*passes/vc_march"
+                 FILES fog.exr)

@@ -20,6 +20,7 @@
 #include "scene/scene_loader.h"
 #include "support/chi2.h"
 #include "support/image_stats.h"
+#include "support/scene_dir.h"
 #include "util/gauss_legendre.h"
 
 namespace icvk {
@@ -421,18 +422,7 @@ TEST(HenyeyGreenstein, SamplesFollowThePhaseFunction) {
 
 class MediaRender : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("icvk_media_" + std::string(info->name()) + "_" + std::to_string(getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Scene scene(const std::string& json) const {
-    const fs::path p = dir_ / "scene.json";
-    std::ofstream(p, std::ios::binary) << json;
-    return load_scene(p);
-  }
+  Scene scene(const std::string& json) const { return dir_.load(json); }
   static RenderResult render(const Scene& s, uint32_t w, uint32_t h, uint32_t spp, uint32_t max_depth, bool centres) {
     RenderOptions o = default_render_options(s);
     o.width = w;
@@ -442,7 +432,7 @@ class MediaRender : public ::testing::Test {
     o.pixel_centres = centres;
     return render_cpu(s, o);
   }
-  fs::path dir_;
+  test::SceneDir dir_{"icvk_media"};
 };
 
 // A conservative medium (albedo 1) inside black walls that emit L = 1: L = 1 solves the transport

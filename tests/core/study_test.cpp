@@ -2,6 +2,8 @@
 // the record-budget search, the reference file and the study's output files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <tuple>
 
 #include <cmath>
@@ -213,15 +215,53 @@ TEST(StudyAnalysis, StatesThePathTracersErrorOfTheLightMediaScatter) {
     r.full.nrmse = r.indirect.nrmse = error / 2;
     r.volume.nrmse = error;
     r.volume.values = 300;
+    r.volume_blocks.nrmse = error / 4;
+    r.volume_blocks.values = 6;
     scene.runs.push_back(r);
   }
+  // A volume-records run: its cost, and the path tracer's error in the same time.
+  StudyRun c;
+  c.method = "ic-volume";
+  c.label = "IC volume records";
+  c.family = "cache";
+  c.knob = "accuracy";
+  c.accuracy = 0.4;
+  c.records = c.volume_records = 1000;
+  c.volume_bytes = 1000000;
+  c.wall_ms = 400.0;
+  c.volume.nrmse = 0.1;
+  c.volume.values = 300;
+  c.volume_blocks.nrmse = 0.05;
+  c.volume_blocks.values = 6;
+  scene.runs.push_back(c);
   analyse_study_scene(scene);
-  bool said = false;
-  for (const std::string& f : scene.findings)
-    said = said || f == "The light media scatter: the path tracer has 80.00 % relative RMSE at 0.10 s (4 spp) and 20.00 % at "
-                        "1.60 s (64 spp); no cache renders media yet (docs/media.md).";
-  EXPECT_TRUE(said) << (scene.findings.empty() ? "no findings" : scene.findings.back());
+  auto said = [&](const std::string& sentence) {
+    return std::find(scene.findings.begin(), scene.findings.end(), sentence) != scene.findings.end();
+  };
+  EXPECT_TRUE(said("The light media scatter: the path tracer has 80.00 % relative RMSE at 0.10 s (4 spp) and 20.00 % at "
+                   "1.60 s (64 spp)."))
+      << (scene.findings.empty() ? "no findings" : scene.findings.front());
+  EXPECT_TRUE(said("IC volume records at a = 0.40 (1000 records): 977 KiB with the lookup grid, 0.40 s in all. In the same "
+                   "0.40 s the path tracer reaches 40.00 % relative RMSE of the light media scatter against the cache's "
+                   "10.00 % (4.0x lower error). In the same 0.40 s the path tracer reaches 10.00 % relative RMSE of the "
+                   "light media scatter at 8-pixel blocks against the cache's 5.00 % (2.0x lower error)."))
+      << (scene.findings.empty() ? "no findings" : scene.findings.back());
   EXPECT_EQ(icvk::study_error(scene.runs[1], icvk::ErrorPart::Volume), 0.2);
+  EXPECT_EQ(icvk::study_error(scene.runs[1], icvk::ErrorPart::VolumeBlocks), 0.05);
+}
+
+TEST(ImageMetrics, BlockMeansAverageWholeBlocks) {
+  // 5 x 2 pixels in blocks of 2: two blocks (the fifth column is a partial block, left out).
+  std::vector<float> rgb;
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 5; ++x) rgb.insert(rgb.end(), {float(x), float(10 * y), 1.0f});
+  const std::vector<float> b = block_means(rgb, 5, 2, 2);
+  ASSERT_EQ(b.size(), 6u);
+  EXPECT_FLOAT_EQ(b[0], 0.5f);
+  EXPECT_FLOAT_EQ(b[1], 5.0f);
+  EXPECT_FLOAT_EQ(b[3], 2.5f);
+  EXPECT_FLOAT_EQ(b[5], 1.0f);
+  EXPECT_TRUE(block_means(rgb, 5, 2, 8).empty());
 }
 
 TEST(RecordBudget, InterpolatesThePowerLawOfRecordsInAccuracy) {

@@ -1,7 +1,7 @@
 // Participating media on the GPU (passes/pathtrace_media.comp): the kernel against the CPU twin
 // running the same shared code, a conservative-medium furnace, the hard cases (very thin and very
-// dense media, a medium around a lamp, the camera inside, an optically thick slab), and that only
-// a scene with media creates a media pipeline.
+// dense media, a medium around a lamp, the camera inside, an optically thick slab), that only
+// a scene with media creates a media pipeline, and --method ic's volumetric radiance records.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -209,19 +209,87 @@ TEST_F(MediaGpu, ASceneWithoutMediaCreatesNoMediaPipeline) {
 
 TEST_F(MediaGpu, MethodsThatDoNotRenderMediaSaySo) {
   const Scene s = load_scene(resolve_scene_path("fog-room"));
-  for (RenderMethod m : {RenderMethod::Direct, RenderMethod::IrradianceCache}) {
-    RenderOptions o = small(s, 8, 1, 8);
-    o.method = m;
-    try {
-      render(s, o);
-      ADD_FAILURE() << "rendered a scene with media";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("fog-room.json: the scene has participating media"), std::string::npos)
-          << e.what();
-      EXPECT_NE(std::string(e.what()).find("--method pt"), std::string::npos) << e.what();
-    }
-    EXPECT_THROW(render_cpu(s, o), std::invalid_argument);
+  RenderOptions o = small(s, 8, 1, 8);
+  o.method = RenderMethod::Direct;
+  try {
+    render(s, o);
+    ADD_FAILURE() << "rendered a scene with media";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("fog-room.json: the scene has participating media"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("--method pt, --method ic do"), std::string::npos) << e.what();
   }
+  EXPECT_THROW(render_cpu(s, o), std::invalid_argument);
+}
+
+// --method ic (host/ic/volume_cache.h): the light a fog box scatters from volumetric radiance
+// records, the rest path-traced, against the path tracer at 512 spp (its own error at 16 x 16:
+// about 9 % per pixel, 2.5 % per 4 x 4 block, under 1 % in the means). A lamp above the box and a
+// floor through it: single scattering, multiple scattering, and the floor's light scattered.
+// Measured: the means within 1 %, the blocks within 4 % (rel. RMSE).
+TEST_F(MediaGpu, TheVolumeCacheMatchesThePathTracer) {
+  const Scene s = scene(R"({
+    "camera": {"position": [0, 0, 4], "direction": [0, 0, -1], "fov": 40},
+    "materials": {"lamp": {"albedo": 0, "emission": 8}, "floor": {"albedo": 0.6}},
+    "meshes": [{"type": "quad", "corners": [[-0.3, 1.2, -0.3], [0.3, 1.2, -0.3], [0.3, 1.2, 0.3], [-0.3, 1.2, 0.3]], "material": "lamp"},
+               {"type": "quad", "corners": [[-2, -1, 2], [2, -1, 2], [2, -1, -2], [-2, -1, -2]], "material": "floor"}],
+    "media": [{"sigma_s": [0.6, 0.5, 0.4], "sigma_a": 0.2, "g": 0.3, "box": {"min": [-1, -1, -1], "max": [1, 1, 1]}}]
+  })");
+  const uint32_t size = 16, block = 4;
+  RenderOptions ic = small(s, size, 16, 16);
+  ic.method = RenderMethod::IrradianceCache;
+  ic.ic.rays = 128;
+  const RenderResult ref = render(s, small(s, size, 512, 16));
+  const RenderResult r = render(s, ic);
+  ASSERT_EQ(r.volume.size(), ref.volume.size());
+  expect_finite_in(r.color, 0.0f, 1e4f);
+  EXPECT_GT(r.ic.volume_records, 50u);
+  EXPECT_GT(r.ic.volume_record_bytes, 0u);
+  EXPECT_LT(r.ic.volume_missed, 0.01f);
+  for (int c = 0; c < 3; ++c) {
+    const double a = channel_mean(r.volume, c).mean, b = channel_mean(ref.volume, c).mean;
+    EXPECT_NEAR(a, b, 0.03 * b) << "volume, channel " << c;
+    const double ca = channel_mean(r.color, c).mean, cb = channel_mean(ref.color, c).mean;
+    EXPECT_NEAR(ca, cb, 0.03 * cb) << "image, channel " << c;
+  }
+  double se = 0.0, sr = 0.0;
+  for (uint32_t by = 0; by < size / block; ++by)
+    for (uint32_t bx = 0; bx < size / block; ++bx) {
+      double a = 0.0, b = 0.0;
+      for (uint32_t y = block * by; y < block * (by + 1); ++y)
+        for (uint32_t x = block * bx; x < block * (bx + 1); ++x)
+          for (int c = 0; c < 3; ++c) {
+            a += r.volume[3 * (y * size + x) + size_t(c)];
+            b += ref.volume[3 * (y * size + x) + size_t(c)];
+          }
+      se += (a - b) * (a - b);
+      sr += b * b;
+    }
+  EXPECT_LT(std::sqrt(se / sr), 0.08);
+}
+
+// The fog room under ic: only the kernels the scene calls for (the media path tracer and the
+// cache's two, none with the grid code, no surface-cache kernel), deterministic for a seed.
+TEST_F(MediaGpu, TheVolumeCacheBuildsOnlyWhatTheSceneCallsFor) {
+  const Scene s = load_scene(resolve_scene_path("fog-room"));
+  RenderOptions ic = small(s, 10, 2, 8);
+  ic.method = RenderMethod::IrradianceCache;
+  ic.ic.rays = 32;
+  const RenderResult r = render(s, ic);
+  for (const char* pass : {"pathtrace", "vc gather", "vc march"}) EXPECT_NE(find_pass(r.passes, pass), nullptr) << pass;
+  for (const char* pass : {"direct", "ic records", "ic splat"}) EXPECT_EQ(find_pass(r.passes, pass), nullptr) << pass;
+  // (Other tests of this process may have compiled them first: the library lists them all.)
+  size_t vc_pipelines = 0;
+  for (const vk::ComputePipeline* p : pipelines().all()) {
+    if (p->name().rfind("passes/vc_", 0) != 0) continue;
+    ++vc_pipelines;
+    EXPECT_EQ(p->constants().find("18=1"), std::string::npos) << p->name() << " " << p->constants();
+  }
+  EXPECT_GE(vc_pipelines, 2u);
+  const RenderResult again = render(s, ic);
+  EXPECT_EQ(again.volume, r.volume);
+  EXPECT_EQ(again.color, r.color);
+  EXPECT_EQ(again.ic.volume_records, r.ic.volume_records);
 }
 
 }  // namespace
