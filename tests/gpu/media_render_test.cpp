@@ -226,7 +226,8 @@ TEST_F(MediaGpu, MethodsThatDoNotRenderMediaSaySo) {
 // records, the rest path-traced, against the path tracer at 512 spp (its own error at 16 x 16:
 // about 9 % per pixel, 2.5 % per 4 x 4 block, under 1 % in the means). A lamp above the box and a
 // floor through it: single scattering, multiple scattering, and the floor's light scattered.
-// Measured: the means within 1 %, the blocks within 4 % (rel. RMSE).
+// Measured: the means within 1 %, the blocks within 4 % (rel. RMSE). Then: only the kernels the
+// scene calls for, and the same image twice.
 TEST_F(MediaGpu, TheVolumeCacheMatchesThePathTracer) {
   const Scene s = scene(R"({
     "camera": {"position": [0, 0, 4], "direction": [0, 0, -1], "fov": 40},
@@ -266,19 +267,11 @@ TEST_F(MediaGpu, TheVolumeCacheMatchesThePathTracer) {
       sr += b * b;
     }
   EXPECT_LT(std::sqrt(se / sr), 0.08);
-}
 
-// The fog room under ic: only the kernels the scene calls for (the media path tracer and the
-// cache's two, none with the grid code, no surface-cache kernel), deterministic for a seed.
-TEST_F(MediaGpu, TheVolumeCacheBuildsOnlyWhatTheSceneCallsFor) {
-  const Scene s = load_scene(resolve_scene_path("fog-room"));
-  RenderOptions ic = small(s, 10, 2, 8);
-  ic.method = RenderMethod::IrradianceCache;
-  ic.ic.rays = 32;
-  const RenderResult r = render(s, ic);
+  // Only the kernels the scene calls for: the media path tracer and the cache's two, none with the
+  // grid code, no surface-cache pass. (In one test with the above: the pipelines compile once.)
   for (const char* pass : {"pathtrace", "vc gather", "vc march"}) EXPECT_NE(find_pass(r.passes, pass), nullptr) << pass;
   for (const char* pass : {"direct", "ic records", "ic splat"}) EXPECT_EQ(find_pass(r.passes, pass), nullptr) << pass;
-  // (Other tests of this process may have compiled them first: the library lists them all.)
   size_t vc_pipelines = 0;
   for (const vk::ComputePipeline* p : pipelines().all()) {
     if (p->name().rfind("passes/vc_", 0) != 0) continue;
@@ -286,10 +279,14 @@ TEST_F(MediaGpu, TheVolumeCacheBuildsOnlyWhatTheSceneCallsFor) {
     EXPECT_EQ(p->constants().find("18=1"), std::string::npos) << p->name() << " " << p->constants();
   }
   EXPECT_GE(vc_pipelines, 2u);
-  const RenderResult again = render(s, ic);
-  EXPECT_EQ(again.volume, r.volume);
-  EXPECT_EQ(again.color, r.color);
-  EXPECT_EQ(again.ic.volume_records, r.ic.volume_records);
+  // Deterministic for a seed.
+  ic.width = ic.height = 8;
+  ic.spp = 2;
+  ic.ic.rays = 32;
+  const RenderResult once = render(s, ic), again = render(s, ic);
+  EXPECT_EQ(again.volume, once.volume);
+  EXPECT_EQ(again.color, once.color);
+  EXPECT_EQ(again.ic.volume_records, once.ic.volume_records);
 }
 
 }  // namespace
