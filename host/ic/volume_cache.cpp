@@ -86,7 +86,7 @@ class VolumeCacheBuild {
       stats.spacing = static_cast<uint32_t>(std::lround(spacing / size_ * 1000.0f));  // per mille of S
       stats.records = static_cast<uint32_t>(sites.size());
       r.ic.levels.push_back(stats);
-      gather(sites, level, r);
+      gather(sites, r);
       if (records_.size() >= options_.ic.max_records) {
         r.ic.record_limit_reached = true;
         break;
@@ -111,7 +111,6 @@ class VolumeCacheBuild {
     p.grid_origin = grid.origin;
     p.cell_size = grid.cell;
     p.grid_dims = grid.dims;
-    p.record_count = static_cast<uint32_t>(records_.size());
     p.fallback = fallback();
     vk::Buffer unused = storage(ctx_, 16, "vc unused");
     vk::Buffer rays = storage(ctx_, pixels * sizeof(uint32_t), "vc march rays");
@@ -194,12 +193,12 @@ class VolumeCacheBuild {
 
   // Gathers the sites' records (vc_gather.comp) and finishes them with their radii, in batches of
   // k_gather_batch sites (their sums: 1 KiB per invocation).
-  void gather(const std::vector<std::pair<glm::vec3, uint32_t>>& sites, uint32_t level, RenderResult& r) {
+  void gather(const std::vector<std::pair<glm::vec3, uint32_t>>& sites, RenderResult& r) {
     for (size_t first = 0; first < sites.size(); first += k_gather_batch)
-      gather_batch(std::span(sites).subspan(first, std::min(k_gather_batch, sites.size() - first)), level, r);
+      gather_batch(std::span(sites).subspan(first, std::min(k_gather_batch, sites.size() - first)), r);
   }
 
-  void gather_batch(std::span<const std::pair<glm::vec3, uint32_t>> sites, uint32_t level, RenderResult& r) {
+  void gather_batch(std::span<const std::pair<glm::vec3, uint32_t>> sites, RenderResult& r) {
     std::vector<glm::vec4> site_data;
     for (const auto& [p, m] : sites) site_data.push_back(glm::vec4(p, std::bit_cast<float>(m)));
     const size_t invocations = sites.size() * push_.chunks;
@@ -221,7 +220,6 @@ class VolumeCacheBuild {
         for (uint32_t k = 0; k < gpu::k_vc_sum_floats; ++k) total[k] += part[k];
       }
       VolumeRecord rec = finish_volume_record(sites[s].first, sites[s].second, total.data(), samples());
-      rec.level = level;
       // At least a pixel at the record's distance: the march's rays spread over the pixel, and
       // the sites sit on its centre ray (at 16 x 16 the fog box's pixels are three times r_min;
       // without this the cache was 5 % low there).

@@ -167,7 +167,7 @@ const uint k_sample_transmit_first = 2u;
   F(vec3, grid_origin)        \
   F(float, cell_size)         \
   F(uvec3, grid_dims)         \
-  F(uint, record_count)       \
+  F(uint, reserved2)          \
   F(vec3, fallback)           \
   F(float, march_step)        \
   F(uint, chunks)             \

@@ -52,13 +52,12 @@
 
 ICVK_BEGIN
 
-const uint k_vc_coefficients = 9u;  // bands 0..2
-// A record's floats: position xyz, radius, medium, luminance of band 0, two unused; then the
-// coefficients (9 x rgb) and their gradients (9 x 3 axes x rgb).
+// A record's floats: position xyz, radius, medium, three unused; then the coefficients of bands
+// 0..2 (9 x rgb) and their gradients (9 x 3 axes x rgb).
 const uint k_vc_header_floats = 8u;
 const uint k_vc_coefficient_floats = 27u;
 const uint k_vc_gradient_floats = 81u;
-const uint k_vc_record_floats = 116u;  // header + coefficients + gradients
+const uint k_vc_record_floats = k_vc_header_floats + k_vc_coefficient_floats + k_vc_gradient_floats;
 // A gather invocation's partial sums (VcSums, flattened by vc_sum_float): at these offsets.
 const uint k_vc_sum_c = 0u;          // 9 x rgb
 const uint k_vc_sum_grad = 27u;      // 27 x rgb
@@ -107,14 +106,12 @@ struct VcMediumPoint {
   uint medium;
   vec3 sigma_s;
   vec3 sigma_t;
-  float g;
 };
 INLINE VcMediumPoint vc_medium_at(uint features, vec3 p) {
   VcMediumPoint mp;
   mp.medium = k_no_medium;
   mp.sigma_s = vec3(0.0f);
   mp.sigma_t = vec3(0.0f);
-  mp.g = 0.0f;
   uint count = scene_medium_count();
   for (uint i = 0u; i < count; ++i) {
     GpuMedium m = scene_medium(i);
@@ -125,14 +122,14 @@ INLINE VcMediumPoint vc_medium_at(uint features, vec3 p) {
     mp.medium = i;
     mp.sigma_s = m.sigma_s * density;
     mp.sigma_t = medium_sigma_t(m) * density;
-    mp.g = m.g;
     return mp;
   }
   return mp;
 }
-INLINE vec3 vc_albedo(VcMediumPoint mp) {
-  return vec3(mp.sigma_t.x > 0.0f ? mp.sigma_s.x / mp.sigma_t.x : 0.0f, mp.sigma_t.y > 0.0f ? mp.sigma_s.y / mp.sigma_t.y : 0.0f,
-              mp.sigma_t.z > 0.0f ? mp.sigma_s.z / mp.sigma_t.z : 0.0f);
+// sigma_s / sigma_t per channel (0 where nothing interacts).
+INLINE vec3 vc_albedo(vec3 sigma_s, vec3 sigma_t) {
+  return vec3(sigma_t.x > 0.0f ? sigma_s.x / sigma_t.x : 0.0f, sigma_t.y > 0.0f ? sigma_s.y / sigma_t.y : 0.0f,
+              sigma_t.z > 0.0f ? sigma_s.z / sigma_t.z : 0.0f);
 }
 
 // A gather's partial sums (one invocation's samples of one record).
@@ -181,7 +178,7 @@ INLINE void vc_add(INOUT(VcSums) s, vec3 w, vec3 value, vec3 value_grad0, vec3 v
   }
 }
 
-// The transmittance from x to y and its gradient in x (y fixed), by central differences of step h.
+// The transmittance from x to point y (the light samples take its central differences in x).
 INLINE vec3 vc_transmittance_to(uint features, vec3 x, vec3 y, uint seed) {
   vec3 to = y - x;
   float dist = length(to);
@@ -262,7 +259,7 @@ INLINE void vc_direction_sample(FrameUniforms f, uint features, vec3 x, VcMedium
   nw = nw < 0.0f ? min(nw, -0.1f) : max(nw, 0.1f);
   uint seed = media_seed(stream * 0x2545f491u, sample_index ^ 0x9e3779b9u);
   vec3 tr = media_transmittance(features, x, w, t, seed);
-  vec3 albedo = vc_albedo(here);
+  vec3 albedo = vc_albedo(here.sigma_s, here.sigma_t);
   vec3 g[3];
   vec3 lb[3];
   for (uint a = 0u; a < 3u; ++a) {
@@ -445,10 +442,7 @@ INLINE vec4 vc_march(FrameUniforms f, uint features, VcPush p, vec3 o, vec3 d, f
       vec4 found = vc_lookup(p, x, i, view);
       vec3 ls = found.w > 0.0f ? vec3(found.x, found.y, found.z) / found.w : p.fallback;
       if (!(found.w > 0.0f)) missed += 1.0f;
-      VcMediumPoint mp;
-      mp.sigma_s = m.sigma_s * density;
-      mp.sigma_t = sigma_t;
-      light += tr * ls * vc_albedo(mp) * (vec3(1.0f) - step_tr);
+      light += tr * ls * vc_albedo(m.sigma_s * density, sigma_t) * (vec3(1.0f) - step_tr);
       tr *= step_tr;
     }
     steps += float(n);

@@ -50,9 +50,7 @@ void set_volume_record_radius(VolumeRecord& r, float accuracy, float r_min, floa
   const float value = glm::dot(w, r.c[0]);
   const glm::vec3 g(glm::dot(w, r.grad[0]), glm::dot(w, r.grad[1]), glm::dot(w, r.grad[2]));
   const float slope = glm::length(g);
-  r.radius_unclamped = slope > 0.0f ? accuracy * std::max(value, 0.0f) / slope : std::numeric_limits<float>::infinity();
-  r.radius = std::clamp(r.radius_unclamped, r_min, r_max);
-  if (!std::isfinite(r.radius)) r.radius = r_max;
+  r.radius = slope > 0.0f ? std::clamp(accuracy * std::max(value, 0.0f) / slope, r_min, r_max) : r_max;
 }
 
 std::vector<float> pack_volume_records(const std::vector<VolumeRecord>& records) {
@@ -62,7 +60,6 @@ std::vector<float> pack_volume_records(const std::vector<VolumeRecord>& records)
     float* f = out.data() + i * gpu::k_vc_record_floats;
     f[0] = r.position.x, f[1] = r.position.y, f[2] = r.position.z, f[3] = r.radius;
     f[4] = static_cast<float>(r.medium);
-    f[5] = gpu::luminance(r.c[0]);
     for (uint32_t k = 0; k < 9; ++k)
       for (int c = 0; c < 3; ++c) f[gpu::k_vc_header_floats + 3 * k + c] = r.c[k][c];
     for (uint32_t k = 0; k < 27; ++k)

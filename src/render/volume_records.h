@@ -13,9 +13,7 @@ namespace icvk {
 struct VolumeRecord {
   glm::vec3 position{0.0f};
   float radius = 0.0f;
-  float radius_unclamped = 0.0f;  // a L / |grad L| before the clamps (inf with no gradient)
   uint32_t medium = 0;
-  uint32_t level = 0;
   glm::vec3 c[9];       // SH coefficients of the incident radiance (bands 0..2), per channel
   glm::vec3 grad[27];   // d c_k / d axis: [3 k + axis]
   float rays = 0.0f;    // rays its gather traced
@@ -27,7 +25,7 @@ struct VolumeRecord {
 VolumeRecord finish_volume_record(glm::vec3 position, uint32_t medium, const float* sums, uint32_t samples);
 
 // a L / |grad L| of the band-0 coefficient's luminance (the first-order change over the radius is
-// a L), clamped to [r_min, r_max]; sets radius and radius_unclamped.
+// a L), clamped to [r_min, r_max] (r_max with no gradient); sets radius.
 void set_volume_record_radius(VolumeRecord& r, float accuracy, float r_min, float r_max);
 
 // The records as the kernels read them: k_vc_record_floats each.

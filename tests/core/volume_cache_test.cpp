@@ -143,8 +143,8 @@ TEST_F(VolumeRecords, SingleScatteringGradientsMatchFiniteDifferences) {
 // the light has scattered many times, and its gradient comes mostly from the interior terms (the
 // flux relation, volume_cache.h). The record's gradient (8192 samples) against central differences
 // of independent records at +-0.1 (6 pairs of 8192 samples). Measured: records of four streams
-// 0.107 to 0.134 (mean 0.125), differences 0.096 to 0.112 (+-0.01); without the interior terms the
-// gradient is 0.023, and with them made of band 0 alone (a fixed point, no flux) 0.059.
+// 0.107 to 0.134 (this one 0.134), the differences here 0.113 (other sets 0.096 to 0.112, +-0.01);
+// without the interior terms the gradient is 0.018 and this test fails.
 TEST_F(VolumeRecords, MultipleScatteringGradientsMatchFiniteDifferences) {
   const Scene s = scene(R"({
     "camera": {"position": [0, 0, 4], "direction": [0, 0, -1], "fov": 40},

@@ -226,7 +226,8 @@ TEST_F(MediaGpu, MethodsThatDoNotRenderMediaSaySo) {
 // records, the rest path-traced, against the path tracer at 512 spp (its own error at 16 x 16:
 // about 9 % per pixel, 2.5 % per 4 x 4 block, under 1 % in the means). A lamp above the box and a
 // floor through it: single scattering, multiple scattering, and the floor's light scattered.
-// Measured: the means within 1 %, the blocks within 4 % (rel. RMSE). Then: only the kernels the
+// Measured: the volume means 1.0-1.3 % low, the image means within 0.8 %, the blocks 2.8 % (rel.
+// RMSE). Then: only the kernels the
 // scene calls for, and the same image twice.
 TEST_F(MediaGpu, TheVolumeCacheMatchesThePathTracer) {
   const Scene s = scene(R"({
