@@ -40,6 +40,7 @@ add_executable(icvk_core_tests
   core/traverse_test.cpp
   core/light_table_test.cpp
   core/ic_gradient_test.cpp
+  core/ic_refine_test.cpp
   core/ic_horizon_test.cpp
   core/ic_hessian_test.cpp
   core/ic_hessian_mesh_test.cpp

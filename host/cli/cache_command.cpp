@@ -118,7 +118,7 @@ void print_info(const std::string& path, const CacheFile& f) {
 
   std::map<uint32_t, size_t> levels;
   size_t zero = 0, limited = 0, capped = 0, min_clamped = 0, max_clamped = 0, neighbor = 0, aspect = 0, geometric = 0;
-  std::vector<double> radius, radius_v, ratio, harmonic, lum, rot, trans, rel_error, samples;
+  std::vector<double> radius, radius_v, ratio, harmonic, lum, rot, trans, rel_error, samples, supersampled;
   size_t leak_blocked = 0;  // records with an obstacle in some sector (shared/ic_horizon.h)
   for (const gpu::IcRecord& r : f.records) {
     ++levels[r.level_flags & gpu::k_ic_level_mask];
@@ -140,6 +140,7 @@ void print_info(const std::string& path, const CacheFile& f) {
     trans.push_back(gradient_magnitude(r.trans_grad_r, r.trans_grad_g, r.trans_grad_b));
     rel_error.push_back(100.0 * double(r.rel_error));
     samples.push_back(double(r.samples));
+    supersampled.push_back(double(r.supersampled));
     bool any = false;
     for (uint32_t sector = 0; sector < 8; ++sector)
       any = any || gpu::ic_horizon_is_obstacle(gpu::ic_horizon_reach(r.horizon, sector)) ||
@@ -161,6 +162,7 @@ void print_info(const std::string& path, const CacheFile& f) {
   print_summary("|translational gradient|", trans);
   print_summary("record error % (estimated)", rel_error);
   print_summary("gather samples", samples);
+  print_summary("super-sampled strata", supersampled);
   std::printf("leak control %zu of %zu records see an obstacle in some sector\n", leak_blocked, f.records.size());
   std::printf("zero irradiance %zu of %zu records\n", zero, f.records.size());
 }

@@ -278,7 +278,7 @@ void CacheBuilder::record_sample(vk::CommandBatch& batch, const Level& level, ui
   p.dispatch_first = first;
   const vk::ComputePipeline& pipeline =
       kernel(kind_.sample_kernel, kind_.sample_switches,
-             {{ICVK_SPEC_IC_HESSIAN, push_.hessian}, {ICVK_SPEC_IC_MEMO, memo()}}, sizeof(gpu::IcPush),
+             {{ICVK_SPEC_IC_HESSIAN, push_.hessian}, {ICVK_SPEC_IC_MEMO, memo()}, {ICVK_SPEC_IC_REFINE, refine()}}, sizeof(gpu::IcPush),
              kind_.sample_lanes);
   const std::vector<vk::Binding> b = bindings();
   batch.begin_pass("ic records");
@@ -418,7 +418,7 @@ std::vector<gpu::IcRecord> CacheBuilder::compute_records(const std::vector<uint3
   const std::vector<vk::Binding> b = bindings();
   {
     const vk::ComputePipeline& sample = kernel(kind_.sample_kernel, kind_.sample_switches,
-                                               {{ICVK_SPEC_IC_HESSIAN, push_.hessian}, {ICVK_SPEC_IC_MEMO, 0u}},
+                                               {{ICVK_SPEC_IC_HESSIAN, push_.hessian}, {ICVK_SPEC_IC_MEMO, 0u}, {ICVK_SPEC_IC_REFINE, refine()}},
                                                sizeof(gpu::IcPush), kind_.sample_lanes);
     vk::CommandBatch batch(ctx_, "ic records", &timings_);
     batch.begin_pass("ic records");

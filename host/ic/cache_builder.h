@@ -118,6 +118,7 @@ class CacheBuilder {
   void submit_slice(vk::CommandBatch& batch, const char* work, uint64_t units);
   // ICVK_SPEC_IC_MEMO: 1 when raw records go to the budget search's memo store.
   uint32_t memo() const { return raw_capacity_ > 0 ? 1u : 0u; }
+  uint32_t refine() const { return gpu::ic_refines(push_.record_error, push_.record_budget) ? 1u : 0u; }
 
   // Bins the records on the GPU (its own submission), growing the tile lists until they fit.
   void bin_all();

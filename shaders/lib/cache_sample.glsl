@@ -1,6 +1,9 @@
 // cache_sample.glsl: the record kernel's body (passes/cache_sample.comp, the irradiance record;
 // passes/rc_sample.comp defines ICVK_RC_RECORDS first and gets the radiance record: the same
 // irradiance record and, from the same strata, its hemispherical-harmonic coefficients).
+// The gather paths take their first vertex's light sample from the record's stratified set
+// (shared/ic_gather.h); no other kernel carries the field.
+#define ICVK_LIGHT_STRATA 1
 #include "lib/scene_shading.glsl"
 #include "shared/ic_common.h"
 
@@ -8,6 +11,7 @@ layout(local_size_x_id = ICVK_SPEC_LOCAL_SIZE_X) in;
 #include "lib/ic_switches.glsl"
 layout(constant_id = ICVK_SPEC_IC_HESSIAN) const uint c_hessian = 0u;
 layout(constant_id = ICVK_SPEC_IC_MEMO) const bool c_memo = false;
+layout(constant_id = ICVK_SPEC_IC_REFINE) const bool c_refine = false;
 layout(push_constant) uniform Push { IcPush push_constants; };
 // The push constants with this kernel's switches folded (lib/ic_switches.glsl).
 IcPush pc = ic_switched(push_constants, k_ic_record_switches);
@@ -28,10 +32,15 @@ shared bool s_skip;
 
 shared vec4 s_strata[k_ic_max_strata];
 
-// Per lane: luminance sum and sample count of its strata (the relative Hessian's mean).
+// With refinement: each stratum's super-sample count (a byte each, shared/ic_refine.h).
+shared uint s_extra[(k_ic_max_strata + 3u) / 4u];
+
+// Per lane: luminance sum and sample count of its strata (the relative Hessian's mean); with
+// refinement first its groups' pilot sums (ic_group_pilot).
 shared vec2 s_luminance[k_ic_record_lanes];
 
 vec4 ic_stratum(uint j, uint k) { return s_strata[j * pc.strata_n + k]; }
+void ic_set_stratum(uint j, uint k, vec4 v) { s_strata[j * pc.strata_n + k] = v; }
 
 #include "shared/ic_gradients.h"
 #include "shared/ic_gather.h"
@@ -44,7 +53,20 @@ vec3 ic_stratum_dir(uint j, uint k) {
   return sample_cosine_stratum(j, k, pc.strata_m, pc.strata_n, rng_2d(g_site, 0u, j * pc.strata_n + k, g_seed));
 }
 
+// The record's point and gather frame, for ic_refine_sample.
+FrameUniforms g_frame;
+vec3 g_record_position;
+vec3 g_ng;
+vec3 g_t;
+vec3 g_b;
+vec3 g_ns;
+IcGatherSample ic_refine_sample(uint j, uint k, uint c) {
+  return ic_gather_sample(g_frame, c_features, pc.flags, g_site, j, k, pc.strata_m, pc.strata_n, c, g_record_position, g_ng, g_t,
+                          g_b, g_ns);
+}
+
 #include "shared/ic_hessian_record.h"
+#include "shared/ic_refine.h"
 #ifdef ICVK_RC_RECORDS
 #include "shared/rc_record.h"
 
@@ -73,7 +95,7 @@ void store_sums(uint lane, IcSums s) {
   s_strata[b + 3u] = vec4(s.rot_b, uintBitsToFloat(s.samples));
   s_strata[b + 4u] = vec4(s.trans_r, s.noise.x);
   s_strata[b + 5u] = vec4(s.trans_g, s.noise.y);
-  s_strata[b + 6u] = vec4(s.trans_b, 0.0);
+  s_strata[b + 6u] = vec4(s.trans_b, uintBitsToFloat(s.extra | (s.supersampled << 20u)));
   s_strata[b + 7u] = s.horizon.lo;
   s_strata[b + 8u] = s.horizon.hi;
   s_strata[b + 9u] = s.horizon.up_lo;
@@ -124,6 +146,9 @@ IcSums load_sums(uint lane) {
   s.trans_g = s_strata[b + 5u].xyz;
   s.noise = vec2(s_strata[b + 4u].w, s_strata[b + 5u].w);
   s.trans_b = s_strata[b + 6u].xyz;
+  uint refined = floatBitsToUint(s_strata[b + 6u].w);  // k_ic_refine_max_samples M N < 2^20
+  s.extra = refined & 0xfffffu;
+  s.supersampled = refined >> 20u;
   s.horizon.lo = s_strata[b + 7u];
   s.horizon.hi = s_strata[b + 8u];
   s.horizon.up_lo = s_strata[b + 9u];
@@ -165,6 +190,14 @@ void main() {
   uint n = pc.strata_n;
   g_site = site;
   g_seed = g.seed;
+  if (c_refine) {
+    g_frame = g;
+    g_record_position = position;
+    g_ng = ng;
+    g_t = t;
+    g_b = b;
+    g_ns = ns;
+  }
 
   IcSums sums = ic_empty_sums();
   vec2 luminance = vec2(0.0);
@@ -173,16 +206,67 @@ void main() {
     uint k = s - j * n;
     IcGatherSample gs = ic_gather(g, c_features, pc.flags, site, j, k, m, n, position, ng, t, b, ns);
     s_strata[s] = vec4(gs.radiance, gs.distance);
-    ic_add_sample(sums, gs.local_dir, gs.radiance, gs.distance, ic_rotation_min_cos(m));
     sums.rays += gs.rays;
-    if (gs.distance != k_ic_no_sample) luminance += vec2(ic_luminance(gs.radiance), 1.0);
+    if (!c_refine) {
+      ic_add_sample(sums, gs.local_dir, gs.radiance, gs.distance, ic_rotation_min_cos(m));
+      if (gs.distance != k_ic_no_sample) luminance += vec2(ic_luminance(gs.radiance), 1.0);
+    }
+  }
+  if (c_refine) {
+    // Super-samples where the pilots say they lower the error most (shared/ic_refine.h): every
+    // count is decided from the pilots before any stratum changes, then the sums over the
+    // strata's final values.
+    barrier();
+    vec2 pilot = vec2(0.0);
+    for (uint s = lane; s < m * n; s += lanes) {
+      uint j = s / n;
+      pilot += ic_stratum_pilot(j, s - j * n, m, n);
+    }
+    s_luminance[lane] = pilot;
+    for (uint w = lane; w < (m * n + 3u) / 4u; w += lanes) s_extra[w] = 0u;
+    barrier();
+    vec2 total_pilot = vec2(0.0);
+    for (uint l = 0u; l < lanes; ++l) total_pilot += s_luminance[l];
+    float lambda = ic_refine_lambda(total_pilot, pc.record_error, pc.record_budget, m * n);
+    uint demand = 0u;
+    uint sampled = 0u;
+    for (uint s = lane; s < m * n; s += lanes) {
+      uint j = s / n;
+      vec2 p = ic_stratum_pilot(j, s - j * n, m, n);
+      if (s_strata[s].w != k_ic_no_sample) sampled += 1u;
+      demand += ic_refine_extra(p.x, lambda);
+    }
+    lambda = ic_lane_lambda(lambda, demand, sampled, pc.record_budget);
+    for (uint s = lane; s < m * n; s += lanes) {
+      uint j = s / n;
+      uint extra = ic_refine_extra(ic_stratum_pilot(j, s - j * n, m, n).x, lambda);
+      if (extra == 0u) {
+        vec3 p = ic_pilot_noise(j, s - j * n, n);
+        sums.noise += vec2(p.x, p.y);
+      } else {
+        atomicOr(s_extra[s >> 2u], extra << (8u * (s & 3u)));
+      }
+    }
+    barrier();
+    for (uint s = lane; s < m * n; s += lanes) {
+      uint extra = (s_extra[s >> 2u] >> (8u * (s & 3u))) & 0xffu;
+      uint j = s / n;
+      if (extra != 0u) ic_refine_stratum(sums, j, s - j * n, extra);
+    }
+    barrier();
+    for (uint s = lane; s < m * n; s += lanes) {
+      uint j = s / n;
+      vec4 c = s_strata[s];
+      ic_add_sample(sums, ic_stratum_dir(j, s - j * n), c.xyz, c.w, ic_rotation_min_cos(m));
+      if (c.w != k_ic_no_sample) luminance += vec2(ic_luminance(c.xyz), 1.0);
+    }
   }
   if (c_hessian != k_ic_hessian_none) s_luminance[lane] = luminance;
   barrier();
   for (uint s = lane; s < m * n; s += lanes) {
     uint j = s / n;
     ic_add_walls(sums, j, s - j * n, m, n);
-    ic_add_noise(sums, j, s - j * n, n);
+    if (!c_refine) ic_add_noise(sums, j, s - j * n, n);
   }
   IcMeshSums mesh = ic_mesh_empty();
   uint mode = k_ic_hessian_none;

@@ -31,6 +31,7 @@ const uint k_ic_cache_direct = 256u;    // records hold total irradiance (no per
 const uint k_ic_second_order = 512u;    // extrapolate with the Hessian too (Jarosz et al. 2012)
 const uint k_ic_triangle_gradient = 1024u;  // translational gradient from the hit-point triangles, not W&H
 const uint k_ic_leak_control = 2048u;   // no weight behind an obstacle the record's low rays hit (ic_horizon.h)
+const uint k_ic_light_strata = 4096u;   // the gather's first light samples stratified across the strata (ic_gather.h)
 
 // The switches each cache kernel is specialized with (ICVK_SPEC_IC_FLAGS: host/render/render_passes.cpp
 // switch_constants, shaders/lib/ic_switches.glsl): those it branches on per pixel or per sample.
@@ -38,7 +39,7 @@ const uint k_ic_leak_control = 2048u;   // no weight behind an obstacle the reco
 const uint k_ic_splat_switches =
     k_ic_gradients | k_ic_behind_test | k_ic_normal_limit | k_ic_second_order | k_ic_leak_control;
 const uint k_ic_record_switches = k_ic_gradient_limit | k_ic_gradient_cap | k_ic_world_clamp | k_ic_screen_clamp |
-                                  k_ic_cache_direct | k_ic_triangle_gradient;
+                                  k_ic_cache_direct | k_ic_triangle_gradient | k_ic_light_strata;
 const uint k_ic_shape_switches = k_ic_gradient_limit | k_ic_gradient_cap | k_ic_world_clamp | k_ic_screen_clamp;
 const uint k_ic_resolve_switches = k_ic_cache_direct;
 
@@ -99,6 +100,9 @@ const uint k_ic_max_strata = 1600u;
 
 // Lanes of the record kernel: one workgroup per record, each lane traces every 64th stratum.
 const uint k_ic_record_lanes = 64u;
+
+// Whether the record kernel super-samples (shared/ic_refine.h; its ICVK_SPEC_IC_REFINE).
+INLINE bool ic_refines(float record_error, float record_budget) { return record_error > 0.0f && record_budget > 1.0f; }
 
 // Rec. 709 luminance: what the record's noise and the relative Hessian are measured in.
 INLINE float ic_luminance(vec3 l) { return 0.2126f * l.x + 0.7152f * l.y + 0.0722f * l.z; }

@@ -42,9 +42,32 @@ INLINE FrameUniforms ic_gather_frame(FrameUniforms f, uint bounces) {
   return g;
 }
 
-INLINE IcGatherSample ic_gather(FrameUniforms g, uint features, uint flags, uint site, uint j, uint k, uint m, uint n,
-                                vec3 position, vec3 ng, vec3 t, vec3 b, vec3 ns) {
-  uint stratum = j * n + k;
+// The bits of i in reverse order (the radical inverse in base 2, times 2^32).
+INLINE uint ic_reverse_bits(uint i) {
+  i = ((i & 0x55555555u) << 1u) | ((i >> 1u) & 0x55555555u);
+  i = ((i & 0x33333333u) << 2u) | ((i >> 2u) & 0x33333333u);
+  i = ((i & 0x0f0f0f0fu) << 4u) | ((i >> 4u) & 0x0f0f0f0fu);
+  i = ((i & 0x00ff00ffu) << 8u) | ((i >> 8u) & 0x00ff00ffu);
+  return (i << 16u) | (i >> 16u);
+}
+
+// The first vertex's light sample of a record's stratum (issue #15): point i of a Hammersley set
+// of `count` points, i = 7919 stratum mod count (a prime above any stratum count, so a bijection,
+// and neighbouring strata get distant points), shifted by the record's random offset
+// (Cranley-Patterson). Each point is uniform, so the estimate stays unbiased, and the set covers
+// the lights' area evenly, so the gather's direct light at its first hits is stratified too.
+INLINE vec2 ic_light_point(uint stratum, uint count, vec2 shift) {
+  uint i = (stratum * 7919u) % count;
+  vec2 p = vec2((float(i) + 0.5f) / float(count), float(ic_reverse_bits(i) >> 8u) * 5.9604644775390625e-8f);
+  p += shift;
+  return p - floor(p);
+}
+
+// Sample `sample_index` of stratum (j, k): 0 is the stratum's first (pilot) sample, 1, 2, ... the
+// super-samples of ic_refine.h, whose random numbers are those of index stratum + sample M N.
+INLINE IcGatherSample ic_gather_sample(FrameUniforms g, uint features, uint flags, uint site, uint j, uint k, uint m,
+                                       uint n, uint sample_index, vec3 position, vec3 ng, vec3 t, vec3 b, vec3 ns) {
+  uint stratum = j * n + k + sample_index * m * n;
   vec2 xi = rng_2d(site, 0u, stratum, g.seed);
   IcGatherSample s;
   s.local_dir = sample_cosine_stratum(j, k, m, n, xi);
@@ -60,12 +83,21 @@ INLINE IcGatherSample ic_gather(FrameUniforms g, uint features, uint flags, uint
     return s;
   }
   PathSample ps = empty_path_sample();
+#ifdef ICVK_LIGHT_STRATA
+  if ((flags & k_ic_light_strata) != 0u && sample_index == 0u)
+    ps.first_light = ic_light_point(j * n + k, m * n, rng_2d(site, 0u, 0xffffffffu, g.seed));
+#endif
   // bsdf_pdf 0: nothing at the record samples lights, so whatever the ray sees counts whole.
   continue_path(g, features, site, stratum, offset_ray_origin(position, ng), wi, vec3(1.0f), 0.0f, 1u, ps);
   s.radiance = (flags & k_ic_cache_direct) != 0u ? ps.color : ps.indirect;
   s.distance = ps.first_hit_t;
   s.rays = ps.rays;
   return s;
+}
+
+INLINE IcGatherSample ic_gather(FrameUniforms g, uint features, uint flags, uint site, uint j, uint k, uint m, uint n,
+                                vec3 position, vec3 ng, vec3 t, vec3 b, vec3 ns) {
+  return ic_gather_sample(g, features, flags, site, j, k, m, n, 0u, position, ng, t, b, ns);
 }
 
 ICVK_END

@@ -48,6 +48,8 @@ struct IcSums {
   vec3 trans_b;
   IcHorizon horizon;  // the nearest hits per sector, low rays and overhead (ic_horizon.h)
   vec2 noise;         // (sum of the strata's variance estimates, sum of their luminance): ic_add_noise
+  uint extra;         // super-samples traced (ic_refine.h), beyond one per stratum
+  uint supersampled;  // strata whose value is the mean of super-samples
 };
 
 INLINE IcSums ic_empty_sums() {
@@ -65,6 +67,8 @@ INLINE IcSums ic_empty_sums() {
   s.trans_b = vec3(0.0f);
   s.horizon = ic_horizon_empty();
   s.noise = vec2(0.0f);
+  s.extra = 0u;
+  s.supersampled = 0u;
   return s;
 }
 
@@ -82,6 +86,8 @@ INLINE void ic_merge_sums(INOUT(IcSums) a, IcSums b) {
   a.samples += b.samples;
   ic_horizon_merge(a.horizon, b.horizon);
   a.noise += b.noise;
+  a.extra += b.extra;
+  a.supersampled += b.supersampled;
 }
 
 // Adds radiance `l` arriving from local direction `d` (z > 0) whose ray hit at `distance`
@@ -135,16 +141,22 @@ INLINE void ic_add_walls(INOUT(IcSums) s, uint j, uint k, uint m, uint n) {
 // (it also counts the true change between the two cells, so it errs high). With E = pi/(MN) sum Y,
 // the relative standard error is sqrt(sum sigma^2) / sum Y (ic_finish_record). A stratum or
 // partner with no sample adds nothing.
-INLINE void ic_add_noise(INOUT(IcSums) s, uint j, uint k, uint n) {
+//
+// ic_pilot_noise is one stratum's part: (sigma^2, Y, 1), or (0, 0, 0) for a stratum with no sample.
+INLINE vec3 ic_pilot_noise(uint j, uint k, uint n) {
   vec4 c = ic_stratum(j, k);
-  if (c.w == k_ic_no_sample) return;
+  if (c.w == k_ic_no_sample) return vec3(0.0f);
   uint partner = (k & 1u) == 0u ? (k + 1u < n ? k + 1u : (k > 0u ? k - 1u : k)) : k - 1u;
   vec4 o = ic_stratum(j, partner);
   float y = ic_luminance(vec3(c.x, c.y, c.z));
-  s.noise.y += y;
-  if (o.w == k_ic_no_sample || partner == k) return;
+  if (o.w == k_ic_no_sample || partner == k) return vec3(0.0f, y, 1.0f);
   float d = y - ic_luminance(vec3(o.x, o.y, o.z));
-  s.noise.x += 0.5f * d * d;
+  return vec3(0.5f * d * d, y, 1.0f);
+}
+
+INLINE void ic_add_noise(INOUT(IcSums) s, uint j, uint k, uint n) {
+  vec3 p = ic_pilot_noise(j, k, n);
+  s.noise += vec2(p.x, p.y);
 }
 
 // The width of one pixel on the surface at a record: the primary ray cone's width `cone` over
@@ -265,9 +277,9 @@ INLINE IcRecord ic_finish_record(IcSums s, uint m, uint n, vec3 position, vec3 n
   r.horizon = ic_horizon_pack_pair(s.horizon.lo, s.horizon.hi, r.harmonic_distance);
   r.overhead = ic_horizon_pack_pair(s.horizon.up_lo, s.horizon.up_hi, r.harmonic_distance);
   r.rel_error = s.noise.y > 0.0f ? sqrt(s.noise.x) / s.noise.y : 0.0f;
-  r.samples = s.samples;
+  r.samples = s.samples + s.extra;
   r.rays = s.rays;
-  r.supersampled = 0u;
+  r.supersampled = s.supersampled;
   return r;
 }
 

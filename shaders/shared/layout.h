@@ -110,6 +110,8 @@
 #define ICVK_SPEC_RC_MIN_VIEW_COS 17
 // Media kernels: some medium has a density grid (else the grid lookups fold away).
 #define ICVK_SPEC_HAS_MEDIA_GRID 18
+// cache_sample / rc_sample: the gather's adaptive super-sampling (shared/ic_refine.h) is built in.
+#define ICVK_SPEC_IC_REFINE 19
 
 // Default 1D workgroup size the host specializes kernels with.
 #define ICVK_DEFAULT_LOCAL_SIZE_X 64

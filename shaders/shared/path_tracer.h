@@ -35,6 +35,11 @@ struct PathSample {
   // serves the light scattered along it (shared/volume_cache.h), the path tracer the rest.
   bool transmit_first;
 #endif
+#ifdef ICVK_LIGHT_STRATA
+  // In: the first vertex's light sample (x < 0: the path's own random numbers). A record's gather
+  // stratifies it across its strata (shared/ic_gather.h ic_light_point).
+  vec2 first_light;
+#endif
 };
 
 INLINE PathSample empty_path_sample() {
@@ -49,6 +54,9 @@ INLINE PathSample empty_path_sample() {
   ps.first_in_medium = false;
   ps.first_hit_ng = vec3(0.0f);
   ps.transmit_first = false;
+#endif
+#ifdef ICVK_LIGHT_STRATA
+  ps.first_light = vec2(-1.0f);
 #endif
   return ps;
 }
@@ -73,6 +81,19 @@ INLINE void add_contribution(INOUT(PathSample) ps, vec3 c, uint bounces) {
   else
     ps.indirect += c;
 }
+
+#ifdef ICVK_LIGHT_STRATA
+// Light-sample words that carry the point u in [0, 1)^2: u.x picks the light slot (choose_light:
+// floor(u.x count)) and, what is left of it, the point's first coordinate; u.y the second. The
+// alias coin stays the path's own (h.y).
+INLINE uvec4 stratified_light_words(uvec4 h, vec2 u, uint count) {
+  float scaled = u.x * float(max(count, 1u));
+  uint slot_bits = uint(min(u.x, 0.99999994f) * 4294967040.0f);
+  uint first = uint(min(scaled - floor(scaled), 0.99999994f) * 16777216.0f) << 8u;
+  uint second = uint(min(u.y, 0.99999994f) * 16777216.0f) << 8u;
+  return uvec4(slot_bits, h.y, first, second);
+}
+#endif
 
 // Follows a path from `origin` along unit `dir`. bsdf_pdf is the density the first ray was
 // sampled with (0 for a camera ray); `bounces` the diffuse bounces before it.
@@ -153,6 +174,13 @@ INLINE void continue_path(FrameUniforms f, uint features, uint stream, uint samp
     uvec4 h_light = rng_hash(stream, 1u + 3u * depth, sample_index, f.seed);
     vec4 u_other = rng_vec4(rng_hash(stream, 2u + 3u * depth, sample_index, f.seed));
     uvec4 h_rr = rng_hash(stream, 3u + 3u * depth, sample_index, f.seed);
+#ifdef ICVK_LIGHT_STRATA
+    if (depth == first_bounce && ps.first_light.x >= 0.0f) {
+      h_light = stratified_light_words(h_light, ps.first_light, f.light_count);
+      u_other.x = ps.first_light.x;
+      u_other.y = ps.first_light.y;
+    }
+#endif
     ShadingFrame fr = shading_frame(s);
     Bsdf bsdf = material_bsdf(features, m);
     vec3 wo = to_local(fr, -dir);

@@ -254,9 +254,11 @@ ICVK_STRUCT(IcRecord)
 // Push constants of the cache kernels (cache_sample, cache_shape, cache_splat, cache_resolve).
 // dispatch_first: where a dispatch cut into slices (the preview's frame budget) starts: the record
 // kernel's first workgroup within the level, the splat's first tiled invocation; 0 when uncut.
+// record_error, record_budget: the record kernel's adaptive super-sampling (shared/ic_refine.h;
+// 0: off), the target relative error and the most gather samples per stratum on average.
 #define ICVK_FIELDS_IcPush(F) \
   F(uint, dispatch_first)     \
-  F(uint, reserved1)          \
+  F(float, record_error)      \
   F(uint, strata_m)           \
   F(uint, strata_n)           \
   F(uint, flags)              \
@@ -275,6 +277,10 @@ ICVK_STRUCT(IcRecord)
   F(float, far_distance)      \
   F(float, max_aspect)        \
   F(uint, hessian)            \
+  F(float, record_budget)     \
+  F(uint, reserved2)          \
+  F(uint, reserved3)          \
+  F(uint, reserved4)          \
   F(vec4, fallback)
 ICVK_STRUCT(IcPush)
 

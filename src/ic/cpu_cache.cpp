@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <functional>
 #include <optional>
 #include <thread>
 
@@ -12,7 +13,7 @@ namespace {
 
 // The strata of the record being made on this thread (the kernel's shared memory).
 struct StrataView {
-  const glm::vec4* strata = nullptr;
+  glm::vec4* strata = nullptr;
   const glm::vec3* dirs = nullptr;
   uint32_t n = 0;
 };
@@ -39,7 +40,22 @@ inline uvec2 ic_tile_range(uint tile) { return uvec2(t_splat.offsets[tile], t_sp
 
 #include "shared/ic_gather.h"
 #include "shared/ic_gradients.h"
+
+namespace icvk {
+namespace {
+// Super-sample c >= 1 of stratum (j, k) of the record being refined on this thread (the kernel's
+// ic_gather_sample at the record's site).
+thread_local std::function<gpu::IcGatherSample(uint32_t j, uint32_t k, uint32_t c)> t_refine_sample;
+}  // namespace
+}  // namespace icvk
+
+namespace icvk::gpu {
+inline void ic_set_stratum(uint j, uint k, vec4 v) { t_strata.strata[j * t_strata.n + k] = v; }
+inline IcGatherSample ic_refine_sample(uint j, uint k, uint c) { return t_refine_sample(j, k, c); }
+}  // namespace icvk::gpu
+
 #include "shared/ic_hessian_record.h"
+#include "shared/ic_refine.h"
 #include "shared/ic_interpolate.h"
 #include "shared/pixel_tiles.h"
 #include "shared/rc_record.h"
@@ -66,14 +82,53 @@ void parallel_for(size_t count, const SceneTables* tables, Body body) {
 // in shared memory.
 static_assert((11 + 7) * gpu::k_ic_record_lanes <= gpu::k_ic_max_strata, "the record kernel's lane sums must fit its strata");
 
+bool refines(const gpu::IcPush& push) { return gpu::ic_refines(push.record_error, push.record_budget); }
+
+// The kernel's refinement (cache_sample.glsl with c_refine, shared/ic_refine.h), lane l holding
+// strata l, l + lanes, ...: the pilots' sums, Neyman's lambda, each lane's share of the budget, every
+// count from the pilots, then the super-samples. The strata change in place; the lanes' noise,
+// rays and super-sample counts go into lane_sums, in each lane's order.
+void refine_like_kernel(std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs, uint32_t m, uint32_t n,
+                        const gpu::IcPush& push, std::vector<gpu::IcSums>& lane_sums,
+                        const std::function<gpu::IcGatherSample(uint32_t, uint32_t, uint32_t)>& sample) {
+  const uint32_t lanes = gpu::k_ic_record_lanes, count = m * n;
+  t_strata = {strata.data(), dirs.data(), n};
+  t_refine_sample = sample;
+  std::vector<glm::vec2> pilot(lanes, glm::vec2(0.0f));
+  for (uint32_t s = 0; s < count; ++s) pilot[s % lanes] += gpu::ic_stratum_pilot(s / n, s % n, m, n);
+  glm::vec2 total(0.0f);
+  for (uint32_t l = 0; l < lanes; ++l) total += pilot[l];
+  const float lambda = gpu::ic_refine_lambda(total, push.record_error, push.record_budget, count);
+  std::vector<uint32_t> demand(lanes, 0), sampled(lanes, 0);
+  for (uint32_t s = 0; s < count; ++s) {
+    if (strata[s].w != gpu::k_ic_no_sample) ++sampled[s % lanes];
+    demand[s % lanes] += gpu::ic_refine_extra(gpu::ic_stratum_pilot(s / n, s % n, m, n).x, lambda);
+  }
+  std::vector<uint32_t> extra(count, 0);
+  for (uint32_t s = 0; s < count; ++s) {
+    const float lane_lambda = gpu::ic_lane_lambda(lambda, demand[s % lanes], sampled[s % lanes], push.record_budget);
+    extra[s] = gpu::ic_refine_extra(gpu::ic_stratum_pilot(s / n, s % n, m, n).x, lane_lambda);
+    if (extra[s] == 0) {
+      const glm::vec3 p = gpu::ic_pilot_noise(s / n, s % n, n);
+      lane_sums[s % lanes].noise += glm::vec2(p.x, p.y);
+    }
+  }
+  for (uint32_t s = 0; s < count; ++s)
+    if (extra[s] != 0) gpu::ic_refine_stratum(lane_sums[s % lanes], s / n, s % n, extra[s]);
+  t_refine_sample = nullptr;
+  t_strata = {};
+}
+
 // The kernel's reduction: lane l sums strata l, l + lanes, ...; the lanes are merged in order.
-// Hessian records come out raw, as the kernel writes them (the caller shapes them).
-gpu::IcRecord finish_like_kernel(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs,
+// lane_sums holds what the refinement summed (or empty sums); with it, the noise is the
+// refinement's. Hessian records come out raw, as the kernel writes them (the caller shapes them).
+gpu::IcRecord finish_like_kernel(std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs,
                                  const std::vector<uint32_t>& rays, uint32_t m, uint32_t n, const glm::vec3& position,
                                  const glm::vec3& ns, const glm::vec3& t, const glm::vec3& b, float pixel_width,
-                                 uint32_t site, const gpu::IcPush& push, uint32_t* total_rays) {
+                                 uint32_t site, const gpu::IcPush& push, uint32_t* total_rays,
+                                 std::vector<gpu::IcSums> lane_sums) {
   const uint32_t lanes = gpu::k_ic_record_lanes;
-  std::vector<gpu::IcSums> lane_sums(lanes, gpu::ic_empty_sums());
+  const bool refined = refines(push);
   std::vector<glm::vec2> luminance(lanes, glm::vec2(0.0f));
   for (uint32_t s = 0; s < m * n; ++s) {
     gpu::IcSums& ls = lane_sums[s % lanes];
@@ -84,7 +139,7 @@ gpu::IcRecord finish_like_kernel(const std::vector<glm::vec4>& strata, const std
   t_strata = {strata.data(), dirs.data(), n};
   for (uint32_t s = 0; s < m * n; ++s) {
     gpu::ic_add_walls(lane_sums[s % lanes], s / n, s % n, m, n);
-    gpu::ic_add_noise(lane_sums[s % lanes], s / n, s % n, n);
+    if (!refined) gpu::ic_add_noise(lane_sums[s % lanes], s / n, s % n, n);
   }
   gpu::IcSums total = lane_sums[0];
   for (uint32_t l = 1; l < lanes; ++l) gpu::ic_merge_sums(total, lane_sums[l]);
@@ -140,6 +195,11 @@ std::vector<gpu::IcRecord> cpu_records(const SceneTables& tables, const gpu::Fra
       dirs[s] = gs.local_dir;
       ray_counts[s] = gs.rays;
     }
+    std::vector<gpu::IcSums> lane_sums(gpu::k_ic_record_lanes, gpu::ic_empty_sums());
+    if (refines(p))
+      refine_like_kernel(strata, dirs, m, n, p, lane_sums, [&](uint32_t j, uint32_t k, uint32_t c) {
+        return gpu::ic_gather_sample(gf, tables.feature_mask, p.flags, site, j, k, m, n, c, position, ng, t, b, ns);
+      });
     if (coefficients && rc_order > 0) {
       // rc_sample.comp's coefficient step, coefficient c in hsh_index order.
       t_strata = {strata.data(), dirs.data(), n};
@@ -153,7 +213,9 @@ std::vector<gpu::IcRecord> cpu_records(const SceneTables& tables, const gpu::Fra
     }
     uint32_t total = 0;
     const float pixel_width = gpu::ic_pixel_width(geo.w, glm::normalize(position - frame.cam_position), ng);
-    out[r] = shape_record(finish_like_kernel(strata, dirs, ray_counts, m, n, position, ns, t, b, pixel_width, site, p, &total), p);
+    out[r] = shape_record(
+        finish_like_kernel(strata, dirs, ray_counts, m, n, position, ns, t, b, pixel_width, site, p, &total, std::move(lane_sums)),
+        p);
     if (rays) (*rays)[r] = total;
   });
   return out;
@@ -172,11 +234,25 @@ gpu::IcRecord cpu_record_from(const std::function<glm::vec4(const glm::vec3& loc
     dirs[s] = gpu::sample_cosine_stratum(s / n, s % n, m, n, xi);
     strata[s] = radiance(dirs[s]);
   }
-  return shape_record(finish_like_kernel(strata, dirs, rays, m, n, position, normal, t, b, 0.0f, site, push, nullptr), push);
+  std::vector<gpu::IcSums> lane_sums(gpu::k_ic_record_lanes, gpu::ic_empty_sums());
+  if (refines(push))
+    refine_like_kernel(strata, dirs, m, n, push, lane_sums, [&](uint32_t j, uint32_t k, uint32_t c) {
+      gpu::IcGatherSample gs{};
+      const uint32_t index = j * n + k + c * m * n;
+      gs.local_dir = gpu::sample_cosine_stratum(j, k, m, n, gpu::rng_2d(site, 0u, index, seed ^ gpu::k_ic_seed_salt));
+      const glm::vec4 l = radiance(gs.local_dir);
+      gs.radiance = glm::vec3(l);
+      gs.distance = l.w;
+      gs.rays = 1u;
+      return gs;
+    });
+  return shape_record(
+      finish_like_kernel(strata, dirs, rays, m, n, position, normal, t, b, 0.0f, site, push, nullptr, std::move(lane_sums)),
+      push);
 }
 
 StrataSums cpu_ic_sums(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs, uint32_t m, uint32_t n) {
-  t_strata = {strata.data(), dirs.data(), n};
+  t_strata = {const_cast<glm::vec4*>(strata.data()), dirs.data(), n};
   gpu::IcSums s = gpu::ic_empty_sums();
   for (uint32_t i = 0; i < m * n; ++i) gpu::ic_add_sample(s, dirs[i], glm::vec3(strata[i]), strata[i].w, gpu::ic_rotation_min_cos(m));
   for (uint32_t i = 0; i < m * n; ++i) gpu::ic_add_walls(s, i / n, i % n, m, n);
@@ -186,7 +262,7 @@ StrataSums cpu_ic_sums(const std::vector<glm::vec4>& strata, const std::vector<g
 
 gpu::RcCoefficient cpu_rc_coefficient(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs,
                                       uint32_t m, uint32_t n, int l, int mm) {
-  t_strata = {strata.data(), dirs.data(), n};
+  t_strata = {const_cast<glm::vec4*>(strata.data()), dirs.data(), n};
   gpu::RcCoefficient c = gpu::rc_coefficient(l, mm, m, n, gpu::ic_rotation_min_cos(m));
   t_strata = {};
   return c;

@@ -30,6 +30,10 @@ void validate(const IcSettings& s) {
           "--ic-accuracy " + std::to_string(s.accuracy) + " is not in (0, 1]");
   require(s.rays >= 6 && s.rays <= gpu::k_ic_max_strata,
           "--ic-rays " + std::to_string(s.rays) + " is not in [6, " + std::to_string(gpu::k_ic_max_strata) + "]");
+  require(std::isfinite(s.record_error) && s.record_error >= 0.0f && s.record_error < 1.0f,
+          "--ic-record-error " + std::to_string(s.record_error) + " is not in [0, 1)");
+  require(std::isfinite(s.record_budget) && s.record_budget >= 1.0f && s.record_budget <= 16.0f,
+          "--ic-record-budget " + std::to_string(s.record_budget) + " is not in [1, 16]");
   require(finite_positive(s.min_px) && finite_positive(s.max_px) && s.max_px <= 4096.0f,
           "--ic-min-px and --ic-max-px must be positive pixel counts up to 4096");
   require(s.min_px <= s.max_px, "--ic-min-px " + std::to_string(s.min_px) + " is larger than --ic-max-px " +
@@ -122,6 +126,7 @@ uint32_t ic_flags(const IcSettings& s) {
   if (s.second_order) f |= gpu::k_ic_second_order;
   if (s.gradient == IcGradient::Triangles) f |= gpu::k_ic_triangle_gradient;
   if (s.leak_control) f |= gpu::k_ic_leak_control;
+  if (s.light_strata) f |= gpu::k_ic_light_strata;
   return f;
 }
 
@@ -189,6 +194,8 @@ gpu::IcPush ic_push(const IcSettings& s, float scene_size, uint32_t max_depth) {
   // beside any surface in the scene, near enough for float (ic_hessian_mesh.h).
   p.far_distance = 16.0f * scene_size;
   p.max_aspect = s.max_aspect;
+  p.record_error = s.record_error;
+  p.record_budget = s.record_budget;
   if (s.metric == IcMetric::Hessian) {
     // The Hessian radii are the footprint (a = 1): eps is the one knob, and the screen clamps
     // bound the footprint in pixels as they are.

@@ -75,6 +75,15 @@ inline constexpr unsigned k_ic_out_hessian = 4u;  // only with --ic-metric hessi
     0, ::icvk::k_ic_out_attr | ::icvk::k_ic_out_json, true)                                                            \
   /* gather rays per record, as M x N strata (ic_strata); written as the strata */                                     \
   F(uint32_t, rays, 1024, "--ic-rays", "Gather rays per record (M x N strata); default 1024", 0, 0, true)              \
+  /* adaptive super-sampling of the gather (shaders/shared/ic_refine.h): the relative standard */                      \
+  /* error each record aims at (0: off), and its bound in gather samples per stratum on average */                     \
+  F(float, record_error, 0.0f, "--ic-record-error",                                                                    \
+    "Records super-sample their noisiest strata until their relative standard error is at most this (0: off); "        \
+    "default 0",                                                                                                       \
+    0, ::icvk::k_ic_out_attr | ::icvk::k_ic_out_json, true)                                                            \
+  F(float, record_budget, 4.0f, "--ic-record-budget",                                                                  \
+    "With --ic-record-error: at most this many gather samples per stratum on average, in [1, 16]; default 4", 0,       \
+    ::icvk::k_ic_out_attr | ::icvk::k_ic_out_json, true)                                                               \
   /* given on the command line, it also sets the pixel clamps that go with it (use_metric) */                          \
   F(::icvk::IcMetric, metric, ::icvk::IcMetric::Ward, "--ic-metric",                                                   \
     "ward (split sphere), tl (Tabellion-Lamorlette) or hessian (Hessian radii, elliptical records); default ward", 0,  \
@@ -147,6 +156,11 @@ inline constexpr unsigned k_ic_out_hessian = 4u;  // only with --ic-metric hessi
   /* no weight behind an obstacle the record's low gather rays hit (shaders/shared/ic_horizon.h) */                    \
   F(bool, leak_control, true, "--leak-control,!--no-leak-control",                                                     \
     "Leak control: records get no weight behind what their low gather rays hit; default on", 0,                        \
+    ::icvk::k_ic_out_attr | ::icvk::k_ic_out_json, true)                                                               \
+  /* the gather's first light samples stratified across the record's strata (shared/ic_gather.h); off */              \
+  /* by default: on the Cornell box within the bench's noise (docs/irradiance-cache.md) */                             \
+  F(bool, light_strata, false, "--light-strata,!--no-light-strata",                                                    \
+    "Stratify the gather paths' first light samples across each record's strata; default off", 0,                     \
     ::icvk::k_ic_out_attr | ::icvk::k_ic_out_json, true)                                                               \
   F(bool, behind_test, true, "--no-behind-test", "Fix-up switch: no behind test", 0, 0, true)                          \
   F(bool, normal_limit, true, "--no-normal-limit", "Fix-up switch: no normal-angle limit", 0, 0, true)                 \

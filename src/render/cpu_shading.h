@@ -49,5 +49,7 @@ inline float scene_media_data(glm::uint i) { return t_cpu_shading.media_data[i];
 // The CPU twin always carries the media code (a run-time branch on the feature mask costs the CPU
 // nothing), and every C++ file sees the shared code the same way.
 #define ICVK_MEDIA 1
+// ... and the gather's stratified light samples (shared/ic_gather.h), unused by a plain path.
+#define ICVK_LIGHT_STRATA 1
 
 #include "shared/path_tracer.h"

@@ -107,7 +107,7 @@ TEST(IcSettingsFields, EveryOptionReachesItsFieldAndOnlyIt) {
   } while (false);
   ICVK_IC_SETTINGS_FIELDS(ICVK_TEST_FIELD)
 #undef ICVK_TEST_FIELD
-  EXPECT_EQ(options, 28u);
+  EXPECT_EQ(options, 31u);
   // The strata and footprint are written from their fields too.
   IcSettingsInput in = hessian_input();
   in.rays = 64;
@@ -126,12 +126,16 @@ TEST(IcSettingsFields, AttributesAndJsonKeepTheirNamesAndValues) {
                                                    {"icvk.ic.screen_px", "6.000000..48.000000"},
                                                    {"icvk.ic.leak_control", "on"},   {"icvk.ic.radiance_cache", "on"},
                                                    {"icvk.ic.rc_order", "0"},        {"icvk.ic.rc_min_view_cos", "0.000000"},
-                                                   {"icvk.ic.volume_direct_single", "off"}};
+                                                   {"icvk.ic.volume_direct_single", "off"},
+                                                   {"icvk.ic.record_error", "0.000000"},
+                                                   {"icvk.ic.record_budget", "4.000000"},
+                                                   {"icvk.ic.light_strata", "off"}};
   EXPECT_EQ(a, ward);
   const nlohmann::json j = json_of(s);
   EXPECT_EQ(j, nlohmann::json({{"accuracy", 0.4f}, {"metric", "ward"}, {"gradients", true}, {"gradient", "wh"}, {"leak_control", true},
                                {"radiance_cache", true}, {"rc_order", 0}, {"rc_min_view_cos", 0.0f},
-                               {"volume_direct_single", false}}));
+                               {"volume_direct_single", false}, {"record_error", 0.0f}, {"record_budget", 4.0f},
+                               {"light_strata", false}}));
   icvk::use_metric(s, icvk::IcMetric::Hessian);
   s.second_order = true;
   s.gradient = icvk::IcGradient::Triangles;
@@ -174,7 +178,7 @@ TEST(IcSettingsFields, SameRecordsReactsToEveryRecordShapingField) {
   ICVK_IC_SETTINGS_FIELDS(ICVK_TEST_SAME)
 #undef ICVK_TEST_SAME
   // All but the interpolation's switches: gradients and second-order extrapolation.
-  EXPECT_EQ(shaping, 31u);
+  EXPECT_EQ(shaping, 34u);
 }
 
 TEST(IcSettingsFields, HessianOptionsNeedTheHessianMetricAndValidationStillApplies) {

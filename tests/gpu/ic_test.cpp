@@ -129,17 +129,18 @@ bool same_reaches(const glm::uvec4& a, const glm::uvec4& b) {
   return true;
 }
 
-TEST_F(Cache, GpuRecordsMatchTheCpuReference) {
+// The records of every 97th pixel at 40^2, on the GPU and the CPU twin; how many differ.
+size_t records_unlike_the_cpu(vk::Context& context, vk::PipelineLibrary& cache, const RenderOptions& o, size_t* compared) {
   const Scene scene = builtin("cornell-box");
-  RenderOptions o = ic_options(scene, 40);
-  Build b(ctx(), pipelines(), scene, o);
+  Build b(context, cache, scene, o);
   std::vector<uint32_t> sites;
   for (uint32_t i = 0; i < 40u * 40u; i += 97)
     if (std::bit_cast<uint32_t>(b.g.normal_material[i].w) != gpu::k_no_hit) sites.push_back(i);
   const std::vector<gpu::IcRecord> gpu_records = b.builder.compute_records(sites, 2);
   gpu::IcPush p = ic_push(o.ic, 2.0f * b.tables.scene_radius, o.max_depth);
   const std::vector<gpu::IcRecord> cpu = cpu_records(b.tables, b.frame, p, b.view(), sites, 2);
-  ASSERT_EQ(gpu_records.size(), cpu.size());
+  EXPECT_EQ(gpu_records.size(), cpu.size());
+  if (gpu_records.size() != cpu.size()) return cpu.size();
   auto close = [](const glm::vec3& a, const glm::vec3& c, float scale) { return glm::length(a - c) <= 1e-3f * scale + 1e-6f; };
   size_t mismatched = 0;
   for (size_t i = 0; i < cpu.size(); ++i) {
@@ -149,45 +150,81 @@ TEST_F(Cache, GpuRecordsMatchTheCpuReference) {
     const bool same = close(g.irradiance, c.irradiance, e) && close(g.rot_grad_g, c.rot_grad_g, std::max(e, glm::length(c.rot_grad_g))) &&
                       close(g.trans_grad_g, c.trans_grad_g, gt) && std::fabs(g.radius - c.radius) <= 1e-3f * c.radius &&
                       g.level_flags == c.level_flags && g.site == c.site && g.samples == c.samples &&
+                      g.supersampled == c.supersampled &&
                       std::fabs(g.rel_error - c.rel_error) <= 1e-3f * c.rel_error + 1e-6f &&
                       same_reaches(g.horizon, c.horizon) && same_reaches(g.overhead, c.overhead);
-    // A path that grazes an edge may go another way on the GPU (fused multiply-adds): allow one in 20.
     if (!same) ++mismatched;
   }
-  EXPECT_LE(mismatched, cpu.size() / 20) << "of " << cpu.size();
+  *compared = cpu.size();
+  return mismatched;
 }
 
-// The error each record states (IcRecord::rel_error, from pairs of strata) against the spread of
-// the same records traced with another seed: E[(E1 - E2)^2] = 2 sigma^2. The pair estimator also
-// counts the true change between neighbouring cells, so it may err high, never far low.
+TEST_F(Cache, GpuRecordsMatchTheCpuReference) {
+  const Scene scene = builtin("cornell-box");
+  // Plain, and super-sampled (shared/ic_refine.h) with stratified first light samples
+  // (ic_light_point): the refinement's counts, its loop bounds within lavapipe's cap, its lanes'
+  // order of sums and the light points are the CPU twin's.
+  for (float record_error : {0.0f, 0.01f}) {
+    RenderOptions o = ic_options(scene, 40);
+    o.ic.record_error = record_error;
+    o.ic.light_strata = record_error > 0.0f;
+    size_t compared = 0;
+    const size_t mismatched = records_unlike_the_cpu(ctx(), pipelines(), o, &compared);
+    // A path that grazes an edge may go another way on the GPU (fused multiply-adds): allow one in 20.
+    EXPECT_LE(mismatched, compared / 20) << "of " << compared << ", record error " << record_error;
+  }
+}
+
+// The error each record states (IcRecord::rel_error) against the spread of the same records traced
+// with another seed: E[(E1 - E2)^2] = 2 sigma^2. Without super-samples the pair estimator also
+// counts the true change between neighbouring cells, so it may err high, never far low; with them
+// (shared/ic_refine.h) a super-sampled stratum states its samples' own variance.
 TEST_F(Cache, RecordsStateTheirNoiseAsTheSpreadBetweenSeedsShowsIt) {
   const Scene scene = builtin("cornell-box");
-  std::vector<gpu::IcRecord> runs[2];
-  std::vector<uint32_t> sites;
-  for (uint32_t seed = 0; seed < 2; ++seed) {
-    RenderOptions o = ic_options(scene, 48, seed + 1);
-    Build b(ctx(), pipelines(), scene, o);
-    if (sites.empty())
-      for (uint32_t i = 0; i < 48u * 48u; i += 29)
-        if (std::bit_cast<uint32_t>(b.g.normal_material[i].w) != gpu::k_no_hit) sites.push_back(i);
-    runs[seed] = b.builder.compute_records(sites, 2);
+  double observed_by_target[2] = {0.0, 0.0}, samples_by_target[2] = {0.0, 0.0};
+  const float targets[2] = {0.0f, 0.02f};
+  for (int t = 0; t < 2; ++t) {
+    std::vector<gpu::IcRecord> runs[2];
+    std::vector<uint32_t> sites;
+    for (uint32_t seed = 0; seed < 2; ++seed) {
+      RenderOptions o = ic_options(scene, 48, seed + 1);
+      o.ic.record_error = targets[t];
+      Build b(ctx(), pipelines(), scene, o);
+      if (sites.empty())
+        for (uint32_t i = 0; i < 48u * 48u; i += 29)
+          if (std::bit_cast<uint32_t>(b.g.normal_material[i].w) != gpu::k_no_hit) sites.push_back(i);
+      runs[seed] = b.builder.compute_records(sites, 2);
+    }
+    ASSERT_GT(sites.size(), 50u);
+    double stated = 0.0, observed = 0.0, samples = 0.0;
+    for (size_t i = 0; i < sites.size(); ++i) {
+      const double e1 = gpu::ic_luminance(runs[0][i].irradiance), e2 = gpu::ic_luminance(runs[1][i].irradiance);
+      ASSERT_GT(e1 + e2, 0.0) << "site " << sites[i];
+      const double mean = 0.5 * (e1 + e2);
+      observed += 0.5 * (e1 - e2) * (e1 - e2) / (mean * mean);
+      stated += 0.5 * (double(runs[0][i].rel_error) * runs[0][i].rel_error + double(runs[1][i].rel_error) * runs[1][i].rel_error);
+      samples += runs[0][i].samples;
+      EXPECT_GT(runs[0][i].rel_error, 0.0f) << "site " << sites[i];
+    }
+    stated = std::sqrt(stated / double(sites.size()));
+    observed = std::sqrt(observed / double(sites.size()));
+    samples /= double(sites.size());
+    std::printf("record noise at %zu sites (256 strata, record error %.2f): stated %.2f %%, between seeds %.2f %%, %.0f samples\n",
+                sites.size(), double(targets[t]), 100.0 * stated, 100.0 * observed, samples);
+    EXPECT_GT(stated, 0.7 * observed) << targets[t];
+    EXPECT_LT(stated, 2.0 * observed) << targets[t];
+    if (t > 0) {
+      EXPECT_LE(samples, 4.0 * 256.0);
+    }
+    observed_by_target[t] = observed;
+    samples_by_target[t] = samples;
   }
-  ASSERT_GT(sites.size(), 50u);
-  double stated = 0.0, observed = 0.0;
-  for (size_t i = 0; i < sites.size(); ++i) {
-    const double e1 = gpu::ic_luminance(runs[0][i].irradiance), e2 = gpu::ic_luminance(runs[1][i].irradiance);
-    ASSERT_GT(e1 + e2, 0.0) << "site " << sites[i];
-    const double mean = 0.5 * (e1 + e2);
-    observed += 0.5 * (e1 - e2) * (e1 - e2) / (mean * mean);
-    stated += 0.5 * (double(runs[0][i].rel_error) * runs[0][i].rel_error + double(runs[1][i].rel_error) * runs[1][i].rel_error);
-    EXPECT_GT(runs[0][i].rel_error, 0.0f) << "site " << sites[i];
-  }
-  stated = std::sqrt(stated / double(sites.size()));
-  observed = std::sqrt(observed / double(sites.size()));
-  std::printf("record noise at %zu sites (256 strata): stated %.2f %%, between seeds %.2f %%\n", sites.size(), 100.0 * stated,
-              100.0 * observed);
-  EXPECT_GT(stated, 0.7 * observed);
-  EXPECT_LT(stated, 2.0 * observed);
+  // The super-samples lower the noise, and about as much as their number spread evenly would
+  // (measured 7.84 -> 4.64 % for 3.3x the samples, evenly 4.3 %): the Cornell box's record noise
+  // is the paths' everywhere, not a few strata's (docs/irradiance-cache.md, "Records with a stated
+  // noise level"); the cone of RecordRefinement is the case where they buy more.
+  EXPECT_LT(observed_by_target[1], 0.7 * observed_by_target[0]);
+  EXPECT_LT(observed_by_target[1], 1.15 * observed_by_target[0] * std::sqrt(samples_by_target[0] / samples_by_target[1]));
 }
 
 TEST_F(Cache, GpuSplatMatchesCpuInterpolationOfTheSameRecords) {
