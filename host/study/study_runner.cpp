@@ -69,6 +69,11 @@ Measured measure(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& 
   const ImageRef ref_color{&ref.color, ref.width, ref.height, 3}, ref_indirect{&ref.indirect, ref.width, ref.height, 3};
   run.full = compare_images({&r.color, r.width, r.height, 3}, ref_color, &ref.color_variance);
   run.indirect = compare_images({&r.indirect, r.width, r.height, 3}, ref_indirect, &ref.indirect_variance);
+  if (r.width >= 8 && r.height >= 8) {
+    const std::vector<float> blocks = block_means(r.indirect, r.width, r.height, 8),
+                             ref_blocks = block_means(ref.indirect, ref.width, ref.height, 8);
+    run.indirect_blocks = compare_images({&blocks, r.width / 8, r.height / 8, 3}, {&ref_blocks, r.width / 8, r.height / 8, 3}, nullptr);
+  }
   // The glossy surfaces' pixels (from the run's own G-buffer, which every run shares), compared as
   // one row of pixels.
   std::vector<float> glossy, glossy_ref, glossy_var;

@@ -66,7 +66,8 @@ double study_error(const StudyRun& run, ErrorPart part) {
                           : part == ErrorPart::Indirect ? run.indirect
                           : part == ErrorPart::Glossy   ? run.glossy
                           : part == ErrorPart::Volume   ? run.volume
-                                                        : run.volume_blocks;
+                          : part == ErrorPart::VolumeBlocks ? run.volume_blocks
+                                                            : run.indirect_blocks;
   return m.has_variance ? m.nrmse_corrected : m.nrmse;
 }
 

@@ -28,8 +28,9 @@ class PathTracerCurve {
 };
 
 // Glossy: the image on the glossy surfaces alone (the light they reflect; issue #17's measure).
-// Volume: the light media scatter to the camera, per pixel; VolumeBlocks: the same over 8 x 8 blocks.
-enum class ErrorPart { Full, Indirect, Glossy, Volume, VolumeBlocks };
+// Volume: the light media scatter to the camera, per pixel; VolumeBlocks: the same over 8 x 8 blocks;
+// IndirectBlocks: the indirect light over 8 x 8 blocks (the splotches a per-pixel error hides in noise).
+enum class ErrorPart { Full, Indirect, Glossy, Volume, VolumeBlocks, IndirectBlocks };
 
 // The Pareto frontier of (time, error) points: by time, each point with a lower error than every
 // faster one (ties in time keep the lower error). What a method's knobs can buy: the best error at

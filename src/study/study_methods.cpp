@@ -77,6 +77,19 @@ StudyMethod radiance_hessian(std::string id, std::string label, uint32_t order) 
   return m;
 }
 
+// The split sphere with gradients, each record super-sampled towards a stated error (issue #15,
+// --ic-record-error, shared/ic_refine.h).
+StudyMethod refined(std::string id, std::string label, float record_error, float record_budget) {
+  StudyMethod m = cache(std::move(id), std::move(label), IcMetric::Ward, true, false, false);
+  m.configure = [=](RenderOptions& o) {
+    o.method = RenderMethod::IrradianceCache;
+    o.ic.metric = IcMetric::Ward;
+    o.ic.record_error = record_error;
+    o.ic.record_budget = record_budget;
+  };
+  return m;
+}
+
 // Scenes with media: --method ic, volumetric radiance records for the light the media scatter (the
 // surfaces path-traced), swept over a.
 StudyMethod volume_records() {
@@ -98,6 +111,8 @@ const std::vector<StudyMethod>& study_methods() {
       radiance("rc-order-6", "IC split sphere + gradients, radiance records of order 6", 6),
       radiance("rc-order-10", "IC split sphere + gradients, radiance records of order 10", 10),
       radiance_hessian("rc-order-3-hessian", "IC occlusion Hessian + W&H gradients, radiance records of order 3", 3),
+      refined("ic-ward-grad-e2", "IC split sphere + gradients, records super-sampled to 2 % (budget 4)", 0.02f, 4.0f),
+      refined("ic-ward-grad-e1", "IC split sphere + gradients, records super-sampled to 1 % (budget 8)", 0.01f, 8.0f),
       pure_split_sphere(),
       hessian("ic-hessian-occlusion", "IC occlusion Hessian + triangle gradients", IcHessian::Occlusion,
               IcGradient::Triangles),

@@ -80,7 +80,7 @@ void write_study_csv(const std::filesystem::path& path, const StudyResults& resu
   std::ostringstream out;
   out.precision(9);
   out << "scene,method,label,knob,value,spp,accuracy,eps,budget,records,rays,fallback_pixels,wall_ms,gpu_ms,compile_ms";
-  for (const char* part : {"full", "indirect", "glossy", "volume", "volume_blocks"})
+  for (const char* part : {"full", "indirect", "glossy", "volume", "volume_blocks", "indirect_blocks"})
     for (const char* m : {"mse", "rmse", "rel_rmse", "rel_rmse_corrected", "rel_mse", "smape", "bias", "rel_bias",
                           "max_error", "z_fraction"})
       out << "," << part << "_" << m;
@@ -91,7 +91,7 @@ void write_study_csv(const std::filesystem::path& path, const StudyResults& resu
       out << csv_field(s.name) << "," << r.method << "," << csv_field(r.label) << "," << r.knob << "," << r.knob_value
           << "," << r.spp << "," << r.accuracy << "," << r.error << "," << r.budget << "," << r.records << "," << r.rays << ","
           << r.fallback_pixels << "," << r.wall_ms << "," << r.gpu_ms << "," << r.compile_ms;
-      for (const ImageMetrics* m : {&r.full, &r.indirect, &r.glossy, &r.volume, &r.volume_blocks})
+      for (const ImageMetrics* m : {&r.full, &r.indirect, &r.glossy, &r.volume, &r.volume_blocks, &r.indirect_blocks})
         out << "," << m->mse << "," << m->rmse << "," << m->nrmse << "," << m->nrmse_corrected << "," << m->rel_mse
             << "," << m->smape << "," << m->bias << "," << m->rel_bias << "," << m->max_error << "," << m->z_fraction;
       for (const std::string& name : pass_names) {
@@ -137,13 +137,15 @@ void write_study_json(const std::filesystem::path& path, const StudyResults& res
                             {"passes", passes_json(r.passes)}, {"host_passes", passes_json(r.host_passes)},
                             {"full", metrics_json(r.full)}, {"indirect", metrics_json(r.indirect)},
                             {"glossy", metrics_json(r.glossy)}, {"volume", metrics_json(r.volume)},
-                            {"volume_blocks", metrics_json(r.volume_blocks)}, {"volume_records", r.volume_records},
+                            {"volume_blocks", metrics_json(r.volume_blocks)},
+                            {"indirect_blocks", metrics_json(r.indirect_blocks)}, {"volume_records", r.volume_records},
                             {"volume_bytes", r.volume_bytes},
                             {"error", study_error(r, ErrorPart::Full)},
                             {"indirect_error", study_error(r, ErrorPart::Indirect)},
                             {"glossy_error", study_error(r, ErrorPart::Glossy)},
                             {"volume_error", study_error(r, ErrorPart::Volume)},
-                            {"volume_block_error", study_error(r, ErrorPart::VolumeBlocks)}, {"finite", r.finite},
+                            {"volume_block_error", study_error(r, ErrorPart::VolumeBlocks)},
+                            {"indirect_block_error", study_error(r, ErrorPart::IndirectBlocks)}, {"finite", r.finite},
                             {"headline", r.headline}, {"image", r.image}, {"heatmap", r.heatmap}});
     }
     j["scenes"].push_back(js);

@@ -22,6 +22,7 @@ struct StudyRun {
   double wall_ms = 0, gpu_ms = 0, compile_ms = 0;
   std::vector<PassTime> passes, host_passes;
   ImageMetrics full, indirect;  // against the reference's image and its indirect part
+  ImageMetrics indirect_blocks; // ... the indirect part's means over 8 x 8 pixel blocks (issue #15's splotches)
   ImageMetrics glossy;          // the image on glossy surfaces alone (pixels whose material is glossy; empty: none)
   ImageMetrics volume;          // the light media scatter to the camera (the volume AOV; empty: no media)
   ImageMetrics volume_blocks;   // ... its means over 8 x 8 pixel blocks
