@@ -207,18 +207,14 @@ class HardCaseTest : public GpuTest, public ::testing::WithParamInterface<HardCa
     o.pixel_centres = true;
     return render_gpu(ctx(), pipelines(), scene, o);
   }
-  void check_case(bool hessian);
+  void check_cache(const Scene& scene, const RenderResult& pt, uint32_t seed, bool hessian);
 };
 
-void HardCaseTest::check_case(bool hessian) {
+void HardCaseTest::check_cache(const Scene& scene, const RenderResult& pt, uint32_t seed, bool hessian) {
   const HardCase& c = GetParam();
-  const Scene scene = load_scene(k_hard_dir / c.scene);
-  const uint32_t seed = 1 + 2 * seed_offset();
-  const RenderResult pt = render(scene, RenderMethod::PathTrace, c.pt_spp, seed);
   const RenderResult ic = render(scene, RenderMethod::IrradianceCache, c.ic_spp, seed + 1, hessian);
 
-  expect_finite_aovs(pt, "pt");
-  expect_finite_aovs(ic, "ic");
+  expect_finite_aovs(ic, hessian ? "ic hessian" : "ic");
   expect_finite_records(ic.ic_records);
   if (HasFatalFailure()) return;
 
@@ -232,10 +228,10 @@ void HardCaseTest::check_case(bool hessian) {
               "indirect pt %.5g ic %.5g bias %.4f  ms pt %.0f ic %.0f\n",
               hessian ? " hessian" : "", c.name.c_str(), ic.ic.records, ic.ic.fallback_pixels, ic.ic.surface_pixels, fallback, pt_image,
               ic_image, image_bias, pt_indirect, ic_indirect, indirect_bias, pt.wall_ms, ic.wall_ms);
-  RecordProperty("records", std::to_string(ic.ic.records));
-  RecordProperty("fallback_fraction", std::to_string(fallback));
-  RecordProperty("image_bias", std::to_string(image_bias));
-  RecordProperty("indirect_bias", std::to_string(indirect_bias));
+  RecordProperty(std::string(hessian ? "hessian_" : "") + "records", std::to_string(ic.ic.records));
+  RecordProperty(std::string(hessian ? "hessian_" : "") + "fallback_fraction", std::to_string(fallback));
+  RecordProperty(std::string(hessian ? "hessian_" : "") + "image_bias", std::to_string(image_bias));
+  RecordProperty(std::string(hessian ? "hessian_" : "") + "indirect_bias", std::to_string(indirect_bias));
 
   EXPECT_LE(fallback, c.fallback_bound) << ic.ic.fallback_pixels << " fallback pixels of " << ic.ic.surface_pixels;
   EXPECT_LE(image_bias, c.image_bound) << "image mean: pt " << pt_image << ", ic " << ic_image;
@@ -254,7 +250,7 @@ void HardCaseTest::check_case(bool hessian) {
     const double pt_r = region_mean(pt.color, c.width, *c.region), ic_r = region_mean(ic.color, c.width, *c.region);
     const double region_bias = relative_bias(ic_r, pt_r, c.floor);
     std::printf("[hard] %-22s region: pt %.5g ic %.5g bias %.4f\n", c.name.c_str(), pt_r, ic_r, region_bias);
-    RecordProperty("region_bias", std::to_string(region_bias));
+    RecordProperty(std::string(hessian ? "hessian_" : "") + "region_bias", std::to_string(region_bias));
     EXPECT_LE(region_bias, c.region_bound) << "region mean: pt " << pt_r << ", ic " << ic_r;
   }
   if (c.black) {
@@ -269,10 +265,22 @@ void HardCaseTest::check_case(bool hessian) {
   }
 }
 
-TEST_P(HardCaseTest, FiniteBoundedAndNearThePathTracer) { check_case(false); }
-
-// The same cases and bounds with Hessian records: finite, ellipses, and as near the path tracer.
-TEST_P(HardCaseTest, HessianRecordsFiniteBoundedAndNearThePathTracer) { check_case(true); }
+// Split-sphere records, then Hessian records (issue #6: finite, ellipses, and as near the path
+// tracer) under the same bounds, against one path-traced render: one test per case, so that the
+// reference is traced once (the suite's time, docs/reliability.md).
+TEST_P(HardCaseTest, FiniteBoundedAndNearThePathTracer) {
+  const HardCase& c = GetParam();
+  const Scene scene = load_scene(k_hard_dir / c.scene);
+  const uint32_t seed = 1 + 2 * seed_offset();
+  const RenderResult pt = render(scene, RenderMethod::PathTrace, c.pt_spp, seed);
+  expect_finite_aovs(pt, "pt");
+  if (HasFatalFailure()) return;
+  for (bool hessian : {false, true}) {
+    SCOPED_TRACE(hessian ? "Hessian records" : "split-sphere records");
+    check_cache(scene, pt, seed, hessian);
+    if (HasFatalFailure()) return;
+  }
+}
 
 std::string case_test_name(const ::testing::TestParamInfo<HardCase>& info) {
   std::string n = info.param.name;
