@@ -42,6 +42,13 @@ struct Measured {
   RenderResult result;
 };
 
+// An RGB image against its reference at 8 x 8 pixel blocks (their means); empty below 8 x 8.
+ImageMetrics compare_blocks(const std::vector<float>& image, const std::vector<float>& ref, uint32_t w, uint32_t h) {
+  if (w < 8 || h < 8) return {};
+  const std::vector<float> blocks = block_means(image, w, h, 8), ref_blocks = block_means(ref, w, h, 8);
+  return compare_images({&blocks, w / 8, h / 8, 3}, {&ref_blocks, w / 8, h / 8, 3}, nullptr);
+}
+
 Measured measure(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& scene, const RenderOptions& o,
                  const StudyMethod& method, const ReferenceImage& ref) {
   Measured m;
@@ -69,11 +76,7 @@ Measured measure(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& 
   const ImageRef ref_color{&ref.color, ref.width, ref.height, 3}, ref_indirect{&ref.indirect, ref.width, ref.height, 3};
   run.full = compare_images({&r.color, r.width, r.height, 3}, ref_color, &ref.color_variance);
   run.indirect = compare_images({&r.indirect, r.width, r.height, 3}, ref_indirect, &ref.indirect_variance);
-  if (r.width >= 8 && r.height >= 8) {
-    const std::vector<float> blocks = block_means(r.indirect, r.width, r.height, 8),
-                             ref_blocks = block_means(ref.indirect, ref.width, ref.height, 8);
-    run.indirect_blocks = compare_images({&blocks, r.width / 8, r.height / 8, 3}, {&ref_blocks, r.width / 8, r.height / 8, 3}, nullptr);
-  }
+  run.indirect_blocks = compare_blocks(r.indirect, ref.indirect, r.width, r.height);
   // The glossy surfaces' pixels (from the run's own G-buffer, which every run shares), compared as
   // one row of pixels.
   std::vector<float> glossy, glossy_ref, glossy_var;
@@ -94,10 +97,8 @@ Measured measure(vk::Context& ctx, vk::PipelineLibrary& pipelines, const Scene& 
   if (!r.volume.empty() && r.volume.size() == ref.volume.size()) {
     run.finite = run.finite && all_finite(r.volume);
     run.volume = compare_images({&r.volume, r.width, r.height, 3}, {&ref.volume, ref.width, ref.height, 3}, nullptr);
-    // And at 8-pixel blocks: the means of 8 x 8 pixels (issue #18's second target).
-    const uint32_t bw = r.width / 8, bh = r.height / 8;
-    const std::vector<float> blocks = block_means(r.volume, r.width, r.height, 8), ref_blocks = block_means(ref.volume, ref.width, ref.height, 8);
-    if (bw > 0 && bh > 0) run.volume_blocks = compare_images({&blocks, bw, bh, 3}, {&ref_blocks, bw, bh, 3}, nullptr);
+    // And at 8-pixel blocks (issue #18's second target).
+    run.volume_blocks = compare_blocks(r.volume, ref.volume, r.width, r.height);
     run.volume_records = r.ic.volume_records;
     run.volume_bytes = r.ic.volume_record_bytes + r.ic.volume_lookup_bytes;
   }

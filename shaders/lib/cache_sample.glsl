@@ -36,7 +36,7 @@ shared vec4 s_strata[k_ic_max_strata];
 shared uint s_extra[(k_ic_max_strata + 3u) / 4u];
 
 // Per lane: luminance sum and sample count of its strata (the relative Hessian's mean); with
-// refinement first its groups' pilot sums (ic_group_pilot).
+// refinement first its strata's pilot sums (ic_stratum_pilot).
 shared vec2 s_luminance[k_ic_record_lanes];
 
 vec4 ic_stratum(uint j, uint k) { return s_strata[j * pc.strata_n + k]; }
@@ -49,9 +49,7 @@ void ic_set_stratum(uint j, uint k, vec4 v) { s_strata[j * pc.strata_n + k] = v;
 // direction rather than keep a second array in shared memory).
 uint g_site;
 uint g_seed;
-vec3 ic_stratum_dir(uint j, uint k) {
-  return sample_cosine_stratum(j, k, pc.strata_m, pc.strata_n, rng_2d(g_site, 0u, j * pc.strata_n + k, g_seed));
-}
+vec3 ic_stratum_dir(uint j, uint k) { return ic_sample_dir(g_site, j, k, pc.strata_m, pc.strata_n, 0u, g_seed); }
 
 // The record's point and gather frame, for ic_refine_sample.
 FrameUniforms g_frame;

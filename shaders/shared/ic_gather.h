@@ -63,14 +63,20 @@ INLINE vec2 ic_light_point(uint stratum, uint count, vec2 shift) {
   return p - floor(p);
 }
 
-// Sample `sample_index` of stratum (j, k): 0 is the stratum's first (pilot) sample, 1, 2, ... the
-// super-samples of ic_refine.h, whose random numbers are those of index stratum + sample M N.
+// The random-number index of sample `sample_index` of stratum (j, k): 0 is the stratum's first
+// (pilot) sample, 1, 2, ... the super-samples of ic_refine.h.
+INLINE uint ic_sample_index(uint j, uint k, uint m, uint n, uint sample_index) { return j * n + k + sample_index * m * n; }
+
+// That sample's direction in the record's frame; `seed` is the gather's (salted) seed.
+INLINE vec3 ic_sample_dir(uint site, uint j, uint k, uint m, uint n, uint sample_index, uint seed) {
+  return sample_cosine_stratum(j, k, m, n, rng_2d(site, 0u, ic_sample_index(j, k, m, n, sample_index), seed));
+}
+
 INLINE IcGatherSample ic_gather_sample(FrameUniforms g, uint features, uint flags, uint site, uint j, uint k, uint m,
                                        uint n, uint sample_index, vec3 position, vec3 ng, vec3 t, vec3 b, vec3 ns) {
-  uint stratum = j * n + k + sample_index * m * n;
-  vec2 xi = rng_2d(site, 0u, stratum, g.seed);
+  uint stratum = ic_sample_index(j, k, m, n, sample_index);
   IcGatherSample s;
-  s.local_dir = sample_cosine_stratum(j, k, m, n, xi);
+  s.local_dir = ic_sample_dir(site, j, k, m, n, sample_index, g.seed);
   s.radiance = vec3(0.0f);
   s.distance = k_ray_far;
   s.rays = 0u;

@@ -19,6 +19,11 @@ struct StrataView {
 };
 thread_local StrataView t_strata;
 
+// A view of strata the shared code only reads (only refine_like_kernel writes through a view).
+StrataView read_only(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs, uint32_t n) {
+  return {const_cast<glm::vec4*>(strata.data()), dirs.data(), n};
+}
+
 // The records and tiles being splatted on this thread (the kernel's buffers).
 struct SplatView {
   const gpu::IcRecord* records = nullptr;
@@ -122,7 +127,7 @@ void refine_like_kernel(std::vector<glm::vec4>& strata, const std::vector<glm::v
 // The kernel's reduction: lane l sums strata l, l + lanes, ...; the lanes are merged in order.
 // lane_sums holds what the refinement summed (or empty sums); with it, the noise is the
 // refinement's. Hessian records come out raw, as the kernel writes them (the caller shapes them).
-gpu::IcRecord finish_like_kernel(std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs,
+gpu::IcRecord finish_like_kernel(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs,
                                  const std::vector<uint32_t>& rays, uint32_t m, uint32_t n, const glm::vec3& position,
                                  const glm::vec3& ns, const glm::vec3& t, const glm::vec3& b, float pixel_width,
                                  uint32_t site, const gpu::IcPush& push, uint32_t* total_rays,
@@ -136,7 +141,7 @@ gpu::IcRecord finish_like_kernel(std::vector<glm::vec4>& strata, const std::vect
     ls.rays += rays[s];
     if (strata[s].w != gpu::k_ic_no_sample) luminance[s % lanes] += glm::vec2(gpu::ic_luminance(glm::vec3(strata[s])), 1.0f);
   }
-  t_strata = {strata.data(), dirs.data(), n};
+  t_strata = read_only(strata, dirs, n);
   for (uint32_t s = 0; s < m * n; ++s) {
     gpu::ic_add_walls(lane_sums[s % lanes], s / n, s % n, m, n);
     if (!refined) gpu::ic_add_noise(lane_sums[s % lanes], s / n, s % n, n);
@@ -230,16 +235,14 @@ gpu::IcRecord cpu_record_from(const std::function<glm::vec4(const glm::vec3& loc
   std::vector<glm::vec3> dirs(m * n);
   std::vector<uint32_t> rays(m * n, 1u);
   for (uint32_t s = 0; s < m * n; ++s) {
-    const glm::vec2 xi = gpu::rng_2d(site, 0u, s, seed ^ gpu::k_ic_seed_salt);
-    dirs[s] = gpu::sample_cosine_stratum(s / n, s % n, m, n, xi);
+    dirs[s] = gpu::ic_sample_dir(site, s / n, s % n, m, n, 0u, seed ^ gpu::k_ic_seed_salt);
     strata[s] = radiance(dirs[s]);
   }
   std::vector<gpu::IcSums> lane_sums(gpu::k_ic_record_lanes, gpu::ic_empty_sums());
   if (refines(push))
     refine_like_kernel(strata, dirs, m, n, push, lane_sums, [&](uint32_t j, uint32_t k, uint32_t c) {
       gpu::IcGatherSample gs{};
-      const uint32_t index = j * n + k + c * m * n;
-      gs.local_dir = gpu::sample_cosine_stratum(j, k, m, n, gpu::rng_2d(site, 0u, index, seed ^ gpu::k_ic_seed_salt));
+      gs.local_dir = gpu::ic_sample_dir(site, j, k, m, n, c, seed ^ gpu::k_ic_seed_salt);
       const glm::vec4 l = radiance(gs.local_dir);
       gs.radiance = glm::vec3(l);
       gs.distance = l.w;
@@ -252,7 +255,7 @@ gpu::IcRecord cpu_record_from(const std::function<glm::vec4(const glm::vec3& loc
 }
 
 StrataSums cpu_ic_sums(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs, uint32_t m, uint32_t n) {
-  t_strata = {const_cast<glm::vec4*>(strata.data()), dirs.data(), n};
+  t_strata = read_only(strata, dirs, n);
   gpu::IcSums s = gpu::ic_empty_sums();
   for (uint32_t i = 0; i < m * n; ++i) gpu::ic_add_sample(s, dirs[i], glm::vec3(strata[i]), strata[i].w, gpu::ic_rotation_min_cos(m));
   for (uint32_t i = 0; i < m * n; ++i) gpu::ic_add_walls(s, i / n, i % n, m, n);
@@ -262,7 +265,7 @@ StrataSums cpu_ic_sums(const std::vector<glm::vec4>& strata, const std::vector<g
 
 gpu::RcCoefficient cpu_rc_coefficient(const std::vector<glm::vec4>& strata, const std::vector<glm::vec3>& dirs,
                                       uint32_t m, uint32_t n, int l, int mm) {
-  t_strata = {const_cast<glm::vec4*>(strata.data()), dirs.data(), n};
+  t_strata = read_only(strata, dirs, n);
   gpu::RcCoefficient c = gpu::rc_coefficient(l, mm, m, n, gpu::ic_rotation_min_cos(m));
   t_strata = {};
   return c;
